@@ -1,0 +1,207 @@
+//! `mobility`: the mobility model on the command line.
+//!
+//! Bad input (an unknown key, a value that does not parse or is out of range, a scenario file
+//! that does not load) exits with status 2 and a message naming the field; nothing panics.
+
+#[cfg(target_arch = "wasm32")]
+fn main() {}
+
+#[cfg(not(target_arch = "wasm32"))]
+fn main() -> std::process::ExitCode {
+    cli::main()
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod cli {
+    use clap::{Args, Parser, Subcommand, ValueEnum};
+    use std::path::PathBuf;
+    use std::process::ExitCode;
+    use trencher_mobility::{chart, presets, report, validation, Scenario};
+
+    #[derive(Parser)]
+    #[command(
+        name = "mobility",
+        version,
+        about = "Mobility envelope of a subsea tracked trencher (Holzhaus 2021)"
+    )]
+    struct Cli {
+        #[command(subcommand)]
+        command: Command,
+    }
+
+    #[derive(Subcommand)]
+    enum Command {
+        /// List the presets.
+        Presets,
+        /// Print a preset's scenario as JSON.
+        Show {
+            #[arg(long, default_value = "cbt2400-cohesive")]
+            preset: String,
+        },
+        /// Evaluate one point (pitch, strength) and explain it, as JSON.
+        Check {
+            #[command(flatten)]
+            input: Input,
+            /// Pitch [°], > 0 uphill.
+            #[arg(long, allow_hyphen_values = true)]
+            pitch: f64,
+            /// Su [kPa] for cohesive soil, RD [%] for granular soil.
+            #[arg(long)]
+            strength: f64,
+        },
+        /// Compute the mobility envelope.
+        Envelope {
+            #[command(flatten)]
+            input: Input,
+            #[arg(long, value_enum, default_value_t = Format::Json)]
+            format: Format,
+            /// Write to this file instead of standard output.
+            #[arg(long)]
+            out: Option<PathBuf>,
+        },
+        /// Print the thesis's base-case figures beside the model's (Markdown).
+        Validate,
+    }
+
+    #[derive(Args)]
+    struct Input {
+        /// A preset id (see `mobility presets`); the default when no scenario is given.
+        #[arg(long, conflicts_with = "scenario")]
+        preset: Option<String>,
+        /// A scenario JSON file (see `mobility show`).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Override one input: KEY=VALUE, in the unit the key names (repeatable).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    }
+
+    #[derive(Clone, Copy, ValueEnum)]
+    enum Format {
+        Json,
+        Csv,
+        Table,
+        Svg,
+    }
+
+    /// A failure with its exit status.
+    struct Fail(u8, String);
+
+    fn bad(msg: impl Into<String>) -> Fail {
+        Fail(2, msg.into())
+    }
+
+    /// Largest scenario file accepted [bytes].
+    const MAX_SCENARIO_BYTES: u64 = 1 << 20;
+
+    fn load(input: &Input) -> Result<Scenario, Fail> {
+        let mut s = match (&input.preset, &input.scenario) {
+            (_, Some(path)) => {
+                let meta =
+                    std::fs::metadata(path).map_err(|e| bad(format!("scenario file {}: {e}", path.display())))?;
+                if meta.len() > MAX_SCENARIO_BYTES {
+                    return Err(bad(format!("scenario file {} is larger than 1 MiB", path.display())));
+                }
+                let text =
+                    std::fs::read_to_string(path).map_err(|e| bad(format!("scenario file {}: {e}", path.display())))?;
+                Scenario::from_json(&text).map_err(|e| bad(format!("{}: {e}", path.display())))?
+            }
+            (Some(id), None) => presets::find(id)
+                .ok_or_else(|| bad(format!("unknown preset `{id}`; try `mobility presets`")))?
+                .scenario(),
+            (None, None) => presets::cohesive(),
+        };
+        let mut errors = Vec::new();
+        for kv in &input.set {
+            match kv.split_once('=') {
+                Some((k, v)) => {
+                    if let Err(e) = s.set(k.trim(), v) {
+                        errors.push(e.to_string());
+                    }
+                }
+                None => errors.push(format!("--set `{kv}`: expected KEY=VALUE")),
+            }
+        }
+        if let Err(v) = s.validate() {
+            errors.extend(v.0.iter().map(|e| e.to_string()));
+        }
+        if errors.is_empty() {
+            Ok(s)
+        } else {
+            Err(bad(errors.join("\n")))
+        }
+    }
+
+    fn json<T: serde::Serialize>(v: &T) -> Result<String, Fail> {
+        serde_json::to_string_pretty(v)
+            .map(|s| s + "\n")
+            .map_err(|e| Fail(1, format!("JSON: {e}")))
+    }
+
+    fn emit(text: &str, out: Option<&PathBuf>) -> Result<(), Fail> {
+        match out {
+            Some(p) => std::fs::write(p, text).map_err(|e| Fail(1, format!("writing {}: {e}", p.display()))),
+            None => {
+                print!("{text}");
+                Ok(())
+            }
+        }
+    }
+
+    fn run(cli: Cli) -> Result<(), Fail> {
+        match cli.command {
+            Command::Presets => {
+                for p in presets::all() {
+                    println!("{:<18} {}\n{:<18} {}", p.id, p.title, "", p.description);
+                }
+                Ok(())
+            }
+            Command::Show { preset } => {
+                let p = presets::find(&preset)
+                    .ok_or_else(|| bad(format!("unknown preset `{preset}`; try `mobility presets`")))?;
+                println!("{}", p.scenario().to_json());
+                Ok(())
+            }
+            Command::Check { input, pitch, strength } => {
+                let s = load(&input)?;
+                let r = trencher_mobility::check(&s, pitch, strength).map_err(|e| bad(e.to_string()))?;
+                emit(&json(&r)?, None)
+            }
+            Command::Envelope { input, format, out } => {
+                let s = load(&input)?;
+                let env = trencher_mobility::envelope(&s).map_err(|e| bad(e.to_string()))?;
+                let text = match format {
+                    Format::Json => json(&env)?,
+                    Format::Csv => report::csv(&env),
+                    Format::Table => report::table(&env),
+                    Format::Svg => chart::svg(
+                        &env,
+                        900,
+                        600,
+                        &chart::ChartExtras {
+                            scale: 1.0,
+                            ..Default::default()
+                        },
+                    )
+                    .map_err(|e| Fail(1, e))?,
+                };
+                emit(&text, out.as_ref())
+            }
+            Command::Validate => {
+                let text = validation::report().map_err(|e| Fail(1, e))?;
+                emit(&text, None)
+            }
+        }
+    }
+
+    pub fn main() -> ExitCode {
+        let cli = Cli::parse();
+        match run(cli) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(Fail(code, msg)) => {
+                eprintln!("mobility: {msg}");
+                ExitCode::from(code)
+            }
+        }
+    }
+}

@@ -1,0 +1,409 @@
+//! Drawing the envelope with plotters, on any backend: SVG for the command line and the
+//! README, an HTML canvas in the browser. The look follows the thesis's figures (Fig. 7.3,
+//! 7.33): vertical lower limit yellow, horizontal lower limit blue, horizontal upper limit
+//! green, each solid where it governs and dotted where it does not; the mobile region shaded.
+
+use crate::model::envelope::{Envelope, Governing};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// Colour of the vertical lower limit (sinking).
+pub const VERTICAL: RGBColor = RGBColor(214, 160, 0);
+/// Colour of the horizontal lower limit (digging in).
+pub const HORIZONTAL_LOWER: RGBColor = RGBColor(31, 100, 200);
+/// Colour of the horizontal upper limit (slipping on the surface).
+pub const HORIZONTAL_UPPER: RGBColor = RGBColor(30, 150, 60);
+/// Shade of the mobile region.
+pub const MOBILE: RGBColor = RGBColor(110, 190, 140);
+/// Colour of the pinned baseline.
+pub const BASELINE: RGBColor = RGBColor(90, 90, 90);
+
+/// Where the plot landed, to map pointer positions back to (pitch, strength).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChartGeometry {
+    /// Plot area in backend pixels: left, top, right, bottom.
+    pub left: i32,
+    pub top: i32,
+    pub right: i32,
+    pub bottom: i32,
+    pub pitch_min: f64,
+    pub pitch_max: f64,
+    pub strength_max: f64,
+}
+
+impl ChartGeometry {
+    /// (pitch, strength) under a backend pixel, or `None` outside the plot area.
+    pub fn to_data(&self, x: f64, y: f64) -> Option<(f64, f64)> {
+        let (l, t, r, b) = (self.left as f64, self.top as f64, self.right as f64, self.bottom as f64);
+        if x < l || x > r || y < t || y > b || r <= l || b <= t {
+            return None;
+        }
+        let pitch = self.pitch_min + (x - l) / (r - l) * (self.pitch_max - self.pitch_min);
+        let strength = (b - y) / (b - t) * self.strength_max;
+        Some((pitch, strength))
+    }
+}
+
+/// What to draw besides the envelope.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ChartExtras<'a> {
+    /// A pinned envelope, drawn as a dashed ghost.
+    pub baseline: Option<&'a Envelope>,
+    /// A marked point (pitch, strength), e.g. the clicked one.
+    pub marker: Option<(f64, f64)>,
+    /// Multiplier for line widths and type (device pixel ratio in the browser); 1 = CSS pixels.
+    pub scale: f64,
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+/// Runs of consecutive defined points; a segment is solid only where both its ends govern.
+/// Neighbouring runs share their joint point so the curve stays unbroken.
+fn runs(pitch: &[f64], values: &[Option<f64>], governs: &[bool]) -> Vec<(bool, Vec<(f64, f64)>)> {
+    let mut out: Vec<(bool, Vec<(f64, f64)>)> = Vec::new();
+    for k in 0..pitch.len().min(values.len()).min(governs.len()) {
+        let Some(v) = values[k] else { continue };
+        let here = (pitch[k], v);
+        let joined = k > 0 && values[k - 1].is_some();
+        match out.last_mut() {
+            Some(last) if joined => {
+                let seg = governs[k - 1] && governs[k];
+                if last.1.len() == 1 {
+                    last.0 = seg;
+                    last.1.push(here);
+                } else if last.0 == seg {
+                    last.1.push(here);
+                } else {
+                    let joint = last.1[last.1.len() - 1];
+                    out.push((seg, vec![joint, here]));
+                }
+            }
+            _ => out.push((governs[k], vec![here])),
+        }
+    }
+    out
+}
+
+type Chart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+fn curve<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    env: &Envelope,
+    values: &[Option<f64>],
+    governs: &[bool],
+    color: RGBColor,
+    width: u32,
+    ghost: bool,
+) -> Result<(), String> {
+    for (solid, pts) in runs(&env.pitch_deg, values, governs) {
+        if pts.len() == 1 {
+            chart
+                .draw_series(std::iter::once(Circle::new(pts[0], width, color.filled())))
+                .map_err(err)?;
+            continue;
+        }
+        let style = ShapeStyle {
+            color: color.to_rgba(),
+            filled: false,
+            stroke_width: width,
+        };
+        if solid && !ghost {
+            chart.draw_series(LineSeries::new(pts, style)).map_err(err)?;
+        } else {
+            let (dash, gap) = if ghost {
+                (6 * width, 4 * width)
+            } else {
+                (width.max(1), 3 * width.max(1))
+            };
+            chart
+                .draw_series(DashedLineSeries::new(pts, dash, gap, style))
+                .map_err(err)?;
+        }
+    }
+    Ok(())
+}
+
+fn governing(env: &Envelope) -> (Vec<bool>, Vec<bool>, Vec<bool>) {
+    let v = env
+        .governing_lower
+        .iter()
+        .map(|g| *g == Some(Governing::Vertical))
+        .collect();
+    let h = env
+        .governing_lower
+        .iter()
+        .map(|g| *g == Some(Governing::Horizontal))
+        .collect();
+    let u = env.mobile.iter().map(|m| !m.is_empty()).collect();
+    (v, h, u)
+}
+
+/// Shade the mobile region: between neighbouring pitches with the same number of intervals as
+/// quadrilaterals, elsewhere as columns half a step to each side.
+fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: RGBAColor) -> Result<(), String> {
+    let p = &env.pitch_deg;
+    let mut polys: Vec<Vec<(f64, f64)>> = Vec::new();
+    for k in 0..p.len() {
+        let here = &env.mobile[k];
+        if k + 1 < p.len() {
+            let next = &env.mobile[k + 1];
+            if !here.is_empty() && here.len() == next.len() {
+                for (a, b) in here.iter().zip(next) {
+                    polys.push(vec![(p[k], a[0]), (p[k + 1], b[0]), (p[k + 1], b[1]), (p[k], a[1])]);
+                }
+                continue;
+            }
+        }
+        // Columns for pitches whose neighbours do not pair up.
+        let paired_left = k > 0 && !here.is_empty() && env.mobile[k - 1].len() == here.len();
+        let paired_right = k + 1 < p.len() && !here.is_empty() && env.mobile[k + 1].len() == here.len();
+        if !paired_left && !paired_right {
+            let half = if p.len() > 1 { 0.5 * (p[1] - p[0]) } else { 0.5 };
+            for iv in here {
+                let x0 = (p[k] - half).max(p[0]);
+                let x1 = (p[k] + half).min(p[p.len() - 1]);
+                polys.push(vec![(x0, iv[0]), (x1, iv[0]), (x1, iv[1]), (x0, iv[1])]);
+            }
+        }
+    }
+    chart
+        .draw_series(polys.into_iter().map(|pts| Polygon::new(pts, color.filled())))
+        .map_err(err)?;
+    Ok(())
+}
+
+/// Draw the envelope on `root`, filling it. Returns where the plot area landed.
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    env: &Envelope,
+    extras: &ChartExtras<'_>,
+) -> Result<ChartGeometry, String> {
+    let k = if extras.scale > 0.0 { extras.scale } else { 1.0 };
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    let (w, _) = root.dim_in_pixel();
+    let small = (w as f64) < 520.0 * k;
+    root.fill(&WHITE).map_err(err)?;
+    let (pmin, pmax) = (
+        env.pitch_deg.first().copied().unwrap_or(-40.0),
+        env.pitch_deg.last().copied().unwrap_or(40.0),
+    );
+    let font = |size: f64| ("sans-serif", size * k).into_font();
+    let title = format!(
+        "Mobility envelope, {} soil",
+        match env.soil {
+            crate::scenario::SoilKind::Cohesive => "cohesive",
+            crate::scenario::SoilKind::Granular => "granular",
+        }
+    );
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(if small { 13.0 } else { 16.0 }))
+        .margin(px(10.0))
+        .x_label_area_size(px(if small { 34.0 } else { 40.0 }))
+        .y_label_area_size(px(if small { 42.0 } else { 56.0 }))
+        .build_cartesian_2d(pmin..pmax, 0.0..env.strength_max)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("Pitch [°] (uphill > 0)")
+        .y_desc(format!("{} [{}]", env.strength_name, env.strength_unit))
+        .x_labels(if small { 5 } else { 9 })
+        .y_labels(if small { 6 } else { 12 })
+        .label_style(font(if small { 10.0 } else { 12.0 }))
+        .axis_desc_style(font(if small { 11.0 } else { 13.0 }))
+        .light_line_style(RGBColor(238, 238, 238))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()
+        .map_err(err)?;
+
+    shade(&mut chart, env, MOBILE.mix(0.35))?;
+    let width = px(2.0);
+    if let Some(base) = extras.baseline {
+        let all = vec![false; base.pitch_deg.len()];
+        curve(&mut chart, base, &base.vertical_lower, &all, BASELINE, px(1.5), true)?;
+        curve(&mut chart, base, &base.horizontal_lower, &all, BASELINE, px(1.5), true)?;
+        curve(&mut chart, base, &base.horizontal_upper, &all, BASELINE, px(1.5), true)?;
+    }
+    let (gv, gh, gu) = governing(env);
+    curve(&mut chart, env, &env.vertical_lower, &gv, VERTICAL, width, false)?;
+    curve(
+        &mut chart,
+        env,
+        &env.horizontal_lower,
+        &gh,
+        HORIZONTAL_LOWER,
+        width,
+        false,
+    )?;
+    curve(
+        &mut chart,
+        env,
+        &env.horizontal_upper,
+        &gu,
+        HORIZONTAL_UPPER,
+        width,
+        false,
+    )?;
+    if let Some(m) = extras.marker {
+        chart
+            .draw_series(std::iter::once(Circle::new(
+                m,
+                px(5.0),
+                ShapeStyle {
+                    color: BLACK.to_rgba(),
+                    filled: false,
+                    stroke_width: px(2.0),
+                },
+            )))
+            .map_err(err)?;
+    }
+
+    // Legend.
+    let entry = |color: RGBAColor, dashed: bool, filled: bool| {
+        move |(x, y): (i32, i32)| -> DynElement<'static, DB, (i32, i32)> {
+            let l = (18.0 * k) as i32;
+            if filled {
+                Rectangle::new(
+                    [(x, y - (5.0 * k) as i32), (x + l, y + (5.0 * k) as i32)],
+                    color.filled(),
+                )
+                .into_dyn()
+            } else if dashed {
+                PathElement::new(
+                    vec![(x, y), (x + l / 3, y)],
+                    ShapeStyle {
+                        color,
+                        filled: false,
+                        stroke_width: (2.0 * k) as u32,
+                    },
+                )
+                .into_dyn()
+            } else {
+                PathElement::new(
+                    vec![(x, y), (x + l, y)],
+                    ShapeStyle {
+                        color,
+                        filled: false,
+                        stroke_width: (2.0 * k) as u32,
+                    },
+                )
+                .into_dyn()
+            }
+        }
+    };
+    let legend: Vec<(&str, RGBAColor, bool, bool)> = {
+        let mut v = vec![
+            ("Vertical lower limit (sinking)", VERTICAL.to_rgba(), false, false),
+            (
+                "Horizontal lower limit (digging in)",
+                HORIZONTAL_LOWER.to_rgba(),
+                false,
+                false,
+            ),
+            (
+                "Horizontal upper limit (on the surface)",
+                HORIZONTAL_UPPER.to_rgba(),
+                false,
+                false,
+            ),
+            ("Mobile", MOBILE.mix(0.35), false, true),
+        ];
+        if extras.baseline.is_some() {
+            v.push(("Baseline (pinned)", BASELINE.to_rgba(), true, false));
+        }
+        v
+    };
+    for (label, color, dashed, filled) in legend {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
+            .map_err(err)?
+            .label(label)
+            .legend(entry(color, dashed, filled));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(200, 200, 200))
+        .label_font(font(if small { 10.0 } else { 12.0 }))
+        .draw()
+        .map_err(err)?;
+
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    root.present().map_err(err)?;
+    Ok(ChartGeometry {
+        left: xr.start,
+        top: yr.start,
+        right: xr.end,
+        bottom: yr.end,
+        pitch_min: pmin,
+        pitch_max: pmax,
+        strength_max: env.strength_max,
+    })
+}
+
+/// The envelope as an SVG document of `width` × `height` pixels.
+pub fn svg(env: &Envelope, width: u32, height: u32, extras: &ChartExtras<'_>) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        draw(&root, env, extras)?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn runs_split_on_gaps_and_governing_changes() {
+        let p = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let v = [Some(1.0), Some(2.0), Some(3.0), None, Some(5.0), Some(6.0)];
+        let g = [true, true, false, false, false, false];
+        let r = runs(&p, &v, &g);
+        // Solid 0–1, dotted 1–2, then after the gap dotted 4–5.
+        assert_eq!(r.len(), 3, "{r:?}");
+        assert!(r[0].0 && r[0].1 == vec![(0.0, 1.0), (1.0, 2.0)]);
+        assert!(!r[1].0 && r[1].1 == vec![(1.0, 2.0), (2.0, 3.0)]);
+        assert!(!r[2].0 && r[2].1 == vec![(4.0, 5.0), (5.0, 6.0)]);
+    }
+
+    #[test]
+    fn geometry_maps_pixels_to_data() {
+        let g = ChartGeometry {
+            left: 100,
+            top: 50,
+            right: 900,
+            bottom: 650,
+            pitch_min: -40.0,
+            pitch_max: 40.0,
+            strength_max: 110.0,
+        };
+        let (p, s) = g.to_data(500.0, 350.0).unwrap();
+        assert!(p.abs() < 1e-9 && (s - 55.0).abs() < 1e-9);
+        assert!(g.to_data(50.0, 300.0).is_none());
+    }
+
+    #[test]
+    fn svg_has_the_three_colours_and_the_axes() {
+        let env = crate::envelope(&crate::presets::cohesive()).unwrap();
+        let svg = svg(
+            &env,
+            800,
+            560,
+            &ChartExtras {
+                scale: 1.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(svg.starts_with("<svg"));
+        for c in ["#D6A000", "#1F64C8", "#1E963C"] {
+            assert!(svg.to_uppercase().contains(c), "colour {c} missing");
+        }
+        assert!(svg.contains("Pitch") && svg.contains("Su [kPa]"));
+    }
+}

@@ -1,0 +1,23 @@
+//! trencher-mobility: the mobility envelope of a subsea tracked trencher after
+//! F.C. Holzhaus, *The development of a model to gain insight of the mobility of a subsea
+//! tracked trencher in granular and cohesive soils*, MSc thesis, TU Delft, 2021.
+//!
+//! * [`scenario`]: the inputs, with units, ranges and validation
+//! * [`model`]: the model itself, in the thesis's scheme (Fig. 6.1)
+//! * [`presets`]: the calibrated CBT2400-like base cases (Tables 7.1, 7.13)
+//! * [`chart`]: drawing the envelope with plotters (SVG natively, canvas in the browser)
+//! * [`report`]: CSV and text renderings of an envelope
+//! * [`validation`]: the thesis's base-case figures beside the model's
+//!
+//! See ARCHITECTURE.md for the map from the thesis to the code.
+
+pub mod chart;
+pub mod model;
+pub mod presets;
+pub mod report;
+pub mod scenario;
+pub mod validation;
+
+pub use model::envelope::{check, envelope, envelope_with, Envelope, EnvelopeOptions};
+pub use model::stability::{Failure, PointReport};
+pub use scenario::{Scenario, SoilKind, ValidationErrors};

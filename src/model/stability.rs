@@ -1,0 +1,587 @@
+//! Stability check (thesis §5.7, §6.5, Fig. 6.9): vertical margin (bearing capacity against
+//! the track load) and horizontal margin (traction against the required force) of each track,
+//! the weaker track governing, and the failure mode. Also the full breakdown of one point.
+
+use crate::model::bearing::{self, EffectiveArea};
+use crate::model::loads::{LineLoad, Loads, TrackLoad};
+use crate::model::resistance::{self, ResistanceInput, Resistances};
+use crate::model::shear::SoilState;
+use crate::model::traction::{element_traction, ElementGeometry, ElementTraction, ShearMode};
+use crate::scenario::{Scenario, SoilKind};
+use serde::Serialize;
+
+/// How the trencher fails at a point (MODEL-NOTES §7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Failure {
+    /// Mobile: both margins hold.
+    None,
+    /// Vertical: the bearing capacity is exceeded, the trencher sinks.
+    Sinking,
+    /// Horizontal with the grousers in the soil: the soil shears, the trencher digs itself in.
+    DiggingIn,
+    /// Horizontal with the grousers on top: the tracks slide on the surface ("on ice").
+    SlippingOnSurface,
+    /// A track carries no load: the trencher tips over.
+    Tipping,
+}
+
+impl Failure {
+    /// As printed in JSON.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Failure::None => "none",
+            Failure::Sinking => "sinking",
+            Failure::DiggingIn => "digging_in",
+            Failure::SlippingOnSurface => "slipping_on_surface",
+            Failure::Tipping => "tipping",
+        }
+    }
+}
+
+/// Both margins at a point and what fails.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Margins {
+    /// Weaker track's q_b·A' − N_track [kN] (MODEL-NOTES §3).
+    pub vertical_kn: f64,
+    /// Weaker track's traction − |its share of F_req| [kN] (MODEL-NOTES §6).
+    pub horizontal_kn: f64,
+    pub failure: Failure,
+}
+
+/// The normal force on one element, before the soil enters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ElementLoad {
+    /// Middle of the element, forward of the track's middle [m].
+    pub x_m: f64,
+    /// Normal force F_element [kN]: the integral of Table 4.1's distribution over the element.
+    pub normal_kn: f64,
+    /// Share of the element touching the seabed [-].
+    pub contact: f64,
+}
+
+/// One track at one pitch.
+#[derive(Clone, Debug)]
+pub struct TrackCase {
+    pub load: TrackLoad,
+    /// Effective area (eq. 4.17/4.18); `None` when e ≥ L/2 or B/2.
+    pub area: Option<EffectiveArea>,
+    pub elements: Vec<ElementLoad>,
+}
+
+/// Everything at one pitch that does not depend on the soil strength.
+#[derive(Clone, Debug)]
+pub struct PitchCase<'a> {
+    pub scenario: &'a Scenario,
+    pub pitch_deg: f64,
+    pub loads: Loads,
+    pub tracks: [TrackCase; 2],
+    pub geometry: ElementGeometry,
+    /// First element (1-based, from the front) at residual strength (eq. 2.10).
+    pub residual_element: usize,
+    pub tipping: bool,
+}
+
+/// Number of elements on a track: a whole number, so the element pitch used is
+/// L_track/round(L_track/L_element).
+pub fn element_count(track_length_m: f64, element_length_m: f64) -> usize {
+    let n = (track_length_m / element_length_m).round();
+    if n.is_finite() {
+        n.clamp(1.0, 5000.0) as usize
+    } else {
+        1
+    }
+}
+
+/// Eq. 2.10: N_res = max(1, ⌈j_residual/(L_element·i)⌉), or the direct input when it is > 0;
+/// with i = 0 the soil never reaches residual strength (n + 1).
+pub fn residual_element(s: &Scenario, element_length_m: f64, n: usize) -> usize {
+    if s.soil.residual_element > 0 {
+        return s.soil.residual_element as usize;
+    }
+    let i = s.environment.slip_ratio;
+    if i <= 0.0 {
+        return n + 1;
+    }
+    let r = (s.soil.residual_displacement_m / (element_length_m * i)).ceil();
+    if r.is_finite() {
+        r.clamp(1.0, (n + 1) as f64) as usize
+    } else {
+        n + 1
+    }
+}
+
+impl<'a> PitchCase<'a> {
+    /// Loads, effective areas and element forces at `pitch_deg`.
+    pub fn new(s: &'a Scenario, pitch_deg: f64) -> PitchCase<'a> {
+        let t = &s.tracks;
+        let loads = Loads::new(s, pitch_deg);
+        let n = element_count(t.track_length_m, t.element_length_m);
+        let le = t.track_length_m / n as f64;
+        let geometry = ElementGeometry {
+            length_m: le,
+            width_m: t.track_width_m,
+            grouser_length_m: t.grouser_length_m,
+            grouser_height_m: t.grouser_height_m,
+            flat: t.flat_track,
+        };
+        let tipping = loads.tipping();
+        let track = |tl: &TrackLoad| {
+            if tl.normal_kn <= 0.0 {
+                return TrackCase {
+                    load: tl.clone(),
+                    area: None,
+                    elements: Vec::new(),
+                };
+            }
+            let area = bearing::effective_area(t.track_length_m, t.track_width_m, tl.ecc_along_m, tl.ecc_across_m);
+            let line = LineLoad::new(tl.normal_kn, tl.ecc_along_m, t.track_length_m);
+            let front = 0.5 * t.track_length_m;
+            let elements = (0..n)
+                .map(|j| {
+                    let hi = front - j as f64 * le;
+                    let lo = hi - le;
+                    ElementLoad {
+                        x_m: 0.5 * (lo + hi),
+                        normal_kn: line.integral(lo, hi),
+                        contact: line.contact_fraction(lo, hi),
+                    }
+                })
+                .collect();
+            TrackCase {
+                load: tl.clone(),
+                area,
+                elements,
+            }
+        };
+        let tracks = [track(&loads.tracks[0]), track(&loads.tracks[1])];
+        PitchCase {
+            scenario: s,
+            pitch_deg,
+            residual_element: residual_element(s, le, n),
+            loads,
+            tracks,
+            geometry,
+            tipping,
+        }
+    }
+
+    /// The two margins and the failure mode at one soil strength.
+    pub fn margins(&self, soil: &SoilState) -> Margins {
+        if self.tipping {
+            return self.tipping_margins();
+        }
+        let a = self.analyse_track(0, soil, |_, _, _| {});
+        let b = self.analyse_track(1, soil, |_, _, _| {});
+        combine(&a, &b)
+    }
+
+    fn tipping_margins(&self) -> Margins {
+        let n = self
+            .loads
+            .tracks
+            .iter()
+            .map(|t| t.normal_kn)
+            .fold(f64::INFINITY, f64::min);
+        Margins {
+            vertical_kn: n.min(0.0),
+            horizontal_kn: -(0.5 * self.loads.external_along_kn).abs(),
+            failure: Failure::Tipping,
+        }
+    }
+
+    /// One track's checks; `each` sees every element's load and traction.
+    pub fn analyse_track<F: FnMut(usize, &ElementLoad, &ElementTraction)>(
+        &self,
+        i: usize,
+        soil: &SoilState,
+        mut each: F,
+    ) -> TrackOutcome {
+        let s = self.scenario;
+        let tc = &self.tracks[i];
+        let n = tc.load.normal_kn;
+        // Vertical (§4.2.3): q_b on A', margin q_b·A' − N.
+        let (q_b, capacity, df) = match &tc.area {
+            Some(a) => {
+                let q =
+                    bearing::bearing_capacity_kpa(soil.cohesion_kpa, soil.gamma, soil.phi, soil.kp, &soil.factors, a);
+                let df =
+                    bearing::initial_settlement_m(n / a.area_m2(), q, soil.gamma, soil.phi, soil.kp, &soil.factors, a);
+                (q, q * a.area_m2(), df)
+            }
+            None => (0.0, 0.0, f64::INFINITY),
+        };
+        // Traction (ch. 5): the sum over the elements.
+        let mut traction = 0.0;
+        let mut penetrated = 0usize;
+        let mut touching = 0usize;
+        for (j, el) in tc.elements.iter().enumerate() {
+            let residual = soil.kind == SoilKind::Cohesive && j + 1 >= self.residual_element;
+            let et = element_traction(&self.geometry, soil, el.normal_kn, el.contact, residual);
+            traction += et.traction_kn;
+            if et.mode != ShearMode::NoContact {
+                touching += 1;
+                if et.mode.penetrated() {
+                    penetrated += 1;
+                }
+            }
+            each(j, el, &et);
+        }
+        // Resistances (§4.1.4).
+        let t = &s.tracks;
+        let flat = t.flat_track || t.grouser_height_m <= 0.0;
+        let res = resistance::resistances(&ResistanceInput {
+            normal_kn: n,
+            track_length_m: t.track_length_m,
+            track_width_m: t.track_width_m,
+            e_modulus_kpa: soil.e_modulus_kpa,
+            poisson: s.soil.poisson,
+            grouser_height_m: if flat { 0.0 } else { t.grouser_height_m },
+            slip_ratio: s.environment.slip_ratio,
+            initial_settlement_m: df,
+            gamma: soil.gamma,
+            kp: soil.kp,
+            cohesion_kpa: soil.cohesion_kpa,
+            max_sinkage_m: s.trencher.body_height_m,
+        });
+        // Required force (MODEL-NOTES §6): half the external force plus own resistances.
+        let required = 0.5 * self.loads.external_along_kn + res.total_kn();
+        TrackOutcome {
+            bearing_capacity_kpa: q_b,
+            capacity_kn: capacity,
+            vertical_margin_kn: capacity - n,
+            traction_kn: traction,
+            resistances: res,
+            required_kn: required,
+            horizontal_margin_kn: traction - required.abs(),
+            penetrated,
+            touching,
+        }
+    }
+}
+
+/// One track's results at one strength.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackOutcome {
+    pub bearing_capacity_kpa: f64,
+    pub capacity_kn: f64,
+    pub vertical_margin_kn: f64,
+    pub traction_kn: f64,
+    pub resistances: Resistances,
+    /// This track's share of F_req [kN] (negative: it must brake).
+    pub required_kn: f64,
+    pub horizontal_margin_kn: f64,
+    pub penetrated: usize,
+    pub touching: usize,
+}
+
+fn combine(a: &TrackOutcome, b: &TrackOutcome) -> Margins {
+    let vertical = a.vertical_margin_kn.min(b.vertical_margin_kn);
+    let governing = if a.horizontal_margin_kn <= b.horizontal_margin_kn {
+        a
+    } else {
+        b
+    };
+    let horizontal = governing.horizontal_margin_kn;
+    let failure = if vertical < 0.0 {
+        Failure::Sinking
+    } else if horizontal < 0.0 {
+        if 2 * governing.penetrated >= governing.touching.max(1) {
+            Failure::DiggingIn
+        } else {
+            Failure::SlippingOnSurface
+        }
+    } else {
+        Failure::None
+    };
+    Margins {
+        vertical_kn: vertical,
+        horizontal_kn: horizontal,
+        failure,
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The breakdown of one point (MODEL-NOTES §7).
+
+/// One element in the breakdown.
+#[derive(Clone, Debug, Serialize)]
+pub struct ElementReport {
+    /// 1-based from the front.
+    pub index: usize,
+    pub x_m: f64,
+    pub normal_kn: f64,
+    pub contact: f64,
+    pub residual: bool,
+    pub mode: ShearMode,
+    /// GS1/CS1 … label.
+    pub mode_label: &'static str,
+    pub pressure_kpa: f64,
+    pub depth_m: f64,
+    pub traction_kn: f64,
+}
+
+/// One track in the breakdown.
+#[derive(Clone, Debug, Serialize)]
+pub struct TrackReport {
+    pub side: &'static str,
+    pub normal_kn: f64,
+    pub ecc_along_m: f64,
+    pub ecc_across_m: f64,
+    pub effective_length_m: f64,
+    pub effective_width_m: f64,
+    pub effective_area_m2: f64,
+    pub bearing_capacity_kpa: f64,
+    pub capacity_kn: f64,
+    pub vertical_margin_kn: f64,
+    pub traction_kn: f64,
+    pub resistances: Resistances,
+    pub resistance_total_kn: f64,
+    pub required_kn: f64,
+    pub horizontal_margin_kn: f64,
+    pub elements: Vec<ElementReport>,
+}
+
+/// The loads in the breakdown.
+#[derive(Clone, Debug, Serialize)]
+pub struct LoadReport {
+    pub weight_kn: f64,
+    pub normal_kn: f64,
+    pub slope_kn: f64,
+    pub current_x_kn: f64,
+    pub current_y_kn: f64,
+    pub tool_horizontal_kn: f64,
+    pub tool_vertical_kn: f64,
+    pub extra_kn: f64,
+    pub external_along_kn: f64,
+    pub m_x_knm: f64,
+    pub m_y_knm: f64,
+}
+
+/// The soil in the breakdown.
+#[derive(Clone, Debug, Serialize)]
+pub struct SoilReport {
+    pub cohesion_kpa: f64,
+    pub residual_su_kpa: f64,
+    pub alpha: f64,
+    pub phi_deg: f64,
+    pub delta_deg: f64,
+    pub kp: f64,
+    pub porosity: f64,
+    pub permeability_ms: f64,
+    pub pore_pressure_per_m_kpa: f64,
+    pub e_modulus_kpa: f64,
+}
+
+/// Everything about one (pitch, strength) point.
+#[derive(Clone, Debug, Serialize)]
+pub struct Breakdown {
+    pub loads: LoadReport,
+    pub soil: SoilReport,
+    pub residual_element: usize,
+    pub element_length_m: f64,
+    /// Total required force F_req [kN], both tracks (MODEL-NOTES §6).
+    pub required_force_kn: f64,
+    pub tracks: Vec<TrackReport>,
+}
+
+/// A point, explained: the `mobility check` output.
+#[derive(Clone, Debug, Serialize)]
+pub struct PointReport {
+    pub soil: SoilKind,
+    pub pitch_deg: f64,
+    /// Su [kPa] or RD [%].
+    pub strength: f64,
+    pub strength_unit: &'static str,
+    pub mobile: bool,
+    pub failure: Failure,
+    pub vertical_margin_kn: f64,
+    pub horizontal_margin_kn: f64,
+    pub breakdown: Breakdown,
+}
+
+impl PitchCase<'_> {
+    /// The full breakdown at one strength.
+    pub fn explain(&self, soil: &SoilState) -> PointReport {
+        let l = &self.loads;
+        let mut tracks = Vec::with_capacity(2);
+        let mut outcomes = Vec::with_capacity(2);
+        for (i, side) in ["port", "starboard"].into_iter().enumerate() {
+            let tc = &self.tracks[i];
+            let mut elements = Vec::with_capacity(tc.elements.len());
+            let o = self.analyse_track(i, soil, |j, el, et| {
+                elements.push(ElementReport {
+                    index: j + 1,
+                    x_m: el.x_m,
+                    normal_kn: el.normal_kn,
+                    contact: el.contact,
+                    residual: soil.kind == SoilKind::Cohesive && j + 1 >= self.residual_element,
+                    mode: et.mode,
+                    mode_label: et.mode.label(soil.kind),
+                    pressure_kpa: et.pressure_kpa,
+                    depth_m: et.depth_m,
+                    traction_kn: et.traction_kn,
+                })
+            });
+            let (el, ew, ea) = tc
+                .area
+                .map(|a| (a.length_m, a.width_m, a.area_m2()))
+                .unwrap_or((0.0, 0.0, 0.0));
+            tracks.push(TrackReport {
+                side,
+                normal_kn: tc.load.normal_kn,
+                ecc_along_m: tc.load.ecc_along_m,
+                ecc_across_m: tc.load.ecc_across_m,
+                effective_length_m: el,
+                effective_width_m: ew,
+                effective_area_m2: ea,
+                bearing_capacity_kpa: o.bearing_capacity_kpa,
+                capacity_kn: o.capacity_kn,
+                vertical_margin_kn: o.vertical_margin_kn,
+                traction_kn: o.traction_kn,
+                resistances: o.resistances,
+                resistance_total_kn: o.resistances.total_kn(),
+                required_kn: o.required_kn,
+                horizontal_margin_kn: o.horizontal_margin_kn,
+                elements,
+            });
+            outcomes.push(o);
+        }
+        let m = if self.tipping {
+            self.tipping_margins()
+        } else {
+            combine(&outcomes[0], &outcomes[1])
+        };
+        let required_total = l.external_along_kn + outcomes.iter().map(|o| o.resistances.total_kn()).sum::<f64>();
+        PointReport {
+            soil: soil.kind,
+            pitch_deg: self.pitch_deg,
+            strength: soil.strength,
+            strength_unit: soil.kind.strength_unit(),
+            mobile: m.failure == Failure::None,
+            failure: m.failure,
+            vertical_margin_kn: m.vertical_kn,
+            horizontal_margin_kn: m.horizontal_kn,
+            breakdown: Breakdown {
+                loads: LoadReport {
+                    weight_kn: l.weight_kn,
+                    normal_kn: l.normal_kn,
+                    slope_kn: l.slope_kn,
+                    current_x_kn: l.current_x_kn,
+                    current_y_kn: l.current_y_kn,
+                    tool_horizontal_kn: l.tool_horizontal_kn,
+                    tool_vertical_kn: l.tool_vertical_kn,
+                    extra_kn: l.extra_kn,
+                    external_along_kn: l.external_along_kn,
+                    m_x_knm: l.m_x_knm,
+                    m_y_knm: l.m_y_knm,
+                },
+                soil: SoilReport {
+                    cohesion_kpa: soil.cohesion_kpa,
+                    residual_su_kpa: soil.residual_su_kpa,
+                    alpha: soil.alpha,
+                    phi_deg: soil.phi.to_degrees(),
+                    delta_deg: (2.0 / 3.0 * soil.phi).to_degrees(),
+                    kp: soil.kp,
+                    porosity: soil.porosity,
+                    permeability_ms: soil.permeability_ms,
+                    pore_pressure_per_m_kpa: soil.pore_pressure_per_m,
+                    e_modulus_kpa: soil.e_modulus_kpa,
+                },
+                residual_element: self.residual_element,
+                element_length_m: self.geometry.length_m,
+                required_force_kn: required_total,
+                tracks,
+            },
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    #[test]
+    fn residual_element_eq_2_10() {
+        // j 0.02, L_e 0.2, i 0.2 → 0.02/0.04 = 0.5 → 1; j 0.6 → 15 (MODEL-NOTES §4).
+        let mut s = presets::cohesive();
+        s.soil.residual_element = 0;
+        s.environment.slip_ratio = 0.2;
+        s.soil.residual_displacement_m = 0.02;
+        assert_eq!(residual_element(&s, 0.2, 30), 1);
+        s.soil.residual_displacement_m = 0.6;
+        assert_eq!(residual_element(&s, 0.2, 30), 15);
+        s.environment.slip_ratio = 0.0;
+        assert_eq!(residual_element(&s, 0.2, 30), 31);
+        s.soil.residual_element = 7;
+        assert_eq!(residual_element(&s, 0.2, 30), 7);
+    }
+
+    #[test]
+    fn element_forces_add_up_to_the_track_load() {
+        let s = presets::cohesive();
+        for pitch in [-30.0, 0.0, 12.0] {
+            let pc = PitchCase::new(&s, pitch);
+            for tc in &pc.tracks {
+                let sum: f64 = tc.elements.iter().map(|e| e.normal_kn).sum();
+                assert!(
+                    (sum - tc.load.normal_kn).abs() < 1e-6 * tc.load.normal_kn.abs().max(1.0),
+                    "pitch {pitch}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn su_zero_sinks() {
+        let s = presets::cohesive();
+        let pc = PitchCase::new(&s, 0.0);
+        let m = pc.margins(&SoilState::new(&s, 0.0));
+        assert_eq!(m.failure, Failure::Sinking);
+        assert!(m.vertical_kn.is_finite() && m.horizontal_kn.is_finite());
+    }
+
+    #[test]
+    fn explain_agrees_with_margins() {
+        for s in [presets::cohesive(), presets::granular()] {
+            for (p, x) in [(0.0, 30.0), (-10.0, 60.0), (8.0, 12.0)] {
+                let pc = PitchCase::new(&s, p);
+                let soil = SoilState::new(&s, x);
+                let m = pc.margins(&soil);
+                let r = pc.explain(&soil);
+                assert_eq!(r.failure, m.failure);
+                assert_eq!(r.vertical_margin_kn, m.vertical_kn);
+                assert_eq!(r.horizontal_margin_kn, m.horizontal_kn);
+                assert_eq!(r.breakdown.tracks.len(), 2);
+                let n = element_count(s.tracks.track_length_m, s.tracks.element_length_m);
+                assert_eq!(r.breakdown.tracks[0].elements.len(), n);
+            }
+        }
+    }
+
+    #[test]
+    fn effective_area_edge_e_equal_half_length_fails_vertically() {
+        let mut s = presets::cohesive();
+        s.tool.active = false;
+        s.environment.current_speed_ms = 0.0;
+        // cog at 2.99 m forward on a 6 m track: e ≈ L/2, almost no effective length.
+        s.trencher.cog_x_m = 2.999;
+        s.trencher.cog_z_m = 0.0;
+        let pc = PitchCase::new(&s, 0.0);
+        let m = pc.margins(&SoilState::new(&s, 110.0));
+        assert_eq!(m.failure, Failure::Sinking);
+    }
+
+    #[test]
+    fn tipping_is_a_failure_with_finite_margins() {
+        let mut s = presets::granular();
+        s.trencher.cog_z_m = 12.0;
+        s.tracks.track_spacing_m = 2.0;
+        s.environment.roll_deg = 30.0;
+        let pc = PitchCase::new(&s, 0.0);
+        let r = pc.explain(&SoilState::new(&s, 50.0));
+        assert_eq!(r.failure, Failure::Tipping);
+        assert!(!r.mobile && r.vertical_margin_kn.is_finite() && r.horizontal_margin_kn.is_finite());
+    }
+}

@@ -1,0 +1,390 @@
+//! Horizontal traction (thesis ch. 5, §6.4, Fig. 6.6–6.8): the shear mode and traction of one
+//! track element, and of a flat belt.
+//!
+//! Mode by penetration depth d (MODEL-NOTES §4): d ≥ h → mode 1 (block, GS1/CS1); 0 < d < h
+//! → mode 3 (wedge, GS3/CS3) with depth d; d ≤ 0 → mode 4 (grouser bottom only, GS4/CS4).
+//! Mode 2 is never used (§5.4, §5.6).
+
+use crate::model::shear::{flow_lengths_m, SoilState};
+use crate::scenario::SoilKind;
+use serde::Serialize;
+use std::f64::consts::FRAC_PI_4;
+
+/// How an element shears the soil.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ShearMode {
+    /// Mode 1: grouser fully in, the soil between grousers shears as a block.
+    Block,
+    /// Mode 3: grouser partly in, a passive wedge in front of it.
+    Wedge,
+    /// Mode 4: no penetration, only the grouser's bottom shears on the soil.
+    Surface,
+    /// A flat belt: track–soil shear over the whole element.
+    Flat,
+    /// The element does not touch the seabed (beyond the triangle of Table 4.1).
+    NoContact,
+}
+
+impl ShearMode {
+    /// Short label as in the thesis (GS1/CS1 …).
+    pub fn label(self, kind: SoilKind) -> &'static str {
+        match (self, kind) {
+            (ShearMode::Block, SoilKind::Granular) => "GS1",
+            (ShearMode::Block, SoilKind::Cohesive) => "CS1",
+            (ShearMode::Wedge, SoilKind::Granular) => "GS3",
+            (ShearMode::Wedge, SoilKind::Cohesive) => "CS3",
+            (ShearMode::Surface, SoilKind::Granular) => "GS4",
+            (ShearMode::Surface, SoilKind::Cohesive) => "CS4",
+            (ShearMode::Flat, _) => "flat",
+            (ShearMode::NoContact, _) => "none",
+        }
+    }
+
+    /// The grouser is in the soil (modes 1 and 3): slipping here means digging in.
+    pub fn penetrated(self) -> bool {
+        matches!(self, ShearMode::Block | ShearMode::Wedge)
+    }
+}
+
+/// The dimensions of one element.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ElementGeometry {
+    /// L_element [m].
+    pub length_m: f64,
+    /// B_track [m].
+    pub width_m: f64,
+    /// L_grouser [m].
+    pub grouser_length_m: f64,
+    /// h_grouser [m]; 0 or `flat` makes a flat belt.
+    pub grouser_height_m: f64,
+    pub flat: bool,
+}
+
+/// The outcome for one element.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ElementTraction {
+    pub mode: ShearMode,
+    /// Penetration depth d from eq. 4.20 [m] (negative: the grouser stays on top).
+    pub depth_m: f64,
+    /// Grouser pressure p = F_element/(L_grouser·B) [kPa] (flat belt: F/(L_element·B)).
+    pub pressure_kpa: f64,
+    /// Traction the element can deliver [kN].
+    pub traction_kn: f64,
+}
+
+/// The traction of one element carrying `normal_kn`, `contact` of it touching the seabed,
+/// at residual strength when `residual` (cohesive, from N_res on).
+pub fn element_traction(
+    g: &ElementGeometry,
+    soil: &SoilState,
+    normal_kn: f64,
+    contact: f64,
+    residual: bool,
+) -> ElementTraction {
+    let flat = g.flat || g.grouser_height_m <= 0.0;
+    if normal_kn <= 0.0 || contact <= 0.0 {
+        return ElementTraction {
+            mode: ShearMode::NoContact,
+            depth_m: 0.0,
+            pressure_kpa: 0.0,
+            traction_kn: 0.0,
+        };
+    }
+    if flat {
+        let p = normal_kn / (g.length_m * g.width_m);
+        let t = match soil.kind {
+            // §5.1, eq. 5.1/5.2: friction σ'·tan δ integrated over the element.
+            SoilKind::Granular => normal_kn * soil.tan_delta,
+            // §5.2, eq. 5.3–5.5: adhesion α·Su (α·Su/S_t past N_res) over the touching area.
+            SoilKind::Cohesive => {
+                let su = if residual {
+                    soil.residual_su_kpa
+                } else {
+                    soil.cohesion_kpa
+                };
+                soil.alpha * su * g.length_m * g.width_m * contact
+            }
+        };
+        return ElementTraction {
+            mode: ShearMode::Flat,
+            depth_m: 0.0,
+            pressure_kpa: p,
+            traction_kn: t,
+        };
+    }
+    // MODEL-NOTES §4: p_grouser = F_element/(L_grouser·B_track); depth from eq. 4.20.
+    let p = normal_kn / (g.grouser_length_m * g.width_m);
+    let d = soil.penetration_depth_m(p);
+    let (mode, t) = if d >= g.grouser_height_m {
+        (ShearMode::Block, block(g, soil, normal_kn, contact, residual))
+    } else if d > 0.0 {
+        (ShearMode::Wedge, wedge(g, soil, normal_kn, d, contact, residual))
+    } else {
+        (ShearMode::Surface, surface(g, soil, normal_kn, contact, residual))
+    };
+    ElementTraction {
+        mode,
+        depth_m: d,
+        pressure_kpa: p,
+        traction_kn: t.max(0.0),
+    }
+}
+
+fn su_of(soil: &SoilState, residual: bool) -> f64 {
+    if residual {
+        soil.residual_su_kpa
+    } else {
+        soil.cohesion_kpa
+    }
+}
+
+/// Mode 1, block failure.
+fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, residual: bool) -> f64 {
+    let h = g.grouser_height_m;
+    let lg = g.grouser_length_m;
+    let ls = g.length_m - lg; // soil between grousers
+    match soil.kind {
+        SoilKind::Cohesive => {
+            // CS1, eq. 5.34: F = A_b,g·αSu + A_s,g·αSu + A_b,s·Su + A_s,s·Su with
+            // A_b,g = L_g·B, A_s,g = 2·L_g·h, A_b,s = (L_e − L_g)·B, A_s,s = 2·(L_e − L_g)·h.
+            let su = su_of(soil, residual);
+            let grouser = (lg * g.width_m + 2.0 * lg * h) * soil.alpha * su;
+            let soil_soil = (ls * g.width_m + 2.0 * ls * h) * su;
+            (grouser + soil_soil) * contact
+        }
+        SoilKind::Granular => {
+            // GS1, eq. 5.10–5.13: N_A + N_S = F with equal pressure (eq. 5.11/5.12);
+            // F = N_A·tanδ + 2·(½K_p·N_A·tanδ) + N_S·tanφ + 2·(½K_p·N_S·tanφ) + w_b + 2·w_s.
+            // The pore pressure terms w = δP·A·tanφ (eq. 5.21) add to the normal force on each
+            // soil–soil plane, never below zero effective stress (MODEL-NOTES §4).
+            let n_a = normal * lg / g.length_m;
+            let n_s = normal * ls / g.length_m;
+            let track_soil = n_a * soil.tan_delta * (1.0 + soil.kp);
+            let (lb, lside) = flow_lengths_m(h, g.width_m, false);
+            let dp_b = soil.pore_pressure_per_m * lb;
+            let dp_s = soil.pore_pressure_per_m * lside;
+            let bottom = (n_s + dp_b * ls * g.width_m).max(0.0) * soil.tan_phi;
+            let side = 2.0 * (0.5 * soil.kp * n_s + dp_s * ls * h).max(0.0) * soil.tan_phi;
+            track_soil + bottom + side
+        }
+    }
+}
+
+/// Mode 3, a passive wedge of depth d.
+fn wedge(g: &ElementGeometry, soil: &SoilState, normal: f64, d: f64, contact: f64, residual: bool) -> f64 {
+    let lg = g.grouser_length_m;
+    let b = g.width_m;
+    match soil.kind {
+        SoilKind::Cohesive => {
+            // CS3, eq. 5.35/5.36 at 45°: A_b,s = B·d/sin45 (plane), A_s,s = 2·½·d² (sides),
+            // W = ½·γ'·B·d²; N_s·sin45 = W + A_b,s·Su·cos45;
+            // F = αSu·(L_g·B + 2·L_g·d) + A_b,s·Su·sin45 + A_s,s·Su + N_s·cos45.
+            // (This is Rankine's passive force B·(½γ'd² + 2·Su·d) plus the side shear.)
+            let su = su_of(soil, residual);
+            let (s45, c45) = (FRAC_PI_4.sin(), FRAC_PI_4.cos());
+            let plane = b * d / s45;
+            let sides = d * d;
+            let w = 0.5 * soil.gamma * b * d * d;
+            let n_s = (w + plane * su * c45) / s45;
+            let grouser = soil.alpha * su * (lg * b + 2.0 * lg * d);
+            (grouser + plane * su * s45 + sides * su + n_s * c45) * contact
+        }
+        SoilKind::Granular => {
+            // GS3, eq. 5.22–5.24. The element's force rests on the grouser: N_A = F (eq. 5.22).
+            // The printed angle 45° + φ/2 is Rankine's passive plane measured from the vertical
+            // (major principal plane); eq. 5.23/5.24 resolve it from the horizontal, so they are
+            // used with θ = 45° − φ/2. (With θ = 45° + φ/2 from the horizontal, eq. 5.23's
+            // cos θ − tan φ·sin θ vanishes at φ = 30° and N_s goes to infinity.)
+            let theta = FRAC_PI_4 - 0.5 * soil.phi;
+            let (st, ct) = (theta.sin(), theta.cos());
+            let track_soil = normal * soil.tan_delta * (1.0 + soil.kp);
+            let plane = b * d / st;
+            let tri = 0.5 * d * d / theta.tan();
+            let w = 0.5 * soil.gamma * b * d * d / theta.tan();
+            let (lb, lside) = flow_lengths_m(d, b, true);
+            let u = soil.pore_pressure_per_m * lb * plane; // δP_b·A on the plane [kN]
+            let dp_s = soil.pore_pressure_per_m * lside;
+            // Eq. 5.23: N_s·cosθ = W + S_b·sinθ with S_b = (N_s + u)·tanφ, clamped at zero.
+            let denom = ct - soil.tan_phi * st; // = cos(θ + φ)/cos φ > 0
+            let mut n_s = (w + u * soil.tan_phi * st) / denom;
+            let mut s_b = (n_s + u) * soil.tan_phi;
+            if n_s + u < 0.0 {
+                n_s = w / ct;
+                s_b = 0.0;
+            }
+            let sides = 2.0 * (0.5 * soil.kp * n_s + dp_s * tri).max(0.0) * soil.tan_phi;
+            // Eq. 5.24: F = 2A_s + A_B + 2S_s + 2w_s + (S_B + w_b)·cosθ + N_s·sinθ.
+            track_soil + sides + s_b * ct + n_s * st
+        }
+    }
+}
+
+/// Mode 4: only the grouser's bottom touches.
+fn surface(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, residual: bool) -> f64 {
+    match soil.kind {
+        // GS4, eq. 5.27/5.28: F = N_A·tanδ.
+        SoilKind::Granular => normal * soil.tan_delta,
+        // CS4, eq. 5.37: F = A_b,grouser·α·Su.
+        SoilKind::Cohesive => g.grouser_length_m * g.width_m * soil.alpha * su_of(soil, residual) * contact,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    fn geom() -> ElementGeometry {
+        ElementGeometry {
+            length_m: 0.2,
+            width_m: 1.5,
+            grouser_length_m: 0.13,
+            grouser_height_m: 0.1,
+            flat: false,
+        }
+    }
+
+    fn clay(su: f64) -> SoilState {
+        let mut s = presets::cohesive();
+        s.tracks.track_width_m = 1.5;
+        s.tracks.grouser_length_m = 0.13;
+        SoilState::new(&s, su)
+    }
+
+    fn sand(rd: f64, v: f64) -> SoilState {
+        let mut s = presets::granular();
+        s.tracks.track_width_m = 1.5;
+        s.tracks.grouser_length_m = 0.13;
+        s.environment.progress_speed_ms = v;
+        SoilState::new(&s, rd)
+    }
+
+    #[test]
+    fn penetration_depth_eq_4_20_clay() {
+        // Su 10, strip 0.13 × 1.5: Sc = 1 + 0.2·0.13/1.5 = 1.017333; capacity at d = 0:
+        // 10·5.141593·1.017333 = 52.3071 kPa. F = 15 kN → p = 15/0.195 = 76.9231 kPa;
+        // d = (76.9231 − 52.3071)/6.5 = 3.78708 m … deep: mode 1.
+        let st = clay(10.0);
+        let e = element_traction(&geom(), &st, 15.0, 1.0, false);
+        assert!((e.pressure_kpa - 76.9231).abs() < 1e-3);
+        assert!((e.depth_m - 3.787_08).abs() < 1e-4, "{}", e.depth_m);
+        assert_eq!(e.mode, ShearMode::Block);
+    }
+
+    #[test]
+    fn cs1_eq_5_34() {
+        // Su 10, α = 1 − 10/110 = 0.909091: grouser (0.195 + 0.026)·9.09091 = 2.00909;
+        // soil (0.07·1.5 + 2·0.07·0.1)·10 = 0.119·10 = 1.19 → 3.19909 kN.
+        let e = element_traction(&geom(), &clay(10.0), 15.0, 1.0, false);
+        assert!((e.traction_kn - 3.199_09).abs() < 1e-4, "{}", e.traction_kn);
+    }
+
+    #[test]
+    fn cs3_eq_5_35_5_36() {
+        // Su 14, p such that d = 0.05 m: capacity0 = 14·5.141593·1.017333 = 73.2300 kPa,
+        // p = 73.2300 + 6.5·0.05 = 73.5550 → F = 73.5550·0.195 = 14.34322 kN.
+        // α = 1 − 14/110 = 0.872727, αSu = 12.21818: grouser 12.21818·(0.195 + 2·0.13·0.05) = 2.54138;
+        // wedge: 2·B·d·Su = 2·1.5·0.05·14 = 2.1; sides d²·Su = 0.035; W = ½·6.5·1.5·0.0025 = 0.0121875
+        // → 2.54138 + 2.1 + 0.035 + 0.0121875 = 4.68857 kN.
+        let st = clay(14.0);
+        let f = (st.strip_capacity0_kpa + 6.5 * 0.05) * 0.195;
+        let e = element_traction(&geom(), &st, f, 1.0, false);
+        assert_eq!(e.mode, ShearMode::Wedge);
+        assert!((e.depth_m - 0.05).abs() < 1e-9);
+        assert!((e.traction_kn - 4.688_57).abs() < 1e-4, "{}", e.traction_kn);
+    }
+
+    #[test]
+    fn cs4_eq_5_37_and_residual_eq_5_32() {
+        // Su 60: α = 1 − 60/110 = 0.454545; F = 0.195·0.454545·60 = 5.31818 kN; S_t = 4 → /4.
+        let mut s = presets::cohesive();
+        s.soil.sensitivity = 4.0;
+        s.tracks.track_width_m = 1.5;
+        s.tracks.grouser_length_m = 0.13;
+        let st = SoilState::new(&s, 60.0);
+        let e = element_traction(&geom(), &st, 10.0, 1.0, false);
+        assert_eq!(e.mode, ShearMode::Surface);
+        assert!((e.traction_kn - 5.318_18).abs() < 1e-4);
+        let r = element_traction(&geom(), &st, 10.0, 1.0, true);
+        assert!((r.traction_kn - 5.318_18 / 4.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn gs4_and_flat_granular_eq_5_1_5_28() {
+        // RD 100 → φ 50°, δ = 33.3333°, tan δ = 0.657980; F = 10 kN → 6.57980 kN.
+        let st = sand(100.0, 0.0);
+        let flat = ElementGeometry { flat: true, ..geom() };
+        let e = element_traction(&flat, &st, 10.0, 1.0, false);
+        assert!((e.traction_kn - 6.579_80).abs() < 1e-4, "{}", e.traction_kn);
+    }
+
+    #[test]
+    fn gs1_eq_5_13_drained() {
+        // RD 50, v = 0 (drained): φ = 37.5°, tanφ = 0.767327, δ = 25°, tanδ = 0.466308,
+        // K_p = tan²(63.75°) = 4.107861. F = 30 kN: N_A = 30·0.65 = 19.5, N_S = 10.5.
+        // track–soil 19.5·0.466308·5.107861 = 46.4448; bottom 10.5·0.767327 = 8.05693;
+        // sides 2·(½·4.107861·10.5)·0.767327 = 33.0968 → 87.5985 kN (if fully penetrated).
+        let st = sand(50.0, 0.0);
+        let e = element_traction(&geom(), &st, 30.0, 1.0, false);
+        if e.mode == ShearMode::Block {
+            assert!((e.traction_kn - 87.5985).abs() < 1e-2, "{}", e.traction_kn);
+        } else {
+            // Check the block formula directly.
+            let t = block(&geom(), &st, 30.0, 1.0, false);
+            assert!((t - 87.5985).abs() < 1e-2, "{t}");
+        }
+    }
+
+    #[test]
+    fn contractancy_can_take_traction_to_zero_never_below() {
+        // Very loose, very fine sand, fast: large overpressure on the soil–soil planes.
+        let mut s = presets::granular();
+        s.soil.d10_m = 1e-6;
+        s.soil.d50_m = 1e-5;
+        s.environment.progress_speed_ms = 3.0;
+        let st = SoilState::new(&s, 0.0);
+        assert!(st.pore_pressure_per_m < -1e3);
+        let g = ElementGeometry {
+            length_m: 0.2,
+            width_m: s.tracks.track_width_m,
+            grouser_length_m: s.tracks.grouser_length_m,
+            grouser_height_m: s.tracks.grouser_height_m,
+            flat: false,
+        };
+        let b = block(&g, &st, 30.0, 1.0, false);
+        let n_a = 30.0 * g.grouser_length_m / g.length_m;
+        // Only the track–soil part survives.
+        assert!((b - n_a * st.tan_delta * (1.0 + st.kp)).abs() < 1e-9);
+        let w = wedge(&g, &st, 30.0, 0.03, 1.0, false);
+        assert!(w.is_finite() && w >= 30.0 * st.tan_delta * (1.0 + st.kp) - 1e-9);
+    }
+
+    #[test]
+    fn gs3_is_finite_at_phi_30_and_beyond() {
+        for rd in [20.0, 20.0001, 40.0, 100.0] {
+            let st = sand(rd, 0.27);
+            let w = wedge(&geom(), &st, 20.0, 0.05, 1.0, false);
+            assert!(w.is_finite() && w > 0.0, "RD {rd}: {w}");
+        }
+    }
+
+    #[test]
+    fn no_contact_no_traction() {
+        let e = element_traction(&geom(), &clay(20.0), 0.0, 0.0, false);
+        assert_eq!(e.mode, ShearMode::NoContact);
+        assert_eq!(e.traction_kn, 0.0);
+    }
+
+    #[test]
+    fn zero_height_grouser_is_a_flat_belt() {
+        let g = ElementGeometry {
+            grouser_height_m: 0.0,
+            ..geom()
+        };
+        let e = element_traction(&g, &clay(20.0), 10.0, 1.0, false);
+        assert_eq!(e.mode, ShearMode::Flat);
+        // α·Su·L_e·B = (1 − 20/110)·20·0.3 = 4.90909 kN.
+        assert!((e.traction_kn - 4.909_09).abs() < 1e-4);
+    }
+}

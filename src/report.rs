@@ -1,0 +1,130 @@
+//! Text renderings of an envelope: CSV (the browser's export too) and a readable table.
+
+use crate::model::envelope::{Envelope, Governing};
+use std::fmt::Write;
+
+fn opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.2}")).unwrap_or_default()
+}
+
+fn intervals(iv: &[[f64; 2]]) -> String {
+    iv.iter()
+        .map(|[a, b]| format!("{a:.2}-{b:.2}"))
+        .collect::<Vec<_>>()
+        .join(";")
+}
+
+fn governing(g: Option<Governing>) -> &'static str {
+    match g {
+        Some(Governing::Vertical) => "vertical",
+        Some(Governing::Horizontal) => "horizontal",
+        None => "",
+    }
+}
+
+/// One row per pitch: the three limits (empty where a limit does not exist), which lower limit
+/// governs, and the mobile intervals as `low-high` joined by `;`.
+pub fn csv(env: &Envelope) -> String {
+    let u = env.strength_unit;
+    let mut out = format!(
+        "pitch_deg,vertical_lower_{u},horizontal_lower_{u},horizontal_upper_{u},governing_lower,mobile_{u}\n",
+        u = if u == "%" { "pct" } else { "kpa" }
+    );
+    for k in 0..env.pitch_deg.len() {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{}",
+            env.pitch_deg[k],
+            opt(env.vertical_lower[k]),
+            opt(env.horizontal_lower[k]),
+            opt(env.horizontal_upper[k]),
+            governing(env.governing_lower[k]),
+            intervals(&env.mobile[k])
+        );
+    }
+    out
+}
+
+/// Format a needed-strength range.
+pub fn range_text(v: Option<[f64; 2]>) -> String {
+    match v {
+        Some([a, b]) => format!("{a:.1}–{b:.1}"),
+        None => "not mobile".into(),
+    }
+}
+
+/// The thesis's figures as (label, value) rows.
+pub fn figures(env: &Envelope) -> Vec<(String, String)> {
+    let n = env.strength_name;
+    let u = env.strength_unit;
+    let deg = |v: Option<f64>| v.map(|x| format!("{x:.1}")).unwrap_or_else(|| "—".into());
+    let needed = |k: &str| range_text(env.needed.get(k).copied().flatten());
+    vec![
+        ("Maximum pitch [°]".into(), deg(env.max_pitch_deg)),
+        ("Minimum pitch [°]".into(), deg(env.min_pitch_deg)),
+        (
+            "Total operation area ratio [%]".into(),
+            format!("{:.1}", env.total_area_ratio_pct),
+        ),
+        (
+            "Effective operation area ratio (|pitch| ≤ 15°) [%]".into(),
+            format!("{:.1}", env.effective_area_ratio_pct),
+        ),
+        (format!("{n} needed min–max (0°) [{u}]"), needed("0")),
+        (format!("{n} needed min–max (5°) [{u}]"), needed("5")),
+        (format!("{n} needed min–max (−5°) [{u}]"), needed("-5")),
+    ]
+}
+
+/// A plain-text table: the figures, then the limits every pitch.
+pub fn table(env: &Envelope) -> String {
+    let mut out = String::new();
+    for (k, v) in figures(env) {
+        let _ = writeln!(out, "{k:<52} {v}");
+    }
+    let u = env.strength_unit;
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
+        "{:>6}  {:>10}  {:>10}  {:>10}  {:<10}  mobile [{u}]",
+        "pitch", "vert. low", "hor. low", "hor. up", "governs"
+    );
+    let cell = |v: Option<f64>| v.map(|x| format!("{x:.1}")).unwrap_or_else(|| "—".into());
+    for k in 0..env.pitch_deg.len() {
+        let _ = writeln!(
+            out,
+            "{:>6}  {:>10}  {:>10}  {:>10}  {:<10}  {}",
+            env.pitch_deg[k],
+            cell(env.vertical_lower[k]),
+            cell(env.horizontal_lower[k]),
+            cell(env.horizontal_upper[k]),
+            governing(env.governing_lower[k]),
+            env.mobile[k]
+                .iter()
+                .map(|[a, b]| format!("{a:.1}–{b:.1}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn csv_has_a_row_per_pitch() {
+        let env = crate::envelope(&crate::presets::granular()).unwrap();
+        let text = csv(&env);
+        assert_eq!(text.lines().count(), env.pitch_deg.len() + 1);
+        assert!(text.starts_with("pitch_deg,vertical_lower_pct"));
+    }
+
+    #[test]
+    fn table_lists_the_figures() {
+        let env = crate::envelope(&crate::presets::cohesive()).unwrap();
+        let t = table(&env);
+        assert!(t.contains("Maximum pitch") && t.contains("Su needed min–max (0°) [kPa]"));
+    }
+}
