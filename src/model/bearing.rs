@@ -34,7 +34,7 @@ pub fn bearing_factors(phi: f64) -> BearingFactors {
 
 /// Rankine's passive coefficient K_p = (1 + sin φ)/(1 − sin φ) = tan²(45° + φ/2) (§2.3.2).
 pub fn passive_coefficient(phi: f64) -> f64 {
-    (PI / 4.0 + phi / 2.0).tan().powi(2)
+    (1.0 + phi.sin()) / (1.0 - phi.sin())
 }
 
 /// Meyerhof's shape factors (Table 2.4).
@@ -149,12 +149,12 @@ mod tests {
 
     #[test]
     fn factors_at_30_degrees_eq_2_38_to_2_40() {
-        // φ = 30°: tan²(60°) = 3; exp(π·tan 30°) = exp(1.813799) = 6.13322 → Nq = 18.3997;
-        // Nc = 17.3997·cot 30° = 17.3997·1.732051 = 30.1372; Nγ = 17.3997·tan 42° = 17.3997·0.900404 = 15.6668.
+        // φ = 30°: tan²(60°) = 3; exp(π·tan 30°) = exp(1.813799) = 6.133707 → Nq = 18.40112;
+        // Nc = 17.40112·cot 30° = 17.40112·1.732051 = 30.13963; Nγ = 17.40112·tan 42° = 17.40112·0.900404 = 15.66804.
         let f = bearing_factors(30f64.to_radians());
-        assert!((f.nq - 18.3997).abs() < 1e-3, "{f:?}");
-        assert!((f.nc - 30.1372).abs() < 1e-3, "{f:?}");
-        assert!((f.ngamma - 15.6668).abs() < 1e-3, "{f:?}");
+        assert!((f.nq - 18.40112).abs() < 1e-4, "{f:?}");
+        assert!((f.nc - 30.13963).abs() < 1e-4, "{f:?}");
+        assert!((f.ngamma - 15.66804).abs() < 1e-4, "{f:?}");
         assert!((passive_coefficient(30f64.to_radians()) - 3.0).abs() < 1e-12);
     }
 
@@ -199,16 +199,16 @@ mod tests {
 
     #[test]
     fn sand_bearing_capacity() {
-        // RD 23 → φ = 30.75°: Nq = tan²(60.375°)·exp(π·tan 30.75°) = 3.08238·6.48233 = 19.9810,
-        // Nγ = 18.9810·tan 43.05° = 18.9810·0.93267 = 17.7030; K_p = 3.08238; Sγ = 1 + 0.1·3.08238·0.25
-        // = 1.077060; q = 0.5·8·1.5·17.7030·1.077060 = 114.40 kPa (MODEL-NOTES §8: ≈ 115).
+        // RD 23 → φ = 30.75°: tan 60.375° = 1.758530, squared K_p = 3.092428; tan 30.75° = 0.594937,
+        // exp(π·0.594937) = 6.482335 → Nq = 20.04614; Nγ = 19.04614·tan 43.05° = 19.04614·0.934147 = 17.79188;
+        // Sγ = 1 + 0.1·3.092428·0.25 = 1.077311; q = 0.5·8·1.5·17.79188·1.077311 = 115.00 kPa (MODEL-NOTES §8: ≈ 115).
         let phi = 30.75f64.to_radians();
         let a = EffectiveArea {
             length_m: 6.0,
             width_m: 1.5,
         };
         let q = bearing_capacity_kpa(0.0, 8.0, phi, passive_coefficient(phi), &bearing_factors(phi), &a);
-        assert!((q - 114.40).abs() < 0.05, "{q}");
+        assert!((q - 115.00).abs() < 0.01, "{q}");
     }
 
     #[test]

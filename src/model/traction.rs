@@ -312,50 +312,42 @@ mod tests {
 
     #[test]
     fn gs4_and_flat_granular_eq_5_1_5_28() {
-        // RD 100 → φ 50°, δ = 33.3333°, tan δ = 0.657980; F = 10 kN → 6.57980 kN.
+        // RD 100 → φ 50°, δ = 33.3333°, tan δ = 0.657710; F = 10 kN → 6.57710 kN.
         let st = sand(100.0, 0.0);
         let flat = ElementGeometry { flat: true, ..geom() };
         let e = element_traction(&flat, &st, 10.0, 1.0, false);
-        assert!((e.traction_kn - 6.579_80).abs() < 1e-4, "{}", e.traction_kn);
+        assert!((e.traction_kn - 6.577_10).abs() < 1e-4, "{}", e.traction_kn);
     }
 
     #[test]
     fn gs1_eq_5_13_drained() {
         // RD 50, v = 0 (drained): φ = 37.5°, tanφ = 0.767327, δ = 25°, tanδ = 0.466308,
-        // K_p = tan²(63.75°) = 4.107861. F = 30 kN: N_A = 30·0.65 = 19.5, N_S = 10.5.
-        // track–soil 19.5·0.466308·5.107861 = 46.4448; bottom 10.5·0.767327 = 8.05693;
-        // sides 2·(½·4.107861·10.5)·0.767327 = 33.0968 → 87.5985 kN (if fully penetrated).
+        // K_p = tan²(63.75°) = 4.111970. F = 30 kN: N_A = 30·0.13/0.2 = 19.5, N_S = 10.5.
+        // track–soil 19.5·0.466308·5.111970 = 46.4831; bottom 10.5·0.767327 = 8.05693;
+        // sides 2·(½·4.111970·10.5)·0.767327 = 33.1299 → 87.6699 kN.
         let st = sand(50.0, 0.0);
-        let e = element_traction(&geom(), &st, 30.0, 1.0, false);
-        if e.mode == ShearMode::Block {
-            assert!((e.traction_kn - 87.5985).abs() < 1e-2, "{}", e.traction_kn);
-        } else {
-            // Check the block formula directly.
-            let t = block(&geom(), &st, 30.0, 1.0, false);
-            assert!((t - 87.5985).abs() < 1e-2, "{t}");
-        }
+        let t = block(&geom(), &st, 30.0, 1.0, false);
+        assert!((t - 87.6699).abs() < 1e-3, "{t}");
     }
 
     #[test]
     fn contractancy_can_take_traction_to_zero_never_below() {
-        // Very loose, very fine sand, fast: large overpressure on the soil–soil planes.
+        // Very loose, very fine sand, fast: the overpressure on the soil–soil planes exceeds
+        // their normal stress, so those planes carry nothing and only track–soil friction is left.
         let mut s = presets::granular();
         s.soil.d10_m = 1e-6;
-        s.soil.d50_m = 1e-5;
+        s.soil.d50_m = 3e-3;
         s.environment.progress_speed_ms = 3.0;
         let st = SoilState::new(&s, 0.0);
-        assert!(st.pore_pressure_per_m < -1e3);
-        let g = ElementGeometry {
-            length_m: 0.2,
-            width_m: s.tracks.track_width_m,
-            grouser_length_m: s.tracks.grouser_length_m,
-            grouser_height_m: s.tracks.grouser_height_m,
-            flat: false,
-        };
+        let g = geom();
+        let ls = g.length_m - g.grouser_length_m;
+        let n_s = 30.0 * ls / g.length_m;
+        let (_, lside) = flow_lengths_m(g.grouser_height_m, g.width_m, false);
+        // Precondition: the side planes' overpressure force beats ½K_p·N_S.
+        assert!(st.pore_pressure_per_m * lside * ls * g.grouser_height_m < -0.5 * st.kp * n_s);
         let b = block(&g, &st, 30.0, 1.0, false);
         let n_a = 30.0 * g.grouser_length_m / g.length_m;
-        // Only the track–soil part survives.
-        assert!((b - n_a * st.tan_delta * (1.0 + st.kp)).abs() < 1e-9);
+        assert!((b - n_a * st.tan_delta * (1.0 + st.kp)).abs() < 1e-9, "{b}");
         let w = wedge(&g, &st, 30.0, 0.03, 1.0, false);
         assert!(w.is_finite() && w >= 30.0 * st.tan_delta * (1.0 + st.kp) - 1e-9);
     }
