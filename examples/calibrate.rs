@@ -2,7 +2,7 @@
 //! search, then a coordinate refinement, over the inputs the thesis does not print — one
 //! machine (weight, centre of gravity, grouser height, tool position) for both soils, tool
 //! forces per soil — minimising the summed |model − thesis|/aim over the 20 figures of
-//! Tables 7.2 and 7.14. Run: `cargo run --release --example calibrate [iterations] [seed]`.
+//! Tables 7.2 and 7.14. Run: `cargo run --release --example calibrate [iterations] [seed] [both|cohesive|granular]`.
 //! It prints the best set; the presets carry it, rounded, with their reasons.
 
 use trencher_mobility::{presets, validation, Scenario};
@@ -32,10 +32,20 @@ fn apply(x: &[f64; 8]) -> (Scenario, Scenario) {
     (c, g)
 }
 
+/// Which base cases count: "both" (the presets), or "cohesive"/"granular" alone, to show what
+/// one soil would take if the other did not constrain the machine.
+fn only() -> String {
+    std::env::args().nth(3).unwrap_or_else(|| "both".into())
+}
+
 fn cost(x: &[f64; 8]) -> f64 {
     let (c, g) = apply(x);
     let mut total = 0.0;
+    let which = only();
     for (t, s) in validation::THESIS.iter().zip([c, g]) {
+        if which != "both" && !t.preset.ends_with(which.as_str()) {
+            continue;
+        }
         let Ok(env) = trencher_mobility::envelope(&s) else { return f64::INFINITY };
         for r in validation::compare(t, &env) {
             total += match r.difference() {

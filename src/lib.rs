@@ -7,6 +7,7 @@
 //! * [`presets`]: the calibrated CBT2400-like base cases (Tables 7.1, 7.13)
 //! * [`chart`]: drawing the envelope with plotters (SVG natively, canvas in the browser)
 //! * [`report`]: CSV and text renderings of an envelope
+//! * [`share`]: the scenario in a link, and the checks on links and uploads
 //! * [`validation`]: the thesis's base-case figures beside the model's
 //!
 //! See ARCHITECTURE.md for the map from the thesis to the code.
@@ -16,6 +17,7 @@ pub mod model;
 pub mod presets;
 pub mod report;
 pub mod scenario;
+pub mod share;
 pub mod validation;
 
 pub use model::envelope::{check, envelope, envelope_with, Envelope, EnvelopeOptions};

@@ -55,14 +55,14 @@ fn cbt2400() -> (Trencher, Tracks) {
         Trencher {
             // Estimate, calibrated (examples/calibrate.rs). The clay "on ice" limits of Table 7.2
             // (Su 70 at +5°, 95 at −5°) fix it: with CS4 traction α·Su·L_g·B on every element,
-            // 2·W·sin 5° equals the traction difference between Su 70 and 95, W ≈ 84 t.
-            submerged_weight_t: 85.2,
+            // 2·W·sin 5° equals the traction difference between Su 70 and 95, W ≈ 85 t.
+            submerged_weight_t: 88.2,
             // Estimate, calibrated: the load sits well behind the middle on level ground, so that
             // the sand needs RD ≈ 23 % at 0° and 20 % at −5° (Table 7.14) on a reduced L'.
-            cog_x_m: -1.99,
+            cog_x_m: -1.90,
             cog_y_m: 0.0,
             // Estimate, calibrated within 1.5–3.5 m (a body about 4.5 m tall on its tracks).
-            cog_z_m: 2.04,
+            cog_z_m: 2.15,
             // Estimates of the body seen by the current (not used in the base cases).
             body_length_m: 8.0,
             body_width_m: 5.0,
@@ -77,7 +77,7 @@ fn cbt2400() -> (Trencher, Tracks) {
             flat_track: false,
             grouser_length_m: 0.13, // §7.2.2
             // Estimate, calibrated within 3–20 cm: where clay grousers stop penetrating.
-            grouser_height_m: 0.093,
+            grouser_height_m: 0.117,
             element_length_m: 0.2, // MODEL-NOTES §4 (from eq. 2.10 and the case study)
         },
     )
@@ -131,11 +131,11 @@ pub fn cohesive() -> Scenario {
             trench_depth_m: 3.3, // Table 7.1
             // Estimate, calibrated: in clay the sword acts like a knife (§3.2); with the weight
             // this puts the "on ice" limit at 0° near Table 7.2's 85 kPa.
-            cutting_force_kn: 115.0,
+            cutting_force_kn: 121.8,
             cutting_vertical_factor: 0.0,
             extra_force_kn: 0.0,
             // Estimate, calibrated within 3–6 m behind the contact centre (matters only with f_vert ≠ 0).
-            tool_x_m: -5.44,
+            tool_x_m: -5.53,
         },
     }
 }
@@ -154,10 +154,10 @@ pub fn granular() -> Scenario {
             trench_depth_m: 3.3, // Table 7.13
             // Estimate, calibrated, and bounded by the clay force: jetting forces are limited in
             // sand (§3.2). It sets the maximum pitch of 25° (Table 7.14).
-            cutting_force_kn: 15.3,
+            cutting_force_kn: 7.4,
             cutting_vertical_factor: 0.0,
             extra_force_kn: 0.0,
-            tool_x_m: -5.44,
+            tool_x_m: -5.53,
         },
     }
 }

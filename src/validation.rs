@@ -93,10 +93,9 @@ pub fn compare(t: &ThesisFigures, env: &Envelope) -> Vec<Row> {
     ];
     for (pitch, [lo, hi]) in t.needed {
         let m = env.needed.get(pitch).copied().flatten();
-        let shown = if pitch.starts_with('-') {
-            format!("−{}", &pitch[1..])
-        } else {
-            pitch.to_string()
+        let shown = match pitch.strip_prefix('-') {
+            Some(rest) => format!("−{rest}"),
+            None => pitch.to_string(),
         };
         rows.push(Row {
             figure: format!("{n} needed, min ({shown}°) [{u}]"),

@@ -188,6 +188,20 @@ pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> Pit
     }
 }
 
+/// Whether any strength is mobile at `pitch_deg`: a mobile grid point answers at once, else
+/// the full refined slice decides (a narrow interval between grid points still counts).
+fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> bool {
+    let pc = PitchCase::new(s, pitch_deg);
+    if pc.tipping {
+        return false;
+    }
+    let hit = grid.soils.iter().any(|soil| {
+        let m = pc.margins(soil);
+        m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
+    });
+    hit || !slice(s, pitch_deg, grid, tol).mobile.is_empty()
+}
+
 fn mobile_length(iv: &Intervals) -> f64 {
     iv.iter().map(|[a, b]| b - a).sum()
 }
@@ -250,7 +264,7 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
         .collect();
 
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
-    let any = |p: f64| !slice(s, p, &grid, o.tolerance).mobile.is_empty();
+    let any = |p: f64| any_mobile(s, p, &grid, o.tolerance);
     let pitch_tol = 0.05;
     let max_pitch = len.iter().rposition(|&l| l > 0.0).map(|k| {
         if k + 1 < pitch.len() {
@@ -271,7 +285,15 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
     let eff = area_between(&pitch, &len, -15.0, 15.0);
     let mut needed = BTreeMap::new();
     for p in [-5.0, 0.0, 5.0] {
-        let sl = slice(s, p, &grid, o.tolerance);
+        // On the grid the slice is already there; elsewhere compute it.
+        let own;
+        let sl = match pitch.iter().position(|&q| (q - p).abs() < 1e-9) {
+            Some(k) => &slices[k],
+            None => {
+                own = slice(s, p, &grid, o.tolerance);
+                &own
+            }
+        };
         let v = match (sl.mobile.first(), sl.mobile.last()) {
             (Some(a), Some(b)) => Some([a[0], b[1]]),
             _ => None,

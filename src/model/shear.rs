@@ -125,6 +125,12 @@ pub struct SoilState {
     pub strip_capacity0_kpa: f64,
     /// … and the capacity gained per metre of depth γ'·Nq·Sq [kPa/m].
     pub strip_capacity_per_m: f64,
+    /// GS3 wedge plane angle θ = 45° − φ/2 from the horizontal: sin, cos, tan (see traction).
+    pub wedge_sin: f64,
+    pub wedge_cos: f64,
+    pub wedge_tan: f64,
+    /// GS1 excess pore pressure on the bottom and side planes [kPa] (eq. 5.19/5.20 flow lengths).
+    pub block_pore_pressure_kpa: (f64, f64),
 }
 
 impl SoilState {
@@ -180,7 +186,13 @@ impl SoilState {
         let shape = bearing::shape_factors(phi, kp, bs / ls);
         let strip0 = cohesion * factors.nc * shape.sc + 0.5 * gamma * bs * factors.ngamma * shape.sgamma;
         let strip_per_m = gamma * factors.nq * shape.sq;
+        let theta = std::f64::consts::FRAC_PI_4 - 0.5 * phi;
+        let (lb, ls_) = flow_lengths_m(t.grouser_height_m, t.track_width_m, false);
         SoilState {
+            wedge_sin: theta.sin(),
+            wedge_cos: theta.cos(),
+            wedge_tan: theta.tan(),
+            block_pore_pressure_kpa: (dp * lb, dp * ls_),
             kind: s.kind,
             strength,
             cohesion_kpa: cohesion,

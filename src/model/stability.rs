@@ -80,6 +80,8 @@ pub struct PitchCase<'a> {
     /// First element (1-based, from the front) at residual strength (eq. 2.10).
     pub residual_element: usize,
     pub tipping: bool,
+    /// Both tracks carry identical loads.
+    pub symmetric: bool,
 }
 
 /// Number of elements on a track: a whole number, so the element pitch used is
@@ -159,6 +161,7 @@ impl<'a> PitchCase<'a> {
             scenario: s,
             pitch_deg,
             residual_element: residual_element(s, le, n),
+            symmetric: loads.tracks[0] == loads.tracks[1],
             loads,
             tracks,
             geometry,
@@ -172,6 +175,10 @@ impl<'a> PitchCase<'a> {
             return self.tipping_margins();
         }
         let a = self.analyse_track(0, soil, |_, _, _| {});
+        // Level, no side loads: both tracks carry the same load, so one analysis serves both.
+        if self.symmetric {
+            return combine(&a, &a);
+        }
         let b = self.analyse_track(1, soil, |_, _, _| {});
         combine(&a, &b)
     }

@@ -161,9 +161,7 @@ fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, resid
             let n_a = normal * lg / g.length_m;
             let n_s = normal * ls / g.length_m;
             let track_soil = n_a * soil.tan_delta * (1.0 + soil.kp);
-            let (lb, lside) = flow_lengths_m(h, g.width_m, false);
-            let dp_b = soil.pore_pressure_per_m * lb;
-            let dp_s = soil.pore_pressure_per_m * lside;
+            let (dp_b, dp_s) = soil.block_pore_pressure_kpa;
             let bottom = (n_s + dp_b * ls * g.width_m).max(0.0) * soil.tan_phi;
             let side = 2.0 * (0.5 * soil.kp * n_s + dp_s * ls * h).max(0.0) * soil.tan_phi;
             track_soil + bottom + side
@@ -196,12 +194,11 @@ fn wedge(g: &ElementGeometry, soil: &SoilState, normal: f64, d: f64, contact: f6
             // (major principal plane); eq. 5.23/5.24 resolve it from the horizontal, so they are
             // used with θ = 45° − φ/2. (With θ = 45° + φ/2 from the horizontal, eq. 5.23's
             // cos θ − tan φ·sin θ vanishes at φ = 30° and N_s goes to infinity.)
-            let theta = FRAC_PI_4 - 0.5 * soil.phi;
-            let (st, ct) = (theta.sin(), theta.cos());
+            let (st, ct, tt) = (soil.wedge_sin, soil.wedge_cos, soil.wedge_tan);
             let track_soil = normal * soil.tan_delta * (1.0 + soil.kp);
             let plane = b * d / st;
-            let tri = 0.5 * d * d / theta.tan();
-            let w = 0.5 * soil.gamma * b * d * d / theta.tan();
+            let tri = 0.5 * d * d / tt;
+            let w = 0.5 * soil.gamma * b * d * d / tt;
             let (lb, lside) = flow_lengths_m(d, b, true);
             let u = soil.pore_pressure_per_m * lb * plane; // δP_b·A on the plane [kN]
             let dp_s = soil.pore_pressure_per_m * lside;
@@ -249,6 +246,7 @@ mod tests {
         let mut s = presets::cohesive();
         s.tracks.track_width_m = 1.5;
         s.tracks.grouser_length_m = 0.13;
+        s.tracks.grouser_height_m = 0.1;
         SoilState::new(&s, su)
     }
 
@@ -256,6 +254,7 @@ mod tests {
         let mut s = presets::granular();
         s.tracks.track_width_m = 1.5;
         s.tracks.grouser_length_m = 0.13;
+        s.tracks.grouser_height_m = 0.1;
         s.environment.progress_speed_ms = v;
         SoilState::new(&s, rd)
     }
@@ -302,6 +301,7 @@ mod tests {
         s.soil.sensitivity = 4.0;
         s.tracks.track_width_m = 1.5;
         s.tracks.grouser_length_m = 0.13;
+        s.tracks.grouser_height_m = 0.1;
         let st = SoilState::new(&s, 60.0);
         let e = element_traction(&geom(), &st, 10.0, 1.0, false);
         assert_eq!(e.mode, ShearMode::Surface);
@@ -335,6 +335,9 @@ mod tests {
         // Very loose, very fine sand, fast: the overpressure on the soil–soil planes exceeds
         // their normal stress, so those planes carry nothing and only track–soil friction is left.
         let mut s = presets::granular();
+        s.tracks.track_width_m = 1.5;
+        s.tracks.grouser_length_m = 0.13;
+        s.tracks.grouser_height_m = 0.1;
         s.soil.d10_m = 1e-6;
         s.soil.d50_m = 3e-3;
         s.environment.progress_speed_ms = 3.0;
