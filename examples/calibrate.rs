@@ -7,7 +7,16 @@
 
 use trencher_mobility::{presets, validation, Scenario};
 
-const NAMES: [&str; 8] = ["weight_t", "cog_x_m", "cog_z_m", "grouser_h_m", "tool_x_m", "clay_F_kn", "clay_fvert", "sand_F_share"];
+const NAMES: [&str; 8] = [
+    "weight_t",
+    "cog_x_m",
+    "cog_z_m",
+    "grouser_h_m",
+    "tool_x_m",
+    "clay_F_kn",
+    "clay_fvert",
+    "sand_F_share",
+];
 // Bounds are the plausible ones, not the widest valid: a centre of gravity 1.5–3.5 m up on a
 // machine about 4.5 m tall, the sword 3–6 m behind the contact centre, grousers 3–20 cm, and
 // a jetting force in sand no larger than in clay (§3.2: "limited in sand"), given as a share.
@@ -46,7 +55,9 @@ fn cost(x: &[f64; 8]) -> f64 {
         if which != "both" && !t.preset.ends_with(which.as_str()) {
             continue;
         }
-        let Ok(env) = trencher_mobility::envelope(&s) else { return f64::INFINITY };
+        let Ok(env) = trencher_mobility::envelope(&s) else {
+            return f64::INFINITY;
+        };
         for r in validation::compare(t, &env) {
             total += match r.difference() {
                 Some(d) => d.abs() / r.aim,
@@ -70,7 +81,10 @@ impl Rng {
 
 fn main() {
     let iterations: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(3000);
-    let seed = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(0x9E37_79B9_7F4A_7C15u64);
+    let seed = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(0x9E37_79B9_7F4A_7C15u64);
     let mut rng = Rng(seed | 1);
     let s0 = (presets::cohesive(), presets::granular());
     let mut best = [
@@ -124,5 +138,10 @@ fn main() {
 }
 
 fn fmt(x: &[f64; 8]) -> String {
-    NAMES.iter().zip(x).map(|(n, v)| format!("{n}={v:.3}")).collect::<Vec<_>>().join(" ")
+    NAMES
+        .iter()
+        .zip(x)
+        .map(|(n, v)| format!("{n}={v:.3}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }

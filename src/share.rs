@@ -35,11 +35,18 @@ pub fn to_fragment(s: &Scenario) -> String {
 pub fn from_fragment(text: &str) -> Result<Scenario, String> {
     let text = text.strip_prefix('#').unwrap_or(text);
     if text.len() > MAX_LINK_BYTES {
-        return Err(format!("the link is {} bytes long; at most {MAX_LINK_BYTES} are accepted", text.len()));
+        return Err(format!(
+            "the link is {} bytes long; at most {MAX_LINK_BYTES} are accepted",
+            text.len()
+        ));
     }
     let pairs: Vec<(String, String)> = form_urlencoded::parse(text.as_bytes()).into_owned().collect();
     if pairs.len() > 4 * FIELDS.len() {
-        return Err(format!("the link holds {} settings; at most {} are accepted", pairs.len(), 4 * FIELDS.len()));
+        return Err(format!(
+            "the link holds {} settings; at most {} are accepted",
+            pairs.len(),
+            4 * FIELDS.len()
+        ));
     }
     let mut s = match pairs.iter().find(|(k, _)| k == "preset") {
         Some((_, id)) => presets::find(id)
@@ -52,7 +59,10 @@ pub fn from_fragment(text: &str) -> Result<Scenario, String> {
         match k.as_str() {
             "preset" => {}
             "v" if v == VERSION => {}
-            "v" => errors.push(format!("link format version `{}` is not known (this app reads {VERSION})", truncate(v))),
+            "v" => errors.push(format!(
+                "link format version `{}` is not known (this app reads {VERSION})",
+                truncate(v)
+            )),
             "name" => s.name = v.chars().take(200).collect(),
             _ => {
                 if let Err(e) = s.set(k, v) {
@@ -75,7 +85,11 @@ pub fn from_fragment(text: &str) -> Result<Scenario, String> {
 /// out of range.
 pub fn from_upload(bytes: &[u8]) -> Result<Scenario, String> {
     if bytes.len() > MAX_UPLOAD_BYTES {
-        return Err(format!("the file is {} bytes; at most {} KiB are accepted", bytes.len(), MAX_UPLOAD_BYTES / 1024));
+        return Err(format!(
+            "the file is {} bytes; at most {} KiB are accepted",
+            bytes.len(),
+            MAX_UPLOAD_BYTES / 1024
+        ));
     }
     let text = std::str::from_utf8(bytes).map_err(|_| "the file is not UTF-8 text".to_string())?;
     let s = Scenario::from_json(text)?;
@@ -124,7 +138,9 @@ mod tests {
         assert!(from_fragment("wheels=4").unwrap_err().contains("wheels"));
         assert!(from_fragment("preset=../../etc").unwrap_err().contains("preset"));
         assert!(from_fragment("v=99").unwrap_err().contains("version"));
-        assert!(from_fragment(&"a".repeat(MAX_LINK_BYTES + 1)).unwrap_err().contains("bytes"));
+        assert!(from_fragment(&"a".repeat(MAX_LINK_BYTES + 1))
+            .unwrap_err()
+            .contains("bytes"));
         assert!(from_fragment(&"x=1&".repeat(500)).is_err());
         assert!(from_fragment("%FF%FE=%00").is_err());
     }
@@ -134,7 +150,9 @@ mod tests {
         let good = presets::cohesive().to_json();
         assert_eq!(from_upload(good.as_bytes()).unwrap(), presets::cohesive());
         assert!(from_upload(b"{not json").unwrap_err().contains("JSON"));
-        assert!(from_upload(&vec![b' '; MAX_UPLOAD_BYTES + 1]).unwrap_err().contains("KiB"));
+        assert!(from_upload(&vec![b' '; MAX_UPLOAD_BYTES + 1])
+            .unwrap_err()
+            .contains("KiB"));
         let mut bad = presets::cohesive();
         bad.environment.roll_deg = 60.0;
         assert!(from_upload(bad.to_json().as_bytes()).unwrap_err().contains("roll_deg"));

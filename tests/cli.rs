@@ -3,7 +3,10 @@
 use std::process::{Command, Output};
 
 fn mobility(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_mobility")).args(args).output().expect("runs")
+    Command::new(env!("CARGO_BIN_EXE_mobility"))
+        .args(args)
+        .output()
+        .expect("runs")
 }
 
 fn json(out: &Output) -> serde_json::Value {
@@ -29,7 +32,12 @@ fn envelope_json_has_the_figures_for_both_presets() {
         for k in ["vertical_lower", "horizontal_lower", "horizontal_upper", "mobile"] {
             assert_eq!(v[k].as_array().unwrap().len(), n, "{k}");
         }
-        for k in ["max_pitch_deg", "min_pitch_deg", "total_area_ratio_pct", "effective_area_ratio_pct"] {
+        for k in [
+            "max_pitch_deg",
+            "min_pitch_deg",
+            "total_area_ratio_pct",
+            "effective_area_ratio_pct",
+        ] {
             assert!(v[k].is_number(), "{p}: {k} = {}", v[k]);
         }
         for k in ["-5", "0", "5"] {
@@ -40,7 +48,15 @@ fn envelope_json_has_the_figures_for_both_presets() {
 
 #[test]
 fn check_reports_margins_failure_and_breakdown() {
-    let v = json(&mobility(&["check", "--preset", "cbt2400-cohesive", "--pitch", "-5", "--strength", "4"]));
+    let v = json(&mobility(&[
+        "check",
+        "--preset",
+        "cbt2400-cohesive",
+        "--pitch",
+        "-5",
+        "--strength",
+        "4",
+    ]));
     assert_eq!(v["mobile"], false);
     assert_eq!(v["failure"], "sinking");
     assert!(v["vertical_margin_kn"].as_f64().unwrap() < 0.0);
@@ -54,23 +70,66 @@ fn check_reports_margins_failure_and_breakdown() {
 #[test]
 fn set_changes_the_result() {
     let a = json(&mobility(&["check", "--pitch", "0", "--strength", "50"]));
-    let b = json(&mobility(&["check", "--pitch", "0", "--strength", "50", "--set", "current_speed_ms=1.5"]));
+    let b = json(&mobility(&[
+        "check",
+        "--pitch",
+        "0",
+        "--strength",
+        "50",
+        "--set",
+        "current_speed_ms=1.5",
+    ]));
     assert_ne!(a["horizontal_margin_kn"], b["horizontal_margin_kn"]);
-    let c = json(&mobility(&["check", "--pitch", "0", "--strength", "50", "--set", "soil=granular"]));
+    let c = json(&mobility(&[
+        "check",
+        "--pitch",
+        "0",
+        "--strength",
+        "50",
+        "--set",
+        "soil=granular",
+    ]));
     assert_eq!(c["soil"], "granular");
 }
 
 #[test]
 fn every_issue_key_is_accepted() {
     let keys = [
-        "soil=cohesive", "roll_deg=2", "current_speed_ms=0.5", "current_angle_deg=90", "slip_ratio=0.1",
-        "progress_speed_ms=0.1", "trench_depth_m=2", "tool_active=true", "cutting_force_kn=50",
-        "cutting_vertical_factor=0.1", "extra_force_kn=10", "sensitivity=2", "residual_displacement_m=0.1",
-        "residual_element=0", "kc=400", "unit_weight_knm3=7", "poisson=0.35", "e_modulus_kpa=30000",
-        "d50_m=0.0003", "d10_m=0.0001", "submerged_weight_t=60", "cog_x_m=0.1", "cog_z_m=2", "track_length_m=6.5",
-        "track_width_m=2", "track_spacing_m=3.5", "body_length_m=8", "body_width_m=5", "body_height_m=4",
-        "drag_coefficient=1.5", "grouser_length_m=0.1", "grouser_height_m=0.08", "element_length_m=0.25",
-        "flat_track=false", "tool_x_m=-3",
+        "soil=cohesive",
+        "roll_deg=2",
+        "current_speed_ms=0.5",
+        "current_angle_deg=90",
+        "slip_ratio=0.1",
+        "progress_speed_ms=0.1",
+        "trench_depth_m=2",
+        "tool_active=true",
+        "cutting_force_kn=50",
+        "cutting_vertical_factor=0.1",
+        "extra_force_kn=10",
+        "sensitivity=2",
+        "residual_displacement_m=0.1",
+        "residual_element=0",
+        "kc=400",
+        "unit_weight_knm3=7",
+        "poisson=0.35",
+        "e_modulus_kpa=30000",
+        "d50_m=0.0003",
+        "d10_m=0.0001",
+        "submerged_weight_t=60",
+        "cog_x_m=0.1",
+        "cog_z_m=2",
+        "track_length_m=6.5",
+        "track_width_m=2",
+        "track_spacing_m=3.5",
+        "body_length_m=8",
+        "body_width_m=5",
+        "body_height_m=4",
+        "drag_coefficient=1.5",
+        "grouser_length_m=0.1",
+        "grouser_height_m=0.08",
+        "element_length_m=0.25",
+        "flat_track=false",
+        "tool_x_m=-3",
     ];
     let mut args = vec!["check", "--pitch", "0", "--strength", "30"];
     for k in &keys {
@@ -86,7 +145,10 @@ fn bad_input_exits_2_with_the_field_named() {
         (&["envelope", "--set", "wheels=4"], "wheels"),
         (&["envelope", "--set", "roll_deg=abc"], "roll_deg"),
         (&["envelope", "--set", "roll_deg=80"], "roll_deg"),
-        (&["envelope", "--set", "grouser_length_m=0.3"], "grouser_length_m + element_length_m"),
+        (
+            &["envelope", "--set", "grouser_length_m=0.3"],
+            "grouser_length_m + element_length_m",
+        ),
         (&["check", "--pitch", "0", "--strength", "500"], "Su"),
     ];
     for (args, needle) in cases {

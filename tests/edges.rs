@@ -15,7 +15,10 @@ fn su_zero_sinks_and_stays_finite() {
 fn rd_zero_and_hundred_are_finite() {
     for rd in [0.0, 100.0] {
         let r = check(&presets::granular(), 0.0, rd).unwrap();
-        assert!(r.vertical_margin_kn.is_finite() && r.horizontal_margin_kn.is_finite(), "RD {rd}");
+        assert!(
+            r.vertical_margin_kn.is_finite() && r.horizontal_margin_kn.is_finite(),
+            "RD {rd}"
+        );
         assert!(r.breakdown.soil.phi_deg == 25.0 + 0.25 * rd);
     }
 }
@@ -56,7 +59,12 @@ fn flat_track_has_only_flat_elements() {
     for mut s in [presets::cohesive(), presets::granular()] {
         s.tracks.flat_track = true;
         let r = check(&s, 0.0, 50.0).unwrap();
-        assert!(r.breakdown.tracks[0].elements.iter().all(|e| e.mode_label == "flat"));
+        // Elements off the triangle of Table 4.1 touch nothing; every other one is flat.
+        let els = &r.breakdown.tracks[0].elements;
+        assert!(els
+            .iter()
+            .all(|e| e.mode_label == "flat" || (e.mode_label == "none" && e.normal_kn == 0.0)));
+        assert!(els.iter().filter(|e| e.mode_label == "flat").count() > els.len() / 2);
         let env = envelope(&s).unwrap();
         assert!(env.total_area_ratio_pct.is_finite());
     }

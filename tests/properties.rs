@@ -9,7 +9,11 @@ use trencher_mobility::{check, envelope_with, presets, EnvelopeOptions};
 /// A scenario with every numeric field drawn from its range (fractions in 0..1), repaired so
 /// that the combination rules hold.
 fn scenario_from(fracs: &[f64], granular: bool, flat: bool, tool: bool) -> Scenario {
-    let mut s = if granular { presets::granular() } else { presets::cohesive() };
+    let mut s = if granular {
+        presets::granular()
+    } else {
+        presets::cohesive()
+    };
     for (f, u) in FIELDS.iter().zip(fracs) {
         let mut v = f.min + u * (f.max - f.min);
         if f.integer {
@@ -17,7 +21,11 @@ fn scenario_from(fracs: &[f64], granular: bool, flat: bool, tool: bool) -> Scena
         }
         (f.set)(&mut s, v);
     }
-    s.soil.kind = if granular { SoilKind::Granular } else { SoilKind::Cohesive };
+    s.soil.kind = if granular {
+        SoilKind::Granular
+    } else {
+        SoilKind::Cohesive
+    };
     s.tracks.flat_track = flat;
     s.tool.active = tool;
     let t = &mut s.tracks;
@@ -36,10 +44,20 @@ fn scenario_from(fracs: &[f64], granular: bool, flat: bool, tool: bool) -> Scena
 /// preset (every field within ±40 % of the preset's value, kept in range), where the
 /// envelope has all its features.
 fn arb_scenario() -> impl Strategy<Value = Scenario> {
-    let anywhere = (prop::collection::vec(0.0f64..=1.0, FIELDS.len()), any::<bool>(), any::<bool>(), any::<bool>())
+    let anywhere = (
+        prop::collection::vec(0.0f64..=1.0, FIELDS.len()),
+        any::<bool>(),
+        any::<bool>(),
+        any::<bool>(),
+    )
         .prop_map(|(f, g, flat, tool)| scenario_from(&f, g, flat, tool));
-    let near = (prop::collection::vec(0.6f64..=1.4, FIELDS.len()), any::<bool>(), any::<bool>(), any::<bool>()).prop_map(
-        |(k, g, flat, tool)| {
+    let near = (
+        prop::collection::vec(0.6f64..=1.4, FIELDS.len()),
+        any::<bool>(),
+        any::<bool>(),
+        any::<bool>(),
+    )
+        .prop_map(|(k, g, flat, tool)| {
             let base = if g { presets::granular() } else { presets::cohesive() };
             let fracs: Vec<f64> = FIELDS
                 .iter()
@@ -47,19 +65,26 @@ fn arb_scenario() -> impl Strategy<Value = Scenario> {
                 .map(|(f, k)| {
                     let v = (f.get)(&base);
                     // Zero-valued fields (roll, current, …) spread over a tenth of their range.
-                    let v = if v == 0.0 { f.min.max(0.0) + (k - 0.6) / 0.8 * 0.1 * (f.max - f.min) } else { v * k };
+                    let v = if v == 0.0 {
+                        f.min.max(0.0) + (k - 0.6) / 0.8 * 0.1 * (f.max - f.min)
+                    } else {
+                        v * k
+                    };
                     ((v - f.min) / (f.max - f.min)).clamp(0.0, 1.0)
                 })
                 .collect();
             scenario_from(&fracs, g, flat, tool)
-        },
-    );
+        });
     prop_oneof![anywhere, near]
 }
 
 /// A coarser envelope keeps the suite quick; the code paths are the same.
 fn opts() -> EnvelopeOptions {
-    EnvelopeOptions { pitch_step_deg: 4.0, strength_step: 2.0, ..Default::default() }
+    EnvelopeOptions {
+        pitch_step_deg: 4.0,
+        strength_step: 2.0,
+        ..Default::default()
+    }
 }
 
 fn finite_opt(v: &Option<f64>) -> bool {
