@@ -141,32 +141,32 @@ fn governing(env: &Envelope) -> (Vec<bool>, Vec<bool>, Vec<bool>) {
     (v, h, u)
 }
 
-/// Shade the mobile region: between neighbouring pitches with the same number of intervals as
-/// quadrilaterals, elsewhere as columns half a step to each side.
+/// Shade the mobile region: between neighbouring pitches whose intervals pair up (same count)
+/// as quadrilaterals, and on each side that does not pair up as a half-step column.
 fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: RGBAColor) -> Result<(), String> {
     let p = &env.pitch_deg;
+    let n = p.len().min(env.mobile.len());
+    let pairs = |k: usize| k + 1 < n && !env.mobile[k].is_empty() && env.mobile[k].len() == env.mobile[k + 1].len();
     let mut polys: Vec<Vec<(f64, f64)>> = Vec::new();
-    for k in 0..p.len() {
+    for k in 0..n {
         let here = &env.mobile[k];
-        if k + 1 < p.len() {
-            let next = &env.mobile[k + 1];
-            if !here.is_empty() && here.len() == next.len() {
-                for (a, b) in here.iter().zip(next) {
-                    polys.push(vec![(p[k], a[0]), (p[k + 1], b[0]), (p[k + 1], b[1]), (p[k], a[1])]);
-                }
-                continue;
+        if pairs(k) {
+            for (a, b) in here.iter().zip(&env.mobile[k + 1]) {
+                polys.push(vec![(p[k], a[0]), (p[k + 1], b[0]), (p[k + 1], b[1]), (p[k], a[1])]);
             }
+        } else if k + 1 < n {
+            let mid = 0.5 * (p[k] + p[k + 1]);
+            polys.extend(
+                here.iter()
+                    .map(|iv| vec![(p[k], iv[0]), (mid, iv[0]), (mid, iv[1]), (p[k], iv[1])]),
+            );
         }
-        // Columns for pitches whose neighbours do not pair up.
-        let paired_left = k > 0 && !here.is_empty() && env.mobile[k - 1].len() == here.len();
-        let paired_right = k + 1 < p.len() && !here.is_empty() && env.mobile[k + 1].len() == here.len();
-        if !paired_left && !paired_right {
-            let half = if p.len() > 1 { 0.5 * (p[1] - p[0]) } else { 0.5 };
-            for iv in here {
-                let x0 = (p[k] - half).max(p[0]);
-                let x1 = (p[k] + half).min(p[p.len() - 1]);
-                polys.push(vec![(x0, iv[0]), (x1, iv[0]), (x1, iv[1]), (x0, iv[1])]);
-            }
+        if k > 0 && !pairs(k - 1) {
+            let mid = 0.5 * (p[k - 1] + p[k]);
+            polys.extend(
+                here.iter()
+                    .map(|iv| vec![(mid, iv[0]), (p[k], iv[0]), (p[k], iv[1]), (mid, iv[1])]),
+            );
         }
     }
     chart
@@ -211,6 +211,8 @@ pub fn draw<DB: DrawingBackend>(
         .y_desc(format!("{} [{}]", env.strength_name, env.strength_unit))
         .x_labels(if small { 5 } else { 9 })
         .y_labels(if small { 6 } else { 12 })
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .label_style(font(if small { 10.0 } else { 12.0 }))
         .axis_desc_style(font(if small { 11.0 } else { 13.0 }))
         .light_line_style(RGBColor(238, 238, 238))

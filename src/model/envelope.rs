@@ -55,7 +55,8 @@ pub struct Envelope {
     pub pitch_deg: Vec<f64>,
     /// Lowest strength with enough bearing capacity; null where none (or a track lifts).
     pub vertical_lower: Vec<Option<f64>>,
-    /// Lowest strength with enough traction; null where none.
+    /// Lowest strength with enough traction in the main mobile region (the traction interval
+    /// overlapping the bearing interval most); null where none.
     pub horizontal_lower: Vec<Option<f64>>,
     /// Highest strength with enough traction (the axis top where it never runs out); null where none.
     pub horizontal_upper: Vec<Option<f64>>,
@@ -202,6 +203,27 @@ fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> bo
     hit || !slice(s, pitch_deg, grid, tol).mobile.is_empty()
 }
 
+/// The horizontal lower limit: the start of the traction interval that overlaps the
+/// bearing-capacity interval most (the main mobile region), so that an isolated pocket of
+/// traction at low strength does not pull the curve away from the region it bounds; the first
+/// interval where none overlaps.
+fn horizontal_lower_of(sl: &PitchSlice) -> Option<f64> {
+    let overlap = |h: &[f64; 2]| -> f64 {
+        sl.vertical
+            .iter()
+            .map(|v| (h[1].min(v[1]) - h[0].max(v[0])).max(0.0))
+            .sum()
+    };
+    let mut best: Option<(&[f64; 2], f64)> = None;
+    for h in &sl.horizontal {
+        let o = overlap(h);
+        if best.is_none_or(|(_, b)| o > b) {
+            best = Some((h, o));
+        }
+    }
+    best.map(|(h, _)| h[0])
+}
+
 fn mobile_length(iv: &Intervals) -> f64 {
     iv.iter().map(|[a, b]| b - a).sum()
 }
@@ -241,10 +263,7 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
         .iter()
         .map(|sl| sl.vertical.first().map(|iv| iv[0]))
         .collect::<Vec<_>>();
-    let horizontal_lower = slices
-        .iter()
-        .map(|sl| sl.horizontal.first().map(|iv| iv[0]))
-        .collect::<Vec<_>>();
+    let horizontal_lower = slices.iter().map(horizontal_lower_of).collect::<Vec<_>>();
     let horizontal_upper = slices
         .iter()
         .map(|sl| sl.horizontal.last().map(|iv| iv[1]))
@@ -252,10 +271,11 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
     let governing_lower = slices
         .iter()
         .map(|sl| {
-            let low = sl.mobile.first()?[0];
+            // The higher of the two lower limits bounds the mobile region from below.
+            sl.mobile.first()?;
             let v = sl.vertical.first().map(|iv| iv[0]).unwrap_or(f64::NEG_INFINITY);
-            let h = sl.horizontal.first().map(|iv| iv[0]).unwrap_or(f64::NEG_INFINITY);
-            Some(if (v - low).abs() <= (h - low).abs() {
+            let h = horizontal_lower_of(sl).unwrap_or(f64::NEG_INFINITY);
+            Some(if v >= h {
                 Governing::Vertical
             } else {
                 Governing::Horizontal
