@@ -346,6 +346,90 @@ pub fn draw<DB: DrawingBackend>(
     })
 }
 
+/// The breakdown's element chart: along the track (element 1 at the front), the traction of
+/// each element (bars, kN) and its penetration depth (line, cm, right axis), for one track.
+pub fn draw_elements<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    track: &crate::model::stability::TrackReport,
+    scale: f64,
+) -> Result<(), String> {
+    let k = if scale > 0.0 { scale } else { 1.0 };
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    root.fill(&WHITE).map_err(err)?;
+    let n = track.elements.len().max(1);
+    let tmax = track
+        .elements
+        .iter()
+        .map(|e| e.traction_kn)
+        .fold(0.0, f64::max)
+        .max(1e-3)
+        * 1.1;
+    let dmax = track
+        .elements
+        .iter()
+        .map(|e| e.depth_m.max(0.0) * 100.0)
+        .fold(0.0, f64::max)
+        .max(1.0)
+        * 1.1;
+    let font = |size: f64| ("sans-serif", size * k).into_font();
+    let mut chart = ChartBuilder::on(root)
+        .margin(px(6.0))
+        .x_label_area_size(px(30.0))
+        .y_label_area_size(px(44.0))
+        .right_y_label_area_size(px(44.0))
+        .caption(
+            format!("{} track: traction and penetration per element", track.side),
+            font(12.0),
+        )
+        .build_cartesian_2d(0.5..(n as f64 + 0.5), 0.0..tmax)
+        .map_err(err)?
+        .set_secondary_coord(0.5..(n as f64 + 0.5), 0.0..dmax);
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_desc("Element (1 = front)")
+        .y_desc("Traction [kN]")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .label_style(font(10.0))
+        .axis_desc_style(font(11.0))
+        .light_line_style(RGBColor(240, 240, 240))
+        .draw()
+        .map_err(err)?;
+    chart
+        .configure_secondary_axes()
+        .y_desc("Penetration [cm]")
+        .label_style(font(10.0))
+        .axis_desc_style(font(11.0))
+        .draw()
+        .map_err(err)?;
+    chart
+        .draw_series(track.elements.iter().map(|e| {
+            let x = e.index as f64;
+            let c = if e.mode.penetrated() {
+                HORIZONTAL_LOWER
+            } else {
+                HORIZONTAL_UPPER
+            };
+            Rectangle::new([(x - 0.4, 0.0), (x + 0.4, e.traction_kn)], c.mix(0.75).filled())
+        }))
+        .map_err(err)?;
+    chart
+        .draw_secondary_series(LineSeries::new(
+            track
+                .elements
+                .iter()
+                .map(|e| (e.index as f64, (e.depth_m * 100.0).clamp(0.0, dmax))),
+            ShapeStyle {
+                color: VERTICAL.to_rgba(),
+                filled: false,
+                stroke_width: px(2.0),
+            },
+        ))
+        .map_err(err)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
 /// The envelope as an SVG document of `width` × `height` pixels.
 pub fn svg(env: &Envelope, width: u32, height: u32, extras: &ChartExtras<'_>) -> Result<String, String> {
     let mut out = String::new();
@@ -387,6 +471,17 @@ mod tests {
         let (p, s) = g.to_data(500.0, 350.0).unwrap();
         assert!(p.abs() < 1e-9 && (s - 55.0).abs() < 1e-9);
         assert!(g.to_data(50.0, 300.0).is_none());
+    }
+
+    #[test]
+    fn element_chart_draws() {
+        let r = crate::check(&crate::presets::cohesive(), 0.0, 20.0).unwrap();
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (600, 220)).into_drawing_area();
+            draw_elements(&root, &r.breakdown.tracks[0], 1.0).unwrap();
+        }
+        assert!(out.contains("Element (1 = front)") && out.contains("Penetration [cm]"));
     }
 
     #[test]

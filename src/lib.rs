@@ -12,6 +12,8 @@
 //!
 //! See ARCHITECTURE.md for the map from the thesis to the code.
 
+#[cfg(target_arch = "wasm32")]
+pub mod app;
 pub mod chart;
 pub mod model;
 pub mod presets;

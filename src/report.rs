@@ -76,6 +76,70 @@ pub fn figures(env: &Envelope) -> Vec<(String, String)> {
     ]
 }
 
+/// One row of the figures table in the browser: the value now, the pinned baseline's, and the
+/// difference (now − baseline), as text.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureRow {
+    pub label: String,
+    pub now: String,
+    pub baseline: Option<String>,
+    pub difference: Option<String>,
+}
+
+fn fmt_opt(v: Option<f64>) -> String {
+    v.map(|x| format!("{x:.1}")).unwrap_or_else(|| "—".into())
+}
+
+fn diff(a: Option<f64>, b: Option<f64>) -> String {
+    match (a, b) {
+        (Some(a), Some(b)) => format!("{:+.1}", a - b),
+        (None, None) => "".into(),
+        _ => "changed".into(),
+    }
+}
+
+/// The thesis's figures (Tables 7.2/7.14) of an envelope as (label, value) pairs.
+pub fn figure_values(e: &Envelope) -> Vec<(String, Option<f64>)> {
+    let n = e.strength_name;
+    let u = e.strength_unit;
+    let mut v = vec![
+        ("Maximum pitch [°]".to_string(), e.max_pitch_deg),
+        ("Minimum pitch [°]".to_string(), e.min_pitch_deg),
+        (
+            "Total operation area ratio [%]".to_string(),
+            Some(e.total_area_ratio_pct),
+        ),
+        (
+            "Effective operation area ratio [%]".to_string(),
+            Some(e.effective_area_ratio_pct),
+        ),
+    ];
+    for (k, shown) in [("0", "0°"), ("5", "+5°"), ("-5", "−5°")] {
+        let r = e.needed.get(k).copied().flatten();
+        v.push((format!("{n} needed min at {shown} [{u}]"), r.map(|x| x[0])));
+        v.push((format!("{n} needed max at {shown} [{u}]"), r.map(|x| x[1])));
+    }
+    v
+}
+
+/// The figures for the current envelope, against a baseline.
+pub fn figure_rows(now: &Envelope, baseline: Option<&Envelope>) -> Vec<FigureRow> {
+    let base = baseline.map(figure_values);
+    figure_values(now)
+        .into_iter()
+        .enumerate()
+        .map(|(i, (label, v))| {
+            let b = base.as_ref().and_then(|b| b.get(i)).map(|(_, x)| *x);
+            FigureRow {
+                label,
+                now: fmt_opt(v),
+                baseline: b.map(fmt_opt),
+                difference: b.map(|b| diff(v, b)),
+            }
+        })
+        .collect()
+}
+
 /// A plain-text table: the figures, then the limits every pitch.
 pub fn table(env: &Envelope) -> String {
     let mut out = String::new();
@@ -119,6 +183,20 @@ mod tests {
         let text = csv(&env);
         assert_eq!(text.lines().count(), env.pitch_deg.len() + 1);
         assert!(text.starts_with("pitch_deg,vertical_lower_pct"));
+    }
+
+    #[test]
+    fn figure_rows_compare_with_a_baseline() {
+        let a = crate::envelope(&crate::presets::cohesive()).unwrap();
+        let mut s = crate::presets::cohesive();
+        s.environment.roll_deg = 5.0;
+        let b = crate::envelope(&s).unwrap();
+        let rows = figure_rows(&b, Some(&a));
+        assert_eq!(rows.len(), 10);
+        let total = &rows[2];
+        let expect = format!("{:+.1}", b.total_area_ratio_pct - a.total_area_ratio_pct);
+        assert_eq!(total.difference.as_deref(), Some(expect.as_str()));
+        assert!(figure_rows(&a, None).iter().all(|r| r.baseline.is_none()));
     }
 
     #[test]

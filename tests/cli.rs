@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! The `mobility` command line, run as a user would.
 
 use std::process::{Command, Output};

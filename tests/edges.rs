@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! Limits and edges of the model, through the public API.
 
 use trencher_mobility::model::shear::SoilState;

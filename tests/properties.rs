@@ -1,3 +1,4 @@
+#![cfg(not(target_arch = "wasm32"))]
 //! Property tests over the valid input ranges (proptest): no panic, every output finite,
 //! ratios within 0–100 %, curves inside the axes; and two monotonicities under a centric load.
 

@@ -1,0 +1,156 @@
+//! The breakdown of one point: per track the loads, bearing and traction; the resistances and
+//! the required force; and along the track, per element, depth, shear mode and traction.
+
+use crate::app::chart_view::{explain, failure_text};
+use crate::app::AppState;
+use crate::model::stability::TrackReport;
+use leptos::prelude::*;
+
+fn f1(v: f64) -> String {
+    format!("{v:.1}")
+}
+
+fn f2(v: f64) -> String {
+    format!("{v:.2}")
+}
+
+fn track_rows(tracks: &[TrackReport]) -> Vec<(&'static str, Vec<String>)> {
+    let col = |f: &dyn Fn(&TrackReport) -> String| tracks.iter().map(f).collect::<Vec<_>>();
+    vec![
+        ("Normal force N [kN]", col(&|t| f1(t.normal_kn))),
+        (
+            "Eccentricity along / across [m]",
+            col(&|t| format!("{} / {}", f2(t.ecc_along_m), f2(t.ecc_across_m))),
+        ),
+        (
+            "Effective area L' × B' [m]",
+            col(&|t| {
+                format!(
+                    "{} × {} = {} m²",
+                    f2(t.effective_length_m),
+                    f2(t.effective_width_m),
+                    f2(t.effective_area_m2)
+                )
+            }),
+        ),
+        ("Bearing capacity q_b [kPa]", col(&|t| f1(t.bearing_capacity_kpa))),
+        ("Vertical margin q_b·A' − N [kN]", col(&|t| f1(t.vertical_margin_kn))),
+        ("Traction [kN]", col(&|t| f1(t.traction_kn))),
+        ("Compaction (z0 + D_f) [kN]", col(&|t| f2(t.resistances.compaction_kn))),
+        (
+            "Compaction (slip sinkage) [kN]",
+            col(&|t| f2(t.resistances.slip_compaction_kn)),
+        ),
+        ("Bulldozing [kN]", col(&|t| f2(t.resistances.bulldozing_kn))),
+        ("Required force, this track [kN]", col(&|t| f1(t.required_kn))),
+        ("Horizontal margin [kN]", col(&|t| f1(t.horizontal_margin_kn))),
+    ]
+}
+
+/// Pitch and strength boxes to explain a point from the keyboard.
+#[component]
+fn PointForm(state: AppState) -> impl IntoView {
+    let pitch = RwSignal::new("0".to_string());
+    let strength = RwSignal::new("30".to_string());
+    let error = RwSignal::new(String::new());
+    let unit = move || {
+        state
+            .scenario
+            .with(|s| format!("{} [{}]", s.soil.kind.strength_name(), s.soil.kind.strength_unit()))
+    };
+    let go = move |ev: web_sys::SubmitEvent| {
+        ev.prevent_default();
+        match (
+            pitch.get_untracked().trim().parse::<f64>(),
+            strength.get_untracked().trim().parse::<f64>(),
+        ) {
+            (Ok(p), Ok(x)) => {
+                error.set(String::new());
+                explain(state, p, x);
+            }
+            _ => error.set("Enter a pitch in ° and a strength as numbers.".into()),
+        }
+    };
+    view! {
+        <form class="point-form" on:submit=go>
+            <label for="pt-pitch">"Pitch [°]"</label>
+            <input id="pt-pitch" type="text" inputmode="decimal" prop:value=pitch on:input=move |ev| pitch.set(event_target_value(&ev))/>
+            <label for="pt-strength">{unit}</label>
+            <input id="pt-strength" type="text" inputmode="decimal" prop:value=strength on:input=move |ev| strength.set(event_target_value(&ev))/>
+            <button type="submit">"Explain point"</button>
+            <span class="error" role="alert">{error}</span>
+        </form>
+    }
+}
+
+#[component]
+pub fn Breakdown(state: AppState) -> impl IntoView {
+    let body = move || {
+        state.selected.get().map(|r| {
+            let rows = track_rows(&r.breakdown.tracks);
+            let l = &r.breakdown.loads;
+            let verdict = if r.mobile { "mobile".to_string() } else { failure_text(r.failure).to_string() };
+            let sides: Vec<&'static str> = r.breakdown.tracks.iter().map(|t| t.side).collect();
+            let governing = r
+                .breakdown
+                .tracks
+                .iter()
+                .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn))
+                .map(|t| t.side)
+                .unwrap_or("port");
+            let modes = r
+                .breakdown
+                .tracks
+                .iter()
+                .find(|t| t.side == governing)
+                .map(|t| {
+                    let mut counts: Vec<(&'static str, usize)> = Vec::new();
+                    for e in &t.elements {
+                        match counts.iter_mut().find(|(m, _)| *m == e.mode_label) {
+                            Some(c) => c.1 += 1,
+                            None => counts.push((e.mode_label, 1)),
+                        }
+                    }
+                    counts.iter().map(|(m, n)| format!("{m} × {n}")).collect::<Vec<_>>().join(", ")
+                })
+                .unwrap_or_default();
+            view! {
+                <p class="verdict" id="verdict">
+                    <strong>{format!("pitch {:.1}°, strength {:.1} {} — {}", r.pitch_deg, r.strength, r.strength_unit, verdict)}</strong>
+                    {format!(" (vertical margin {:.1} kN, horizontal margin {:.1} kN)", r.vertical_margin_kn, r.horizontal_margin_kn)}
+                </p>
+                <p>
+                    {format!(
+                        "Loads: weight {:.0} kN, normal {:.0} kN, slope W·sin(pitch) {:.1} kN, current {:.1} kN along / {:.1} kN across, tool {:.1} kN (vertical {:.1} kN), extra {:.1} kN. Required force F_req {:.1} kN for both tracks.",
+                        l.weight_kn, l.normal_kn, l.slope_kn, l.current_x_kn, l.current_y_kn, l.tool_horizontal_kn, l.tool_vertical_kn, l.extra_kn, r.breakdown.required_force_kn
+                    )}
+                </p>
+                <table class="breakdown">
+                    <thead>
+                        <tr><th scope="col">"Per track"</th>{sides.iter().map(|s| view! { <th scope="col">{*s}</th> }).collect_view()}</tr>
+                    </thead>
+                    <tbody>
+                        {rows.into_iter().map(|(label, vals)| view! {
+                            <tr><th scope="row">{label}</th>{vals.into_iter().map(|v| view! { <td class="num">{v}</td> }).collect_view()}</tr>
+                        }).collect_view()}
+                    </tbody>
+                </table>
+                <p class="modes">{format!("Shear modes on the {governing} track (it governs): {modes}. Residual strength from element {} on.", r.breakdown.residual_element)}</p>
+            }
+        })
+    };
+    view! {
+        <section class="breakdown-panel" aria-label="Explain a point">
+            <h2>"Explain a point"</h2>
+            <PointForm state=state/>
+            {body}
+            <canvas
+                node_ref=state.element_canvas
+                class="elements"
+                class:hidden=move || state.selected.with(|s| s.is_none())
+                role="img"
+                aria-label="Traction and penetration depth per element along the governing track"
+            ></canvas>
+        </section>
+    }
+}

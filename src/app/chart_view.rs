@@ -1,0 +1,131 @@
+//! The envelope chart on a canvas (plotters-canvas), sharp on high-DPI screens and as wide as
+//! its box; hovering names the point, clicking explains it.
+
+use crate::app::{io, AppState};
+use crate::chart::{self, ChartExtras};
+use crate::model::shear::SoilState;
+use crate::model::stability::{Failure, PitchCase};
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use std::sync::Arc;
+
+/// Size the canvas's backing store to its CSS box × device pixel ratio.
+fn fit(canvas: &web_sys::HtmlCanvasElement, dpr: f64) -> (u32, u32) {
+    let w = (f64::from(canvas.client_width().max(1)) * dpr).round() as u32;
+    let h = (f64::from(canvas.client_height().max(1)) * dpr).round() as u32;
+    if canvas.width() != w {
+        canvas.set_width(w);
+    }
+    if canvas.height() != h {
+        canvas.set_height(h);
+    }
+    (w, h)
+}
+
+/// Draw the current envelope (and baseline, and marker) and the breakdown's element chart.
+pub fn draw(state: AppState) {
+    let dpr = io::device_pixel_ratio();
+    if let (Some(canvas), Some(env)) = (state.canvas.get_untracked(), state.envelope.get_untracked()) {
+        fit(&canvas, dpr);
+        if let Some(backend) = CanvasBackend::with_canvas_object(canvas) {
+            let root = backend.into_drawing_area();
+            let base = state.baseline.get_untracked();
+            let marker = state.selected.get_untracked().map(|r| (r.pitch_deg, r.strength));
+            let extras = ChartExtras {
+                baseline: base.as_deref(),
+                marker,
+                scale: dpr,
+            };
+            match chart::draw(&root, &env, &extras) {
+                Ok(g) => {
+                    state.geometry.set(Some(g));
+                    io::mark_first_chart();
+                }
+                Err(e) => state.notice.set(Some(format!("The chart could not be drawn: {e}"))),
+            }
+        }
+    }
+    if let (Some(canvas), Some(report)) = (state.element_canvas.get_untracked(), state.selected.get_untracked()) {
+        fit(&canvas, dpr);
+        if let Some(backend) = CanvasBackend::with_canvas_object(canvas) {
+            let root = backend.into_drawing_area();
+            // The weaker track is the one that governs; show it.
+            let t = report
+                .breakdown
+                .tracks
+                .iter()
+                .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn));
+            if let Some(t) = t {
+                let _ = chart::draw_elements(&root, t, dpr);
+            }
+        }
+    }
+}
+
+/// Words for a failure mode.
+pub fn failure_text(f: Failure) -> &'static str {
+    match f {
+        Failure::None => "mobile",
+        Failure::Sinking => "sinks (bearing capacity exceeded)",
+        Failure::DiggingIn => "digs itself in (grousers in, soil shears)",
+        Failure::SlippingOnSurface => "slips on the surface (grousers on top)",
+        Failure::Tipping => "tips (a track lifts off)",
+    }
+}
+
+fn data_at(state: AppState, ev: &web_sys::MouseEvent) -> Option<(f64, f64)> {
+    let dpr = io::device_pixel_ratio();
+    state
+        .geometry
+        .get_untracked()?
+        .to_data(f64::from(ev.offset_x()) * dpr, f64::from(ev.offset_y()) * dpr)
+}
+
+/// Explain a point: the breakdown panel opens on it.
+pub fn explain(state: AppState, pitch: f64, strength: f64) {
+    let s = state.scenario.get_untracked();
+    match crate::check(&s, pitch, strength) {
+        Ok(r) => state.selected.set(Some(Arc::new(r))),
+        Err(e) => state.notice.set(Some(format!("That point cannot be explained: {e}"))),
+    }
+}
+
+#[component]
+pub fn ChartView(state: AppState) -> impl IntoView {
+    let on_move = move |ev: web_sys::MouseEvent| {
+        let text = data_at(state, &ev).and_then(|(p, x)| {
+            let s = state.scenario.get_untracked();
+            s.validate().ok()?;
+            let m = PitchCase::new(&s, p).margins(&SoilState::new(&s, x));
+            Some(format!(
+                "pitch {p:.1}°, {} {x:.1} {}: {}",
+                s.soil.kind.strength_name(),
+                s.soil.kind.strength_unit(),
+                failure_text(m.failure)
+            ))
+        });
+        state.hover.set(text);
+    };
+    let on_click = move |ev: web_sys::MouseEvent| {
+        if let Some((p, x)) = data_at(state, &ev) {
+            explain(state, p, x);
+        }
+    };
+    view! {
+        <figure class="chart">
+            <canvas
+                node_ref=state.canvas
+                id="envelope"
+                role="img"
+                aria-label="Mobility envelope: pitch on the horizontal axis, soil strength on the vertical axis"
+                on:mousemove=on_move
+                on:mouseleave=move |_| state.hover.set(None)
+                on:click=on_click
+            ></canvas>
+            <figcaption class="hover" aria-live="polite">
+                {move || state.hover.get().unwrap_or_else(|| "Point at the chart to read a point; click to explain it.".into())}
+            </figcaption>
+        </figure>
+    }
+}

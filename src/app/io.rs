@@ -1,0 +1,117 @@
+//! The browser around the app: the URL, downloads, uploads, the clock and the timing record.
+//! Every call tolerates a missing window or a refusing browser: it does nothing rather than
+//! panic.
+
+use js_sys::{Array, Object, Reflect};
+use wasm_bindgen::{JsCast, JsValue};
+
+fn window() -> Option<web_sys::Window> {
+    web_sys::window()
+}
+
+/// `location.hash`, with its `#`.
+pub fn location_hash() -> Option<String> {
+    window()?.location().hash().ok()
+}
+
+/// Put the scenario in the URL without adding a history entry per slider step.
+pub fn set_location_hash(fragment: &str) {
+    let Some(w) = window() else { return };
+    let Ok(history) = w.history() else { return };
+    let url = format!("#{fragment}");
+    if w.location().hash().ok().as_deref() != Some(url.as_str()) {
+        let _ = history.replace_state_with_url(&JsValue::NULL, "", Some(&url));
+    }
+}
+
+/// `performance.now()` [ms], 0 without a window.
+pub fn now_ms() -> f64 {
+    window().and_then(|w| w.performance()).map(|p| p.now()).unwrap_or(0.0)
+}
+
+/// The device pixel ratio (1 without a window).
+pub fn device_pixel_ratio() -> f64 {
+    window()
+        .map(|w| w.device_pixel_ratio())
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .unwrap_or(1.0)
+}
+
+/// Append one frame's timing to `window.__mobilityTimings` (read by the end-to-end test and
+/// by anyone curious in the console): compute and draw time, and input-to-drawn time.
+pub fn record_timing(compute_ms: f64, draw_ms: f64, input_to_drawn_ms: Option<f64>) {
+    let Some(w) = window() else { return };
+    let key = JsValue::from_str("__mobilityTimings");
+    let list = match Reflect::get(&w, &key).ok().and_then(|v| v.dyn_into::<Array>().ok()) {
+        Some(a) => a,
+        None => {
+            let a = Array::new();
+            let _ = Reflect::set(&w, &key, &a);
+            a
+        }
+    };
+    // Keep the record bounded.
+    if list.length() > 5000 {
+        list.shift();
+    }
+    let o = Object::new();
+    let _ = Reflect::set(&o, &"compute".into(), &compute_ms.into());
+    let _ = Reflect::set(&o, &"draw".into(), &draw_ms.into());
+    let _ = Reflect::set(
+        &o,
+        &"total".into(),
+        &input_to_drawn_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
+    );
+    list.push(&o);
+}
+
+/// Note the first drawn chart's time on `window.__mobilityFirstChart` [ms since navigation].
+pub fn mark_first_chart() {
+    let Some(w) = window() else { return };
+    let key = JsValue::from_str("__mobilityFirstChart");
+    if Reflect::get(&w, &key).map(|v| v.is_undefined()).unwrap_or(false) {
+        let _ = Reflect::set(&w, &key, &now_ms().into());
+    }
+}
+
+/// Offer `href` as a download named `filename`.
+fn click_download(filename: &str, href: &str) -> Result<(), JsValue> {
+    let doc = window().and_then(|w| w.document()).ok_or("no document")?;
+    let a: web_sys::HtmlAnchorElement = doc.create_element("a")?.dyn_into()?;
+    a.set_href(href);
+    a.set_download(filename);
+    a.style().set_property("display", "none")?;
+    let body = doc.body().ok_or("no body")?;
+    body.append_child(&a)?;
+    a.click();
+    body.remove_child(&a)?;
+    Ok(())
+}
+
+/// Offer text as a download.
+pub fn download_text(filename: &str, mime: &str, text: &str) -> Result<(), String> {
+    let parts = Array::of1(&JsValue::from_str(text));
+    let opts = web_sys::BlobPropertyBag::new();
+    opts.set_type(mime);
+    let blob = web_sys::Blob::new_with_str_sequence_and_options(&parts, &opts).map_err(|e| format!("{e:?}"))?;
+    let url = web_sys::Url::create_object_url_with_blob(&blob).map_err(|e| format!("{e:?}"))?;
+    let r = click_download(filename, &url).map_err(|e| format!("{e:?}"));
+    let _ = web_sys::Url::revoke_object_url(&url);
+    r
+}
+
+/// Offer a canvas as a PNG download.
+pub fn download_canvas_png(filename: &str, canvas: &web_sys::HtmlCanvasElement) -> Result<(), String> {
+    let url = canvas
+        .to_data_url_with_type("image/png")
+        .map_err(|e| format!("{e:?}"))?;
+    click_download(filename, &url).map_err(|e| format!("{e:?}"))
+}
+
+/// Read an uploaded file as bytes (size-checked first by the caller).
+pub async fn read_file(file: web_sys::File) -> Result<Vec<u8>, String> {
+    let buf = wasm_bindgen_futures::JsFuture::from(file.array_buffer())
+        .await
+        .map_err(|e| format!("{e:?}"))?;
+    Ok(js_sys::Uint8Array::new(&buf).to_vec())
+}

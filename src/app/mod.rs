@@ -1,0 +1,88 @@
+//! The browser app: Leptos (client-side rendering) around the same model, compiled to
+//! WebAssembly. Components are small and hold no model logic: they change the scenario, and
+//! `state` computes and draws at the next animation frame.
+
+mod breakdown;
+mod chart_view;
+mod controls;
+mod figures;
+mod io;
+mod share_bar;
+mod state;
+mod teach;
+
+pub use state::AppState;
+
+use leptos::prelude::*;
+
+/// Mount the app on the page.
+pub fn start() {
+    install_panic_message();
+    leptos::mount::mount_to_body(App);
+}
+
+/// A panic, should one happen, shows a visible message (the `#fatal` box of index.html) instead
+/// of a dead page, and goes to the console.
+fn install_panic_message() {
+    std::panic::set_hook(Box::new(|info| {
+        console_error_panic_hook::hook(info);
+        let doc = web_sys::window().and_then(|w| w.document());
+        if let Some(el) = doc.and_then(|d| d.get_element_by_id("fatal")) {
+            el.set_text_content(Some(&format!(
+                "Sorry — the app stopped on an internal error ({info}). Reload the page: the link keeps your case."
+            )));
+            let _ = el.set_attribute("class", "fatal visible");
+        }
+    }));
+}
+
+/// Messages: a bad link or upload, and what is wrong with the inputs.
+#[component]
+fn Banner(state: AppState) -> impl IntoView {
+    view! {
+        <Show when=move || state.notice.with(|n| n.is_some())>
+            <div class="notice" id="notice" role="alert">
+                <span>{move || state.notice.get().unwrap_or_default()}</span>
+                <button aria-label="Dismiss" on:click=move |_| state.notice.set(None)>"×"</button>
+            </div>
+        </Show>
+        <Show when=move || state.problems.with(|p| !p.is_empty())>
+            <div class="problems" id="problems" role="alert">
+                <strong>"The chart shows the last valid case. Fix: "</strong>
+                <ul>
+                    {move || state.problems.get().into_iter().map(|p| view! { <li><code>{p.field}</code>": "{p.message}</li> }).collect_view()}
+                </ul>
+            </div>
+        </Show>
+    }
+}
+
+#[component]
+pub fn App() -> impl IntoView {
+    let state = AppState::new();
+    state::connect(state);
+    let title = move || state.scenario.with(|s| s.name.clone());
+    view! {
+        <header class="top">
+            <h1>"Trencher mobility"</h1>
+            <p class="sub">"Where a subsea tracked trencher can drive, sinks or slips — the model of Holzhaus (2021, TU Delft)"</p>
+        </header>
+        <Banner state=state/>
+        <main class="layout">
+            <section class="controls" aria-label="Inputs">
+                <controls::Switches state=state/>
+                <controls::Sliders state=state/>
+                <controls::FieldPanel state=state/>
+                <share_bar::ShareBar state=state/>
+            </section>
+            <section class="results" aria-label="Results">
+                <h2 class="case-title">{title}</h2>
+                <chart_view::ChartView state=state/>
+                <figures::Figures state=state/>
+                <breakdown::Breakdown state=state/>
+            </section>
+        </main>
+        <teach::Teach/>
+        <footer>"Model: F.C. Holzhaus, MSc thesis, TU Delft 2021. Figures are the model's; see docs/validation.md for how they compare with the thesis."</footer>
+    }
+}

@@ -1,0 +1,171 @@
+//! The app's state and its one frame loop: inputs change the scenario, and at the next
+//! animation frame the latest valid scenario is computed and drawn. Input events that arrive
+//! between two frames coalesce into one computation (stale states are dropped, never queued).
+
+use crate::app::io;
+use crate::chart::ChartGeometry;
+use crate::model::envelope::Envelope;
+use crate::model::stability::PointReport;
+use crate::scenario::{FieldError, Scenario};
+use crate::{presets, share};
+use leptos::prelude::*;
+use std::cell::Cell;
+use std::sync::Arc;
+
+/// Everything the components share. All fields are arena handles: `Copy`.
+#[derive(Clone, Copy)]
+pub struct AppState {
+    /// The scenario as edited. May break a combination rule; then `problems` says which.
+    pub scenario: RwSignal<Scenario>,
+    /// Bumped when the scenario is replaced as a whole (preset, upload, link): inputs drop any
+    /// text the user left in them.
+    pub epoch: RwSignal<u64>,
+    /// The last valid envelope: it stays on screen while an input is invalid.
+    pub envelope: RwSignal<Option<Arc<Envelope>>>,
+    /// The pinned baseline.
+    pub baseline: RwSignal<Option<Arc<Envelope>>>,
+    /// What is wrong with the current scenario (every field and combination).
+    pub problems: RwSignal<Vec<FieldError>>,
+    /// A message about a link or an upload.
+    pub notice: RwSignal<Option<String>>,
+    /// What the pointer is over.
+    pub hover: RwSignal<Option<String>>,
+    /// The explained point.
+    pub selected: RwSignal<Option<Arc<PointReport>>>,
+    /// Where the plot area is on the canvas (device pixels).
+    pub geometry: RwSignal<Option<ChartGeometry>>,
+    /// Frames drawn so far (tests wait on it).
+    pub frames: RwSignal<u64>,
+    pub canvas: NodeRef<leptos::html::Canvas>,
+    pub element_canvas: NodeRef<leptos::html::Canvas>,
+}
+
+thread_local! {
+    static FRAME_REQUESTED: Cell<bool> = const { Cell::new(false) };
+    static RECOMPUTE: Cell<bool> = const { Cell::new(false) };
+    /// Time stamp of the oldest input event not yet drawn [ms since navigation].
+    static INPUT_AT: Cell<Option<f64>> = const { Cell::new(None) };
+}
+
+impl AppState {
+    /// The state, opened on the scenario in the link, or the default preset with a message
+    /// when the link cannot be read.
+    pub fn new() -> AppState {
+        let (scenario, notice) = match io::location_hash() {
+            Some(h) if !h.trim_start_matches('#').is_empty() => match share::from_fragment(&h) {
+                Ok(s) => (s, None),
+                Err(e) => (
+                    presets::cohesive(),
+                    Some(format!(
+                        "The link could not be read ({e}). Showing the default case instead."
+                    )),
+                ),
+            },
+            _ => (presets::cohesive(), None),
+        };
+        AppState {
+            scenario: RwSignal::new(scenario),
+            epoch: RwSignal::new(0),
+            envelope: RwSignal::new(None),
+            baseline: RwSignal::new(None),
+            problems: RwSignal::new(Vec::new()),
+            notice: RwSignal::new(notice),
+            hover: RwSignal::new(None),
+            selected: RwSignal::new(None),
+            geometry: RwSignal::new(None),
+            frames: RwSignal::new(0),
+            canvas: NodeRef::new(),
+            element_canvas: NodeRef::new(),
+        }
+    }
+
+    /// Replace the whole scenario (preset, upload, link).
+    pub fn replace(&self, s: Scenario) {
+        self.selected.set(None);
+        self.scenario.set(s);
+        self.epoch.update(|e| *e += 1);
+    }
+
+    /// Note an input event's time stamp, for the input-to-drawing timing.
+    pub fn note_input(time_stamp_ms: f64) {
+        INPUT_AT.with(|c| {
+            if c.get().is_none() {
+                c.set(Some(time_stamp_ms));
+            }
+        });
+    }
+
+    /// Ask for a frame; `recompute` when the scenario changed.
+    pub fn schedule(self, recompute: bool) {
+        if recompute {
+            RECOMPUTE.with(|c| c.set(true));
+        }
+        if FRAME_REQUESTED.with(|c| c.replace(true)) {
+            return;
+        }
+        request_animation_frame(move || self.frame());
+    }
+
+    fn frame(self) {
+        FRAME_REQUESTED.with(|c| c.set(false));
+        let t0 = io::now_ms();
+        let mut computed = false;
+        if RECOMPUTE.with(|c| c.replace(false)) {
+            let s = self.scenario.get_untracked();
+            match crate::envelope(&s) {
+                Ok(env) => {
+                    self.envelope.set(Some(Arc::new(env)));
+                    self.problems.set(Vec::new());
+                    io::set_location_hash(&share::to_fragment(&s));
+                    computed = true;
+                }
+                Err(e) => self.problems.set(e.0),
+            }
+        }
+        let t1 = io::now_ms();
+        crate::app::chart_view::draw(self);
+        let t2 = io::now_ms();
+        self.frames.update(|f| *f += 1);
+        let input = INPUT_AT.with(|c| c.take());
+        if computed {
+            io::record_timing(t1 - t0, t2 - t1, input.map(|t| t2 - t));
+        }
+    }
+}
+
+impl Default for AppState {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Wire the state: every scenario change schedules a recomputation; baseline and selection
+/// changes schedule a redraw; a window resize redraws.
+pub fn connect(state: AppState) {
+    Effect::new(move |_| {
+        state.scenario.track();
+        state.schedule(true);
+    });
+    Effect::new(move |_| {
+        state.baseline.track();
+        state.selected.track();
+        state.schedule(false);
+    });
+    let resize = window_event_listener(leptos::ev::resize, move |_| state.schedule(false));
+    let hash = window_event_listener(leptos::ev::hashchange, move |_| {
+        if let Some(h) = io::location_hash() {
+            let current = share::to_fragment(&state.scenario.get_untracked());
+            if h.trim_start_matches('#') != current {
+                match share::from_fragment(&h) {
+                    Ok(s) => state.replace(s),
+                    Err(e) => state.notice.set(Some(format!(
+                        "The link could not be read ({e}). The current case is kept."
+                    ))),
+                }
+            }
+        }
+    });
+    // The listeners live as long as the page.
+    std::mem::forget(resize);
+    std::mem::forget(hash);
+}
