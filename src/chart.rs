@@ -215,6 +215,7 @@ pub fn draw<DB: DrawingBackend>(
         .y_label_formatter(&|v| format!("{v:.0}"))
         .label_style(font(if small { 10.0 } else { 12.0 }))
         .axis_desc_style(font(if small { 11.0 } else { 13.0 }))
+        .max_light_lines(2)
         .light_line_style(RGBColor(238, 238, 238))
         .bold_line_style(RGBColor(215, 215, 215))
         .draw()

@@ -42,6 +42,10 @@ pub struct AppState {
 
 thread_local! {
     static FRAME_REQUESTED: Cell<bool> = const { Cell::new(false) };
+    /// Work was done since the last animation frame: further work waits for the next one.
+    static WORKED: Cell<bool> = const { Cell::new(false) };
+    /// Work is waiting for the next frame.
+    static PENDING: Cell<bool> = const { Cell::new(false) };
     static RECOMPUTE: Cell<bool> = const { Cell::new(false) };
     /// Time stamp of the oldest input event not yet drawn [ms since navigation].
     static INPUT_AT: Cell<Option<f64>> = const { Cell::new(None) };
@@ -95,19 +99,39 @@ impl AppState {
         });
     }
 
-    /// Ask for a frame; `recompute` when the scenario changed.
+    /// Compute and draw: at once when nothing was done since the last animation frame,
+    /// otherwise once at the next frame with the latest scenario (`recompute` when the scenario
+    /// changed). So at most one computation runs per frame, and the states in between are
+    /// dropped, never queued.
     pub fn schedule(self, recompute: bool) {
         if recompute {
             RECOMPUTE.with(|c| c.set(true));
         }
-        if FRAME_REQUESTED.with(|c| c.replace(true)) {
-            return;
+        if WORKED.with(|c| c.replace(true)) {
+            PENDING.with(|c| c.set(true));
+        } else {
+            self.work();
         }
-        request_animation_frame(move || self.frame());
+        self.request_frame();
     }
 
-    fn frame(self) {
+    fn request_frame(self) {
+        if !FRAME_REQUESTED.with(|c| c.replace(true)) {
+            request_animation_frame(move || self.on_frame());
+        }
+    }
+
+    fn on_frame(self) {
         FRAME_REQUESTED.with(|c| c.set(false));
+        WORKED.with(|c| c.set(false));
+        if PENDING.with(|c| c.replace(false)) {
+            WORKED.with(|c| c.set(true));
+            self.work();
+            self.request_frame();
+        }
+    }
+
+    fn work(self) {
         let t0 = io::now_ms();
         let mut computed = false;
         if RECOMPUTE.with(|c| c.replace(false)) {

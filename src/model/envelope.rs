@@ -176,7 +176,7 @@ pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> Pit
     let v: Vec<bool> = margins.iter().map(|m| m.vertical_kn >= 0.0).collect();
     let h: Vec<bool> = margins.iter().map(|m| m.horizontal_kn >= 0.0).collect();
     let vertical = refine(&grid.strengths, &v, tol, |x| {
-        pc.margins(&SoilState::new(s, x)).vertical_kn >= 0.0
+        pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
     });
     let horizontal = refine(&grid.strengths, &h, tol, |x| {
         pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0

@@ -183,6 +183,43 @@ impl<'a> PitchCase<'a> {
         combine(&a, &b)
     }
 
+    /// Vertical (§4.2.3) for track `i`: q_b on A', the capacity q_b·A' and the initial
+    /// settlement D_f (eq. 4.20); no effective area leaves no capacity.
+    fn bearing(&self, i: usize, soil: &SoilState) -> (f64, f64, f64) {
+        let tc = &self.tracks[i];
+        match &tc.area {
+            Some(a) => {
+                let q =
+                    bearing::bearing_capacity_kpa(soil.cohesion_kpa, soil.gamma, soil.phi, soil.kp, &soil.factors, a);
+                let df = bearing::initial_settlement_m(
+                    tc.load.normal_kn / a.area_m2(),
+                    q,
+                    soil.gamma,
+                    soil.phi,
+                    soil.kp,
+                    &soil.factors,
+                    a,
+                );
+                (q, q * a.area_m2(), df)
+            }
+            None => (0.0, 0.0, f64::INFINITY),
+        }
+    }
+
+    /// The vertical margin alone (no traction): what the vertical limit's root refinement needs.
+    /// Equal to `margins(soil).vertical_kn`.
+    pub fn vertical_margin(&self, soil: &SoilState) -> f64 {
+        if self.tipping {
+            return self.tipping_margins().vertical_kn;
+        }
+        let m = |i: usize| self.bearing(i, soil).1 - self.tracks[i].load.normal_kn;
+        if self.symmetric {
+            m(0)
+        } else {
+            m(0).min(m(1))
+        }
+    }
+
     fn tipping_margins(&self) -> Margins {
         let n = self
             .loads
@@ -207,17 +244,7 @@ impl<'a> PitchCase<'a> {
         let s = self.scenario;
         let tc = &self.tracks[i];
         let n = tc.load.normal_kn;
-        // Vertical (§4.2.3): q_b on A', margin q_b·A' − N.
-        let (q_b, capacity, df) = match &tc.area {
-            Some(a) => {
-                let q =
-                    bearing::bearing_capacity_kpa(soil.cohesion_kpa, soil.gamma, soil.phi, soil.kp, &soil.factors, a);
-                let df =
-                    bearing::initial_settlement_m(n / a.area_m2(), q, soil.gamma, soil.phi, soil.kp, &soil.factors, a);
-                (q, q * a.area_m2(), df)
-            }
-            None => (0.0, 0.0, f64::INFINITY),
-        };
+        let (q_b, capacity, df) = self.bearing(i, soil);
         // Traction (ch. 5): the sum over the elements.
         let mut traction = 0.0;
         let mut penetrated = 0usize;
@@ -536,6 +563,19 @@ mod tests {
                     (sum - tc.load.normal_kn).abs() < 1e-6 * tc.load.normal_kn.abs().max(1.0),
                     "pitch {pitch}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn vertical_margin_alone_equals_the_full_one() {
+        let mut s = presets::granular();
+        s.environment.roll_deg = 7.0;
+        for p in [-20.0, 0.0, 15.0] {
+            let pc = PitchCase::new(&s, p);
+            for x in [0.0, 30.0, 90.0] {
+                let soil = SoilState::new(&s, x);
+                assert_eq!(pc.vertical_margin(&soil), pc.margins(&soil).vertical_kn);
             }
         }
     }
