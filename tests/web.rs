@@ -1,0 +1,154 @@
+//! Component tests in headless Chromium (wasm-bindgen-test): the app mounted into a page,
+//! driven through its DOM. Run by scripts/test.sh with
+//! `cargo test --target wasm32-unknown-unknown --test web`.
+#![cfg(target_arch = "wasm32")]
+
+use leptos::prelude::*;
+use trencher_mobility::app::App;
+use wasm_bindgen::JsCast;
+use wasm_bindgen_test::*;
+use web_sys::{Document, Element, HtmlInputElement};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn document() -> Document {
+    web_sys::window().and_then(|w| w.document()).expect("a document")
+}
+
+/// Let effects, animation frames and timers run.
+async fn pause(ms: i32) {
+    let p = js_sys::Promise::new(&mut |resolve, _| {
+        let _ = web_sys::window()
+            .expect("window")
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(p).await;
+}
+
+fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
+    // The app keeps its scenario in the URL; each test starts from a clean one.
+    let w = web_sys::window().expect("window");
+    let path = w.location().pathname().unwrap_or_default();
+    w.history().expect("history").replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path)).expect("url");
+    let host = document().create_element("div").expect("div");
+    document().body().expect("body").append_child(&host).expect("append");
+    let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);
+    (host, handle)
+}
+
+fn q(host: &Element, sel: &str) -> Element {
+    host.query_selector(sel).ok().flatten().unwrap_or_else(|| panic!("no element {sel}"))
+}
+
+fn set_input(host: &Element, sel: &str, value: &str) {
+    let input: HtmlInputElement = q(host, sel).unchecked_into();
+    input.set_value(value);
+    let ev = web_sys::Event::new_with_event_init_dict("input", &{
+        let init = web_sys::EventInit::new();
+        init.set_bubbles(true);
+        init
+    })
+    .expect("event");
+    input.dispatch_event(&ev).expect("dispatch");
+}
+
+#[wasm_bindgen_test]
+async fn every_slider_has_a_label_a_value_and_a_number_box() {
+    let (host, _h) = mount();
+    pause(50).await;
+    for key in [
+        "current_speed_ms",
+        "current_angle_deg",
+        "roll_deg",
+        "sensitivity",
+        "residual_element",
+        "residual_displacement_m",
+        "slip_ratio",
+        "grouser_length_m",
+        "grouser_height_m",
+    ] {
+        let slider = q(&host, &format!("#sl-{key}"));
+        assert_eq!(slider.get_attribute("type").as_deref(), Some("range"), "{key}");
+        assert!(host.query_selector(&format!("label[for=sl-{key}]")).ok().flatten().is_some(), "{key} label");
+        assert!(host.query_selector(&format!("#in-{key}")).ok().flatten().is_some(), "{key} number box");
+    }
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn the_chart_is_drawn_and_the_figures_filled() {
+    let (host, _h) = mount();
+    pause(300).await;
+    let fig = q(&host, "#figures").text_content().unwrap_or_default();
+    assert!(fig.contains("Maximum pitch") && fig.contains("Su needed"), "{fig}");
+    let w = web_sys::window().expect("window");
+    let first = js_sys::Reflect::get(&w, &"__mobilityFirstChart".into()).expect("get");
+    assert!(first.as_f64().is_some(), "no chart drawn");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn an_invalid_entry_is_marked_and_the_figures_stay() {
+    let (host, _h) = mount();
+    pause(300).await;
+    let before = q(&host, "#figures").text_content();
+    set_input(&host, "#in-roll_deg", "abc");
+    pause(100).await;
+    let field = q(&host, "#in-roll_deg");
+    assert_eq!(field.get_attribute("aria-invalid").as_deref(), Some("true"));
+    let err = q(&host, "#err-roll_deg").text_content().unwrap_or_default();
+    assert!(err.contains("-30 … 30 °"), "{err}");
+    assert_eq!(q(&host, "#figures").text_content(), before);
+    set_input(&host, "#in-roll_deg", "4");
+    pause(300).await;
+    assert_eq!(q(&host, "#in-roll_deg").get_attribute("aria-invalid").as_deref(), Some("false"));
+    assert_ne!(q(&host, "#figures").text_content(), before, "roll 4° changes the figures");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn a_bad_combination_names_both_fields() {
+    let (host, _h) = mount();
+    pause(200).await;
+    // Each value is in its own range, but the grouser no longer fits its element.
+    set_input(&host, "#in-grouser_length_m", "0.5");
+    pause(200).await;
+    let problems = q(&host, "#problems").text_content().unwrap_or_default();
+    assert!(problems.contains("grouser_length_m + element_length_m"), "{problems}");
+    set_input(&host, "#in-grouser_length_m", "0.13");
+    pause(200).await;
+    assert!(host.query_selector("#problems").ok().flatten().is_none());
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn pinning_a_baseline_adds_the_comparison() {
+    let (host, _h) = mount();
+    pause(300).await;
+    let pin: web_sys::HtmlElement = q(&host, "#pin").unchecked_into();
+    pin.click();
+    pause(100).await;
+    set_input(&host, "#in-current_speed_ms", "1");
+    pause(300).await;
+    let head = q(&host, "#figures thead").text_content().unwrap_or_default();
+    assert!(head.contains("Baseline") && head.contains("Difference"), "{head}");
+    let diffs = host.query_selector_all("#figures td.diff").expect("cells").length();
+    assert_eq!(diffs, 10);
+    let unpin: web_sys::HtmlElement = q(&host, "#unpin").unchecked_into();
+    unpin.click();
+    pause(100).await;
+    assert!(!q(&host, "#figures thead").text_content().unwrap_or_default().contains("Baseline"));
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn the_soil_switch_changes_the_axis() {
+    let (host, _h) = mount();
+    pause(200).await;
+    let granular: web_sys::HtmlElement = q(&host, "#soil-granular").unchecked_into();
+    granular.click();
+    pause(300).await;
+    let fig = q(&host, "#figures").text_content().unwrap_or_default();
+    assert!(fig.contains("RD needed"), "{fig}");
+    host.remove();
+}
