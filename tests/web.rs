@@ -29,7 +29,10 @@ fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
     // The app keeps its scenario in the URL; each test starts from a clean one.
     let w = web_sys::window().expect("window");
     let path = w.location().pathname().unwrap_or_default();
-    w.history().expect("history").replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path)).expect("url");
+    w.history()
+        .expect("history")
+        .replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path))
+        .expect("url");
     let host = document().create_element("div").expect("div");
     document().body().expect("body").append_child(&host).expect("append");
     let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);
@@ -37,7 +40,10 @@ fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
 }
 
 fn q(host: &Element, sel: &str) -> Element {
-    host.query_selector(sel).ok().flatten().unwrap_or_else(|| panic!("no element {sel}"))
+    host.query_selector(sel)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| panic!("no element {sel}"))
 }
 
 fn set_input(host: &Element, sel: &str, value: &str) {
@@ -69,8 +75,17 @@ async fn every_slider_has_a_label_a_value_and_a_number_box() {
     ] {
         let slider = q(&host, &format!("#sl-{key}"));
         assert_eq!(slider.get_attribute("type").as_deref(), Some("range"), "{key}");
-        assert!(host.query_selector(&format!("label[for=sl-{key}]")).ok().flatten().is_some(), "{key} label");
-        assert!(host.query_selector(&format!("#in-{key}")).ok().flatten().is_some(), "{key} number box");
+        assert!(
+            host.query_selector(&format!("label[for=sl-{key}]"))
+                .ok()
+                .flatten()
+                .is_some(),
+            "{key} label"
+        );
+        assert!(
+            host.query_selector(&format!("#in-{key}")).ok().flatten().is_some(),
+            "{key} number box"
+        );
     }
     host.remove();
 }
@@ -101,8 +116,15 @@ async fn an_invalid_entry_is_marked_and_the_figures_stay() {
     assert_eq!(q(&host, "#figures").text_content(), before);
     set_input(&host, "#in-roll_deg", "4");
     pause(300).await;
-    assert_eq!(q(&host, "#in-roll_deg").get_attribute("aria-invalid").as_deref(), Some("false"));
-    assert_ne!(q(&host, "#figures").text_content(), before, "roll 4° changes the figures");
+    assert_eq!(
+        q(&host, "#in-roll_deg").get_attribute("aria-invalid").as_deref(),
+        Some("false")
+    );
+    assert_ne!(
+        q(&host, "#figures").text_content(),
+        before,
+        "roll 4° changes the figures"
+    );
     host.remove();
 }
 
@@ -137,7 +159,10 @@ async fn pinning_a_baseline_adds_the_comparison() {
     let unpin: web_sys::HtmlElement = q(&host, "#unpin").unchecked_into();
     unpin.click();
     pause(100).await;
-    assert!(!q(&host, "#figures thead").text_content().unwrap_or_default().contains("Baseline"));
+    assert!(!q(&host, "#figures thead")
+        .text_content()
+        .unwrap_or_default()
+        .contains("Baseline"));
     host.remove();
 }
 

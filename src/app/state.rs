@@ -134,7 +134,9 @@ impl AppState {
     fn work(self) {
         // A frame may fire after the app was unmounted (tests mount and drop it): then there is
         // nothing to do.
-        let Some(s) = self.scenario.try_get_untracked() else { return };
+        let Some(s) = self.scenario.try_get_untracked() else {
+            return;
+        };
         let t0 = io::now_ms();
         let mut computed = false;
         if RECOMPUTE.with(|c| c.replace(false)) {
