@@ -144,35 +144,49 @@ fn governing(env: &Envelope) -> (Vec<bool>, Vec<bool>, Vec<bool>) {
 /// Shade the mobile region: between neighbouring pitches whose intervals pair up (same count)
 /// as quadrilaterals, and on each side that does not pair up as a half-step column.
 fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: RGBAColor) -> Result<(), String> {
-    let p = &env.pitch_deg;
-    let n = p.len().min(env.mobile.len());
-    let pairs = |k: usize| k + 1 < n && !env.mobile[k].is_empty() && env.mobile[k].len() == env.mobile[k + 1].len();
+    let cols: Vec<(f64, &Vec<[f64; 2]>)> = env.pitch_deg.iter().copied().zip(env.mobile.iter()).collect();
     let mut polys: Vec<Vec<(f64, f64)>> = Vec::new();
-    for k in 0..n {
-        let here = &env.mobile[k];
-        if pairs(k) {
-            for (a, b) in here.iter().zip(&env.mobile[k + 1]) {
-                polys.push(vec![(p[k], a[0]), (p[k + 1], b[0]), (p[k + 1], b[1]), (p[k], a[1])]);
+    let column = |x0: f64, x1: f64, iv: &[f64; 2]| vec![(x0, iv[0]), (x1, iv[0]), (x1, iv[1]), (x0, iv[1])];
+    for w in cols.windows(2) {
+        let ((p0, m0), (p1, m1)) = (w[0], w[1]);
+        if !m0.is_empty() && m0.len() == m1.len() {
+            for (a, b) in m0.iter().zip(m1.iter()) {
+                polys.push(vec![(p0, a[0]), (p1, b[0]), (p1, b[1]), (p0, a[1])]);
             }
-        } else if k + 1 < n {
-            let mid = 0.5 * (p[k] + p[k + 1]);
-            polys.extend(
-                here.iter()
-                    .map(|iv| vec![(p[k], iv[0]), (mid, iv[0]), (mid, iv[1]), (p[k], iv[1])]),
-            );
-        }
-        if k > 0 && !pairs(k - 1) {
-            let mid = 0.5 * (p[k - 1] + p[k]);
-            polys.extend(
-                here.iter()
-                    .map(|iv| vec![(mid, iv[0]), (p[k], iv[0]), (p[k], iv[1]), (mid, iv[1])]),
-            );
+        } else {
+            let mid = 0.5 * (p0 + p1);
+            polys.extend(m0.iter().map(|iv| column(p0, mid, iv)));
+            polys.extend(m1.iter().map(|iv| column(mid, p1, iv)));
         }
     }
     chart
         .draw_series(polys.into_iter().map(|pts| Polygon::new(pts, color.filled())))
         .map_err(err)?;
     Ok(())
+}
+
+/// The legend: label, colour, dashed, filled swatch.
+fn legend_entries(baseline: bool) -> Vec<(&'static str, RGBAColor, bool, bool)> {
+    let mut v = vec![
+        ("Vertical lower limit (sinking)", VERTICAL.to_rgba(), false, false),
+        (
+            "Horizontal lower limit (digging in)",
+            HORIZONTAL_LOWER.to_rgba(),
+            false,
+            false,
+        ),
+        (
+            "Horizontal upper limit (slipping on the surface)",
+            HORIZONTAL_UPPER.to_rgba(),
+            false,
+            false,
+        ),
+        ("Mobile", MOBILE.mix(0.35), false, true),
+    ];
+    if baseline {
+        v.push(("Baseline (pinned)", BASELINE.to_rgba(), true, false));
+    }
+    v
 }
 
 /// Draw the envelope on `root`, filling it. Returns where the plot area landed.
@@ -198,8 +212,89 @@ pub fn draw<DB: DrawingBackend>(
             crate::scenario::SoilKind::Granular => "granular",
         }
     );
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, font(if small { 13.0 } else { 16.0 }))
+    // Title and legend in a strip above the plot, so that the legend never covers a curve.
+    let legend = legend_entries(extras.baseline.is_some());
+    let label_font = font(if small { 10.5 } else { 12.0 });
+    let title_font = font(if small { 13.0 } else { 16.0 });
+    let sw = 18.0 * k;
+    let gap = 6.0 * k;
+    let spacing = 16.0 * k;
+    let row_h = (if small { 16.0 } else { 18.0 }) * k;
+    let title_h = (if small { 20.0 } else { 26.0 }) * k;
+    let mut rows: Vec<Vec<(f64, usize)>> = vec![Vec::new()];
+    let mut x = 10.0 * k;
+    for (i, e) in legend.iter().enumerate() {
+        let tw = root
+            .estimate_text_size(e.0, &label_font.clone().into())
+            .map(|(w, _)| w as f64)
+            .unwrap_or(8.0 * k * e.0.len() as f64);
+        let ew = sw + gap + tw + spacing;
+        if x + ew > w as f64 - 10.0 * k && rows.last().is_some_and(|r| !r.is_empty()) {
+            rows.push(Vec::new());
+            x = 10.0 * k;
+        }
+        if let Some(r) = rows.last_mut() {
+            r.push((x, i));
+        }
+        x += ew;
+    }
+    let strip_h = (title_h + rows.len() as f64 * row_h + 4.0 * k).round() as u32;
+    let (strip, plot) = root.split_vertically(strip_h);
+    let tw = strip
+        .estimate_text_size(&title, &title_font.clone().into())
+        .map(|(w, _)| w as f64)
+        .unwrap_or(0.0);
+    strip
+        .draw_text(
+            &title,
+            &title_font.color(&BLACK),
+            (((w as f64 - tw) / 2.0).max(0.0) as i32, (6.0 * k) as i32),
+        )
+        .map_err(err)?;
+    for (r, row) in rows.iter().enumerate() {
+        let cy = (title_h + (r as f64 + 0.5) * row_h) as i32;
+        for &(x0, i) in row {
+            let (label, color, dashed, filled) = legend[i];
+            let x0 = x0 as i32;
+            let l = sw as i32;
+            let line = ShapeStyle {
+                color,
+                filled: false,
+                stroke_width: px(2.0),
+            };
+            if filled {
+                strip
+                    .draw(&Rectangle::new(
+                        [(x0, cy - (5.0 * k) as i32), (x0 + l, cy + (5.0 * k) as i32)],
+                        color.filled(),
+                    ))
+                    .map_err(err)?;
+            } else if dashed {
+                for d in 0..3 {
+                    let a = x0 + d * l / 3;
+                    strip
+                        .draw(&PathElement::new(vec![(a, cy), (a + l / 5, cy)], line))
+                        .map_err(err)?;
+                }
+            } else {
+                strip
+                    .draw(&PathElement::new(vec![(x0, cy), (x0 + l, cy)], line))
+                    .map_err(err)?;
+            }
+            let th = strip
+                .estimate_text_size(label, &label_font.clone().into())
+                .map(|(_, h)| h as i32)
+                .unwrap_or(12);
+            strip
+                .draw_text(
+                    label,
+                    &label_font.color(&RGBColor(40, 40, 40)),
+                    (x0 + l + gap as i32, cy - th / 2),
+                )
+                .map_err(err)?;
+        }
+    }
+    let mut chart = ChartBuilder::on(&plot)
         .margin(px(10.0))
         .x_label_area_size(px(if small { 34.0 } else { 40.0 }))
         .y_label_area_size(px(if small { 42.0 } else { 56.0 }))
@@ -262,77 +357,6 @@ pub fn draw<DB: DrawingBackend>(
             )))
             .map_err(err)?;
     }
-
-    // Legend.
-    let entry = |color: RGBAColor, dashed: bool, filled: bool| {
-        move |(x, y): (i32, i32)| -> DynElement<'static, DB, (i32, i32)> {
-            let l = (18.0 * k) as i32;
-            if filled {
-                Rectangle::new(
-                    [(x, y - (5.0 * k) as i32), (x + l, y + (5.0 * k) as i32)],
-                    color.filled(),
-                )
-                .into_dyn()
-            } else if dashed {
-                PathElement::new(
-                    vec![(x, y), (x + l / 3, y)],
-                    ShapeStyle {
-                        color,
-                        filled: false,
-                        stroke_width: (2.0 * k) as u32,
-                    },
-                )
-                .into_dyn()
-            } else {
-                PathElement::new(
-                    vec![(x, y), (x + l, y)],
-                    ShapeStyle {
-                        color,
-                        filled: false,
-                        stroke_width: (2.0 * k) as u32,
-                    },
-                )
-                .into_dyn()
-            }
-        }
-    };
-    let legend: Vec<(&str, RGBAColor, bool, bool)> = {
-        let mut v = vec![
-            ("Vertical lower limit (sinking)", VERTICAL.to_rgba(), false, false),
-            (
-                "Horizontal lower limit (digging in)",
-                HORIZONTAL_LOWER.to_rgba(),
-                false,
-                false,
-            ),
-            (
-                "Horizontal upper limit (on the surface)",
-                HORIZONTAL_UPPER.to_rgba(),
-                false,
-                false,
-            ),
-            ("Mobile", MOBILE.mix(0.35), false, true),
-        ];
-        if extras.baseline.is_some() {
-            v.push(("Baseline (pinned)", BASELINE.to_rgba(), true, false));
-        }
-        v
-    };
-    for (label, color, dashed, filled) in legend {
-        chart
-            .draw_series(std::iter::empty::<Circle<(f64, f64), u32>>())
-            .map_err(err)?
-            .label(label)
-            .legend(entry(color, dashed, filled));
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(200, 200, 200))
-        .label_font(font(if small { 10.0 } else { 12.0 }))
-        .draw()
-        .map_err(err)?;
 
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     root.present().map_err(err)?;

@@ -99,8 +99,8 @@ pub fn NumberInput(state: AppState, key: &'static str, #[prop(optional)] compact
     }
 }
 
-/// A slider over a useful part of the field's range, with its value and unit beside it and a
-/// number box for exact entry (which takes the field's full range).
+/// A slider over a useful part of the field's range, with beside it the value in a number box
+/// for exact entry (which takes the field's full range) and the unit.
 #[component]
 pub fn Slider(
     state: AppState,
@@ -137,9 +137,9 @@ pub fn Slider(
                     prop:value=move || value().to_string()
                     on:input=on_input
                 />
-                <output for=id.clone() class="value">{move || format!("{} {}", fmt_num(value()), if f.unit == "-" { "" } else { f.unit })}</output>
+                <NumberInput state=state key=key compact=true/>
+                <span class="unit">{if f.unit == "-" { "" } else { f.unit }}</span>
             </div>
-            <NumberInput state=state key=key compact=true/>
         </div>
     }
 }

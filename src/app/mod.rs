@@ -80,9 +80,9 @@ pub fn App() -> impl IntoView {
                 <chart_view::ChartView state=state/>
                 <figures::Figures state=state/>
                 <breakdown::Breakdown state=state/>
+                <teach::Teach/>
             </section>
         </main>
-        <teach::Teach/>
         <footer>"Model: F.C. Holzhaus, MSc thesis, TU Delft 2021. Figures are the model's; see docs/validation.md for how they compare with the thesis."</footer>
     }
 }

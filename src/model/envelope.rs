@@ -286,12 +286,9 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
     let any = |p: f64| any_mobile(s, p, &grid, o.tolerance);
     let pitch_tol = 0.05;
-    let max_pitch = len.iter().rposition(|&l| l > 0.0).map(|k| {
-        if k + 1 < pitch.len() {
-            bisect(pitch[k], pitch[k + 1], true, pitch_tol, &mut |p| any(p))
-        } else {
-            pitch[k]
-        }
+    let max_pitch = len.iter().rposition(|&l| l > 0.0).map(|k| match pitch.get(k + 1) {
+        Some(&next) => bisect(pitch[k], next, true, pitch_tol, &mut |p| any(p)),
+        None => pitch[k],
     });
     let min_pitch = len.iter().position(|&l| l > 0.0).map(|k| {
         if k > 0 {
