@@ -70,26 +70,15 @@ fn check_reports_margins_failure_and_breakdown() {
 
 #[test]
 fn set_changes_the_result() {
-    let a = json(&mobility(&["check", "--pitch", "0", "--strength", "50"]));
-    let b = json(&mobility(&[
-        "check",
-        "--pitch",
-        "0",
-        "--strength",
-        "50",
-        "--set",
-        "current_speed_ms=1.5",
-    ]));
+    let check_at_50 = |extra: &[&str]| {
+        let mut args = vec!["check", "--pitch", "0", "--strength", "50"];
+        args.extend_from_slice(extra);
+        json(&mobility(&args))
+    };
+    let a = check_at_50(&[]);
+    let b = check_at_50(&["--set", "current_speed_ms=1.5"]);
     assert_ne!(a["horizontal_margin_kn"], b["horizontal_margin_kn"]);
-    let c = json(&mobility(&[
-        "check",
-        "--pitch",
-        "0",
-        "--strength",
-        "50",
-        "--set",
-        "soil=granular",
-    ]));
+    let c = check_at_50(&["--set", "soil=granular"]);
     assert_eq!(c["soil"], "granular");
 }
 
