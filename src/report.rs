@@ -103,21 +103,15 @@ pub fn figure_values(e: &Envelope) -> Vec<(String, Option<f64>)> {
     let n = e.strength_name;
     let u = e.strength_unit;
     let mut v = vec![
-        ("Maximum pitch [°]".to_string(), e.max_pitch_deg),
-        ("Minimum pitch [°]".to_string(), e.min_pitch_deg),
-        (
-            "Total operation area ratio [%]".to_string(),
-            Some(e.total_area_ratio_pct),
-        ),
-        (
-            "Effective operation area ratio [%]".to_string(),
-            Some(e.effective_area_ratio_pct),
-        ),
+        ("Max. pitch [°]".to_string(), e.max_pitch_deg),
+        ("Min. pitch [°]".to_string(), e.min_pitch_deg),
+        ("Total area ratio [%]".to_string(), Some(e.total_area_ratio_pct)),
+        ("Effective area ratio [%]".to_string(), Some(e.effective_area_ratio_pct)),
     ];
     for (k, shown) in [("0", "0°"), ("5", "+5°"), ("-5", "−5°")] {
         let r = e.needed.get(k).copied().flatten();
-        v.push((format!("{n} needed min at {shown} [{u}]"), r.map(|x| x[0])));
-        v.push((format!("{n} needed max at {shown} [{u}]"), r.map(|x| x[1])));
+        v.push((format!("{n} needed, min at {shown} [{u}]"), r.map(|x| x[0])));
+        v.push((format!("{n} needed, max at {shown} [{u}]"), r.map(|x| x[1])));
     }
     v
 }

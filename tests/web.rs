@@ -95,7 +95,7 @@ async fn the_chart_is_drawn_and_the_figures_filled() {
     let (host, _h) = mount();
     pause(300).await;
     let fig = q(&host, "#figures").text_content().unwrap_or_default();
-    assert!(fig.contains("Maximum pitch") && fig.contains("Su needed"), "{fig}");
+    assert!(fig.contains("Max. pitch") && fig.contains("Su needed"), "{fig}");
     let w = web_sys::window().expect("window");
     let first = js_sys::Reflect::get(&w, &"__mobilityFirstChart".into()).expect("get");
     assert!(first.as_f64().is_some(), "no chart drawn");

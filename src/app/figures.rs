@@ -22,7 +22,7 @@ pub fn Figures(state: AppState) -> impl IntoView {
             <table id="figures">
                 <thead>
                     <tr>
-                        <th scope="col">"Figure"</th>
+                        <th scope="col">"Figure (Tables 7.2, 7.14)"</th>
                         <Show when=pinned><th scope="col">"Baseline"</th></Show>
                         <th scope="col">"Now"</th>
                         <Show when=pinned><th scope="col">"Difference"</th></Show>
