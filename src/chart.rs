@@ -372,12 +372,15 @@ pub fn draw<DB: DrawingBackend>(
 }
 
 /// The breakdown's element chart: along the track (element 1 at the front), the traction of
-/// each element (bars, kN) and its penetration depth (line, cm, right axis), for one track.
+/// each element (bars, kN) and how far its grouser is in (line, cm, right axis: the depth of
+/// eq. 4.20 between 0 and the grouser height), for one track.
 pub fn draw_elements<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     track: &crate::model::stability::TrackReport,
+    grouser_height_m: f64,
     scale: f64,
 ) -> Result<(), String> {
+    let pen = |d: f64| 100.0 * d.clamp(0.0, grouser_height_m.max(0.0));
     let k = if scale > 0.0 { scale } else { 1.0 };
     let px = |v: f64| (v * k).round().max(1.0) as u32;
     root.fill(&WHITE).map_err(err)?;
@@ -392,7 +395,7 @@ pub fn draw_elements<DB: DrawingBackend>(
     let dmax = track
         .elements
         .iter()
-        .map(|e| e.depth_m.max(0.0) * 100.0)
+        .map(|e| pen(e.depth_m))
         .fold(0.0, f64::max)
         .max(1.0)
         * 1.1;
@@ -422,7 +425,8 @@ pub fn draw_elements<DB: DrawingBackend>(
         .map_err(err)?;
     chart
         .configure_secondary_axes()
-        .y_desc("Penetration [cm]")
+        .y_desc("Grouser in [cm]")
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .label_style(font(10.0))
         .axis_desc_style(font(11.0))
         .draw()
@@ -440,10 +444,7 @@ pub fn draw_elements<DB: DrawingBackend>(
         .map_err(err)?;
     chart
         .draw_secondary_series(LineSeries::new(
-            track
-                .elements
-                .iter()
-                .map(|e| (e.index as f64, (e.depth_m * 100.0).clamp(0.0, dmax))),
+            track.elements.iter().map(|e| (e.index as f64, pen(e.depth_m))),
             ShapeStyle {
                 color: VERTICAL.to_rgba(),
                 filled: false,
@@ -504,9 +505,9 @@ mod tests {
         let mut out = String::new();
         {
             let root = SVGBackend::with_string(&mut out, (600, 220)).into_drawing_area();
-            draw_elements(&root, &r.breakdown.tracks[0], 1.0).unwrap();
+            draw_elements(&root, &r.breakdown.tracks[0], r.breakdown.grouser_height_m, 1.0).unwrap();
         }
-        assert!(out.contains("Element (1 = front)") && out.contains("Penetration [cm]"));
+        assert!(out.contains("Element (1 = front)") && out.contains("Grouser in [cm]"));
     }
 
     #[test]

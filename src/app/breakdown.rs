@@ -152,7 +152,7 @@ pub fn Breakdown(state: AppState) -> impl IntoView {
                 aria-label="Traction and penetration depth per element along the governing track"
             ></canvas>
             <p class="modes" class:hidden=move || state.selected.with(|s| s.is_none())>
-                "Bars: traction per element, blue where the grouser is in the soil (modes 1 and 3), green where it stays on top (mode 4, flat belt). Yellow line: penetration depth (eq. 4.20)."
+                "Bars: traction per element, blue where the grouser is in the soil (modes 1 and 3), green where it stays on top (mode 4, flat belt). Yellow line: how far the grouser is in, from the penetration depth of eq. 4.20 up to the grouser height."
             </p>
         </section>
     }

@@ -57,7 +57,7 @@ pub fn draw(state: AppState) {
                 .iter()
                 .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn));
             if let Some(t) = t {
-                let _ = chart::draw_elements(&root, t, dpr);
+                let _ = chart::draw_elements(&root, t, report.breakdown.grouser_height_m, dpr);
             }
         }
     }

@@ -414,6 +414,8 @@ pub struct Breakdown {
     pub soil: SoilReport,
     pub residual_element: usize,
     pub element_length_m: f64,
+    /// Grouser height h [m]: a grouser is in at most this far (0 for a flat belt).
+    pub grouser_height_m: f64,
     /// Total required force F_req [kN], both tracks (MODEL-NOTES §6).
     pub required_force_kn: f64,
     pub tracks: Vec<TrackReport>,
@@ -524,6 +526,11 @@ impl PitchCase<'_> {
                 },
                 residual_element: self.residual_element,
                 element_length_m: self.geometry.length_m,
+                grouser_height_m: if self.geometry.flat {
+                    0.0
+                } else {
+                    self.geometry.grouser_height_m
+                },
                 required_force_kn: required_total,
                 tracks,
             },
