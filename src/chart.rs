@@ -6,6 +6,7 @@
 use crate::model::envelope::{Envelope, Governing};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// Colour of the vertical lower limit (sinking).
 pub const VERTICAL: RGBColor = RGBColor(214, 160, 0);
@@ -240,15 +241,11 @@ pub fn draw<DB: DrawingBackend>(
     }
     let strip_h = (title_h + rows.len() as f64 * row_h + 4.0 * k).round() as u32;
     let (strip, plot) = root.split_vertically(strip_h);
-    let tw = strip
-        .estimate_text_size(&title, &title_font.clone().into())
-        .map(|(w, _)| w as f64)
-        .unwrap_or(0.0);
     strip
         .draw_text(
             &title,
-            &title_font.color(&BLACK),
-            (((w as f64 - tw) / 2.0).max(0.0) as i32, (6.0 * k) as i32),
+            &title_font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
+            ((w / 2) as i32, (6.0 * k) as i32),
         )
         .map_err(err)?;
     for (r, row) in rows.iter().enumerate() {
@@ -281,15 +278,13 @@ pub fn draw<DB: DrawingBackend>(
                     .draw(&PathElement::new(vec![(x0, cy), (x0 + l, cy)], line))
                     .map_err(err)?;
             }
-            let th = strip
-                .estimate_text_size(label, &label_font.clone().into())
-                .map(|(_, h)| h as i32)
-                .unwrap_or(12);
             strip
                 .draw_text(
                     label,
-                    &label_font.color(&RGBColor(40, 40, 40)),
-                    (x0 + l + gap as i32, cy - th / 2),
+                    &label_font
+                        .color(&RGBColor(40, 40, 40))
+                        .pos(Pos::new(HPos::Left, VPos::Center)),
+                    (x0 + l + gap as i32, cy),
                 )
                 .map_err(err)?;
         }
