@@ -74,8 +74,8 @@ pub fn ShareBar(state: AppState) -> impl IntoView {
             }/>
             <div class="buttons">
                 <button id="download-json" on:click=download_json>"Download scenario (JSON)"</button>
-                <label class="button" for="upload-json">"Upload scenario (JSON)"</label>
                 <input id="upload-json" class="visually-hidden" type="file" accept="application/json,.json" on:change=upload/>
+                <label class="button" for="upload-json">"Upload scenario (JSON)"</label>
                 <button id="download-csv" on:click=download_csv>"Curves (CSV)"</button>
                 <button id="download-png" on:click=download_png>"Chart (PNG)"</button>
             </div>
