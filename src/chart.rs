@@ -147,9 +147,30 @@ fn governing(env: &Envelope) -> (Vec<bool>, Vec<bool>, Vec<bool>) {
 fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: RGBAColor) -> Result<(), String> {
     let cols: Vec<(f64, &Vec<[f64; 2]>)> = env.pitch_deg.iter().copied().zip(env.mobile.iter()).collect();
     let mut polys: Vec<Vec<(f64, f64)>> = Vec::new();
+    // Runs of neighbouring pitches with one interval each make one polygon (one fill instead of
+    // one per pitch: fewer canvas calls per frame).
+    let mut run: Vec<(f64, [f64; 2])> = Vec::new();
+    let flush = |run: &mut Vec<(f64, [f64; 2])>, polys: &mut Vec<Vec<(f64, f64)>>| {
+        if run.len() >= 2 {
+            let mut poly: Vec<(f64, f64)> = run.iter().map(|(p, iv)| (*p, iv[0])).collect();
+            poly.extend(run.iter().rev().map(|(p, iv)| (*p, iv[1])));
+            polys.push(poly);
+        }
+        run.clear();
+    };
+    for (p, m) in &cols {
+        match m.as_slice() {
+            [iv] => run.push((*p, *iv)),
+            _ => flush(&mut run, &mut polys),
+        }
+    }
+    flush(&mut run, &mut polys);
     let column = |x0: f64, x1: f64, iv: &[f64; 2]| vec![(x0, iv[0]), (x1, iv[0]), (x1, iv[1]), (x0, iv[1])];
     for w in cols.windows(2) {
         let ((p0, m0), (p1, m1)) = (w[0], w[1]);
+        if m0.len() == 1 && m1.len() == 1 {
+            continue; // inside a run
+        }
         if !m0.is_empty() && m0.len() == m1.len() {
             for (a, b) in m0.iter().zip(m1.iter()) {
                 polys.push(vec![(p0, a[0]), (p1, b[0]), (p1, b[1]), (p0, a[1])]);
