@@ -184,10 +184,10 @@ try {
     check('the breakdown lists per-track rows', rows >= 10, `${rows}`);
   }
 
-  // --- Speed: 60 slider updates, each waited for ---
+  // --- Speed: 150 slider updates, each waited for ---
   const t0 = await frames(page);
   await page.focus('#sl-roll_deg');
-  for (let i = 0; i < 60; i += 1) {
+  for (let i = 0; i < 150; i += 1) {
     const n = await frames(page);
     await page.keyboard.press(i % 20 < 10 ? 'ArrowRight' : 'ArrowLeft');
     await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
@@ -215,7 +215,9 @@ Measured by the end-to-end test (\`node tests/e2e/e2e.mjs\`, run by \`bash scrip
 the release build in headless Chromium ${version} (1280×800, device pixel ratio 1), ${new Date().toISOString().slice(0, 10)}:
 ${timings.length} roll-slider updates by keyboard, each waited for. "Input to drawn" runs from the
 input event's time stamp to the end of drawing: in the same task when the app is idle,
-otherwise at the next animation frame with the latest input (stale states are dropped).
+otherwise at the next animation frame with the latest input (stale states are dropped). The
+machine is a 2-core virtual machine: the 95th percentile moves from run to run with its load
+(11–20 ms seen on the same build), the median much less.
 
 | | Median | 95th percentile | Goal |
 |---|---:|---:|---|
