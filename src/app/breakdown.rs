@@ -91,18 +91,9 @@ pub fn Breakdown(state: AppState) -> impl IntoView {
             let l = &r.breakdown.loads;
             let verdict = if r.mobile { "mobile".to_string() } else { failure_text(r.failure).to_string() };
             let sides: Vec<&'static str> = r.breakdown.tracks.iter().map(|t| t.side).collect();
-            let governing = r
-                .breakdown
-                .tracks
-                .iter()
-                .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn))
-                .map(|t| t.side)
-                .unwrap_or("port");
-            let modes = r
-                .breakdown
-                .tracks
-                .iter()
-                .find(|t| t.side == governing)
+            let governing_track = r.breakdown.governing_track();
+            let governing = governing_track.map(|t| t.side).unwrap_or("port");
+            let modes = governing_track
                 .map(|t| {
                     let mut counts: Vec<(&'static str, usize)> = Vec::new();
                     for e in &t.elements {

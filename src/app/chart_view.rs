@@ -51,11 +51,7 @@ pub fn draw(state: AppState) {
         if let Some(backend) = CanvasBackend::with_canvas_object(canvas) {
             let root = backend.into_drawing_area();
             // The weaker track is the one that governs; show it.
-            let t = report
-                .breakdown
-                .tracks
-                .iter()
-                .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn));
+            let t = report.breakdown.governing_track();
             if let Some(t) = t {
                 let _ = chart::draw_elements(&root, t, report.breakdown.grouser_height_m, dpr);
             }

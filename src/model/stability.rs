@@ -263,14 +263,13 @@ impl<'a> PitchCase<'a> {
         }
         // Resistances (§4.1.4).
         let t = &s.tracks;
-        let flat = t.flat_track || t.grouser_height_m <= 0.0;
         let res = resistance::resistances(&ResistanceInput {
             normal_kn: n,
             track_length_m: t.track_length_m,
             track_width_m: t.track_width_m,
             e_modulus_kpa: soil.e_modulus_kpa,
             poisson: s.soil.poisson,
-            grouser_height_m: if flat { 0.0 } else { t.grouser_height_m },
+            grouser_height_m: self.geometry.grouser_depth_limit_m(),
             slip_ratio: s.environment.slip_ratio,
             initial_settlement_m: df,
             gamma: soil.gamma,
@@ -421,6 +420,15 @@ pub struct Breakdown {
     pub tracks: Vec<TrackReport>,
 }
 
+impl Breakdown {
+    /// The track with the smaller horizontal margin: the one that governs slipping (§6.4).
+    pub fn governing_track(&self) -> Option<&TrackReport> {
+        self.tracks
+            .iter()
+            .min_by(|a, b| a.horizontal_margin_kn.total_cmp(&b.horizontal_margin_kn))
+    }
+}
+
 /// A point, explained: the `mobility check` output.
 #[derive(Clone, Debug, Serialize)]
 pub struct PointReport {
@@ -526,11 +534,7 @@ impl PitchCase<'_> {
                 },
                 residual_element: self.residual_element,
                 element_length_m: self.geometry.length_m,
-                grouser_height_m: if self.geometry.flat {
-                    0.0
-                } else {
-                    self.geometry.grouser_height_m
-                },
+                grouser_height_m: self.geometry.grouser_depth_limit_m(),
                 required_force_kn: required_total,
                 tracks,
             },

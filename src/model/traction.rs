@@ -61,6 +61,22 @@ pub struct ElementGeometry {
     pub flat: bool,
 }
 
+impl ElementGeometry {
+    /// A flat belt: no grousers, or grousers of no height.
+    pub fn is_flat(&self) -> bool {
+        self.flat || self.grouser_height_m <= 0.0
+    }
+
+    /// How far a grouser can go in [m]: its height, 0 for a flat belt.
+    pub fn grouser_depth_limit_m(&self) -> f64 {
+        if self.is_flat() {
+            0.0
+        } else {
+            self.grouser_height_m
+        }
+    }
+}
+
 /// The outcome for one element.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ElementTraction {
@@ -82,7 +98,6 @@ pub fn element_traction(
     contact: f64,
     residual: bool,
 ) -> ElementTraction {
-    let flat = g.flat || g.grouser_height_m <= 0.0;
     if normal_kn <= 0.0 || contact <= 0.0 {
         return ElementTraction {
             mode: ShearMode::NoContact,
@@ -91,7 +106,7 @@ pub fn element_traction(
             traction_kn: 0.0,
         };
     }
-    if flat {
+    if g.is_flat() {
         let p = normal_kn / (g.length_m * g.width_m);
         let t = match soil.kind {
             // §5.1, eq. 5.1/5.2: friction σ'·tan δ integrated over the element.
