@@ -151,7 +151,8 @@ pub struct Soil {
     pub sensitivity: f64,
     /// Cohesive: shear displacement before residual strength j_residual [m] (eq. 2.10).
     pub residual_displacement_m: f64,
-    /// Cohesive: first element (from the front, 1-based) at residual strength;
+    /// Cohesive: N_res, the elements counted from the front that keep the peak strength (the
+    /// thesis's n_e); the ones behind them are at residual strength (MODEL-NOTES §4).
     /// 0 = from eq. 2.10 with the slip ratio.
     pub residual_element: u32,
     /// Cohesive: adhesion factor curve α(Su).

@@ -108,13 +108,17 @@ fn eccentricity_beyond_half_the_track_sinks() {
 
 #[test]
 fn downhill_needs_braking() {
-    // Steep downhill, tool off: F_req < 0, the check is on |F_req| (MODEL-NOTES §6).
+    // Steep downhill, tool off: F_op < 0, the tracks brake it; eq. 5.38 with the resistances
+    // still on the demand side: F_eff = traction − ΣR − |F_op| (MODEL-NOTES §6).
     let mut s = presets::granular();
     s.tool.active = false;
     let r = check(&s, -35.0, 50.0).unwrap();
-    assert!(r.breakdown.required_force_kn < 0.0);
+    assert!(r.breakdown.operational_force_kn < 0.0);
     let t = &r.breakdown.tracks[0];
-    assert!((t.horizontal_margin_kn - (t.traction_kn - t.required_kn.abs())).abs() < 1e-9);
+    assert!(t.operational_kn < 0.0 && t.resistance_total_kn > 0.0);
+    let demand = t.resistance_total_kn + t.operational_kn.abs();
+    assert!((t.required_kn - demand).abs() < 1e-9);
+    assert!((t.horizontal_margin_kn - (t.traction_kn - demand)).abs() < 1e-9);
 }
 
 #[test]

@@ -36,7 +36,8 @@ pub struct TrackLoad {
     pub normal_kn: f64,
     /// Eccentricity along the track e_L = (M_y/2)/N_track [m], > 0 towards the front.
     pub ecc_along_m: f64,
-    /// Eccentricity across the track e_B = (M_x/2)/N_track [m] (§6.2: half of M_x per track).
+    /// Eccentricity across the track e_B = M_x,track/N_track [m], with the track's own lateral
+    /// moment M_x,track = M_x·B²/(2(3D² + B²)) (MODEL-NOTES §2, see [`split_tracks`]).
     pub ecc_across_m: f64,
 }
 
@@ -127,20 +128,27 @@ impl Loads {
     }
 }
 
-/// Eq. 4.13: the normal force on each track from the double-track inertia
-/// I_x = L·((D+B)³ − (D−B)³)/12 = L·B·(3D² + B²)/6. With the pressure N/A + M_x·y/I_x over both
-/// tracks, track i at y = ±D/2 carries N/2 ± M_x·(D/2·B·L)/I_x = N/2 ± M_x·3D/(3D² + B²).
-/// Each track keeps half of M_x and half of M_y as its own moments (§6.2).
-fn split_tracks(s: &Scenario, normal: f64, m_x: f64, m_y: f64) -> [TrackLoad; 2] {
+/// Eq. 4.12/4.13: integrate the linear pressure p = N/A + M_y·x/I_y + M_x·y/I_x of the
+/// double-track system (A = 2BL, I_x = L·B·(3D² + B²)/6) over each track (MODEL-NOTES §2):
+///
+/// * normal force: track i at y = ±D/2 carries N/2 ± M_x·(D/2·B·L)/I_x = N/2 ± M_x·3D/(3D² + B²);
+/// * own along-track moment: M_y/2 (eq. 4.14 = ½ of eq. 4.12, the "half" of §6.2);
+/// * own lateral moment: ∫p·(y − D/2)dA = M_x·(L·B³/12)/I_x = M_x·B²/(2(3D² + B²)).
+///
+/// MODEL-NOTES §2 (corrected): the §6.2 sentence "half the momental force over the double-track
+/// system" is not read as M_x/2 per track, which would count M_x twice (once in the load
+/// transfer and once per track) and make any roll of 10–15° fail.
+pub fn split_tracks(s: &Scenario, normal: f64, m_x: f64, m_y: f64) -> [TrackLoad; 2] {
     let d = s.tracks.track_spacing_m;
     let b = s.tracks.track_width_m;
     let shift = m_x * 3.0 * d / (3.0 * d * d + b * b);
+    let own_m_x = m_x * b * b / (2.0 * (3.0 * d * d + b * b));
     let one = |n: f64| {
         if n > 0.0 {
             TrackLoad {
                 normal_kn: n,
                 ecc_along_m: 0.5 * m_y / n,
-                ecc_across_m: 0.5 * m_x / n,
+                ecc_across_m: own_m_x / n,
             }
         } else {
             TrackLoad {
@@ -323,6 +331,29 @@ mod tests {
         assert!((l.m_x_knm - 136.28).abs() < 0.01, "{}", l.m_x_knm);
         assert!((l.tracks[1].normal_kn - (193.22 + 41.93)).abs() < 0.02);
         assert!((l.tracks[0].normal_kn - (193.22 - 41.93)).abs() < 0.02);
+        // Own lateral moment M_x·B²/(2(3D² + B²)) = 136.28·2.25/58.5 = 5.2415 kNm (MODEL-NOTES §2),
+        // not M_x/2 = 68.14: e_B = 5.2415/235.15 = 0.02229 m on the starboard track.
+        let e1 = l.tracks[1].ecc_across_m;
+        assert!((e1 * l.tracks[1].normal_kn - 5.2415).abs() < 0.001, "{e1}");
+        assert!((e1 - 0.022_29).abs() < 1e-4, "{e1}");
+    }
+
+    #[test]
+    fn track_moments_add_up_to_the_system_moment() {
+        // Σ over both tracks of (own moment + N_i·y_i) = M_x: the pressure integrated again.
+        let mut s = level(presets::granular());
+        s.environment.roll_deg = 12.0;
+        s.trencher.cog_z_m = 2.5;
+        let l = Loads::new(&s, 3.0);
+        let d = s.tracks.track_spacing_m;
+        let back: f64 = l.tracks[1].ecc_across_m * l.tracks[1].normal_kn
+            + l.tracks[0].ecc_across_m * l.tracks[0].normal_kn
+            + 0.5 * d * (l.tracks[1].normal_kn - l.tracks[0].normal_kn);
+        assert!(
+            (back - l.m_x_knm).abs() < 1e-9 * l.m_x_knm.abs().max(1.0),
+            "{back} vs {}",
+            l.m_x_knm
+        );
     }
 
     #[test]

@@ -99,6 +99,9 @@ pub struct SoilState {
     pub residual_su_kpa: f64,
     /// Adhesion factor α [-] (eq. 2.2) at the peak Su.
     pub alpha: f64,
+    /// Adhesion factor at the residual strength, α(Su_r) [-]: behind the first N_res
+    /// elements the adhesion is α(Su_r)·Su_r (MODEL-NOTES §4, §7.1.1).
+    pub residual_alpha: f64,
     /// Internal friction angle φ [rad] (0 in clay).
     pub phi: f64,
     pub tan_phi: f64,
@@ -151,6 +154,10 @@ impl SoilState {
             }
             SoilKind::Granular => (0.0, 0.0, 0.0, friction_angle_deg(strength).to_radians()),
         };
+        let residual_alpha = match s.kind {
+            SoilKind::Cohesive => adhesion_factor(s.adhesion, residual),
+            SoilKind::Granular => 0.0,
+        };
         let tan_phi = phi.tan();
         let tan_delta = (2.0 / 3.0 * phi).tan();
         let kp = bearing::passive_coefficient(phi);
@@ -198,6 +205,7 @@ impl SoilState {
             cohesion_kpa: cohesion,
             residual_su_kpa: residual,
             alpha,
+            residual_alpha,
             phi,
             tan_phi,
             tan_delta,
@@ -211,6 +219,18 @@ impl SoilState {
             e_modulus_kpa: e_mod,
             strip_capacity0_kpa: strip0,
             strip_capacity_per_m: strip_per_m,
+        }
+    }
+
+    /// The acting undrained strength Su [kPa] and track–soil adhesion α·Su [kPa] of an
+    /// element: peak for the first N_res elements, residual Su_r = Su/S_t behind them with the
+    /// adhesion factor taken at Su_r, α(Su_r)·Su_r (eq. 2.2, 2.6; MODEL-NOTES §4: §7.1.1's
+    /// "greater adhesion forces caused by smaller undrained shear strengths").
+    pub fn acting_su_kpa(&self, residual: bool) -> (f64, f64) {
+        if residual {
+            (self.residual_su_kpa, self.residual_alpha * self.residual_su_kpa)
+        } else {
+            (self.cohesion_kpa, self.alpha * self.cohesion_kpa)
         }
     }
 
@@ -235,6 +255,21 @@ mod tests {
         // API 1974: 50 kPa is halfway between 25 (α=1) and 75 (α=0.5) → 0.75.
         assert!((adhesion_factor(AdhesionModel::Api1974, 50.0) - 0.75).abs() < 1e-12);
         assert_eq!(adhesion_factor(AdhesionModel::Api1974, 100.0), 0.5);
+    }
+
+    #[test]
+    fn residual_adhesion_is_taken_at_the_residual_strength() {
+        // Su 80, S_t 2 (Chen α = 1 − Su/110): peak α·Su = (1 − 80/110)·80 = 21.818 kPa;
+        // residual Su_r = 40, α(40) = 1 − 40/110 = 0.63636, α·Su_r = 25.455 kPa — larger than
+        // the peak adhesion, as §7.1.1 says (not α(80)·40 = 10.909).
+        let mut s = presets::cohesive();
+        s.soil.adhesion = AdhesionModel::ChenLinear;
+        s.soil.sensitivity = 2.0;
+        let st = SoilState::new(&s, 80.0);
+        let (su, a) = st.acting_su_kpa(false);
+        assert!((su - 80.0).abs() < 1e-12 && (a - 21.818_18).abs() < 1e-4, "{a}");
+        let (su, a) = st.acting_su_kpa(true);
+        assert!((su - 40.0).abs() < 1e-12 && (a - 25.454_55).abs() < 1e-4, "{a}");
     }
 
     #[test]

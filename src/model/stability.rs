@@ -77,7 +77,8 @@ pub struct PitchCase<'a> {
     pub loads: Loads,
     pub tracks: [TrackCase; 2],
     pub geometry: ElementGeometry,
-    /// First element (1-based, from the front) at residual strength (eq. 2.10).
+    /// N_res: the elements counted from the front that keep the peak strength (eq. 2.10);
+    /// the ones behind them are at residual strength (see [`PitchCase::is_residual`]).
     pub residual_element: usize,
     pub tipping: bool,
     /// Both tracks carry identical loads.
@@ -95,21 +96,24 @@ pub fn element_count(track_length_m: f64, element_length_m: f64) -> usize {
     }
 }
 
-/// Eq. 2.10: N_res = max(1, ⌈j_residual/(L_element·i)⌉), or the direct input when it is > 0;
-/// with i = 0 the soil never reaches residual strength (n + 1).
+/// Eq. 2.10: the number of elements, counted from the front, that keep the peak strength,
+/// N_res = max(1, ⌈j_residual/(L_element·i)⌉), or the direct input when it is > 0; the elements
+/// behind them are at residual strength (MODEL-NOTES §4, corrected: the residual strength
+/// starts behind the first N_res elements, not at element N_res). With i = 0 the soil never
+/// reaches residual strength (N_res = n).
 pub fn residual_element(s: &Scenario, element_length_m: f64, n: usize) -> usize {
     if s.soil.residual_element > 0 {
         return s.soil.residual_element as usize;
     }
     let i = s.environment.slip_ratio;
     if i <= 0.0 {
-        return n + 1;
+        return n;
     }
     let r = (s.soil.residual_displacement_m / (element_length_m * i)).ceil();
     if r.is_finite() {
-        r.clamp(1.0, (n + 1) as f64) as usize
+        r.clamp(1.0, n.max(1) as f64) as usize
     } else {
-        n + 1
+        n
     }
 }
 
@@ -167,6 +171,12 @@ impl<'a> PitchCase<'a> {
             geometry,
             tipping,
         }
+    }
+
+    /// Element `j` (0-based from the front) shears at residual strength: clay, behind the
+    /// first N_res elements (MODEL-NOTES §4).
+    pub fn is_residual(&self, soil: &SoilState, j: usize) -> bool {
+        soil.kind == SoilKind::Cohesive && j >= self.residual_element
     }
 
     /// The two margins and the failure mode at one soil strength.
@@ -250,7 +260,7 @@ impl<'a> PitchCase<'a> {
         let mut penetrated = 0usize;
         let mut touching = 0usize;
         for (j, el) in tc.elements.iter().enumerate() {
-            let residual = soil.kind == SoilKind::Cohesive && j + 1 >= self.residual_element;
+            let residual = self.is_residual(soil, j);
             let et = element_traction(&self.geometry, soil, el.normal_kn, el.contact, residual);
             traction += et.traction_kn;
             if et.mode != ShearMode::NoContact {
@@ -277,16 +287,23 @@ impl<'a> PitchCase<'a> {
             cohesion_kpa: soil.cohesion_kpa,
             max_sinkage_m: s.trencher.body_height_m,
         });
-        // Required force (MODEL-NOTES §6): half the external force plus own resistances.
-        let required = 0.5 * self.loads.external_along_kn + res.total_kn();
+        // Eq. 5.38, F_eff = F_traction − ΣF_resistances − ΣF_operational, as printed
+        // (MODEL-NOTES §6, corrected): the operational force (this track's half of
+        // F_cut,hor + extra + current x + W·sin(pitch)) turns negative downhill, where the
+        // tracks must brake it, so it enters as |F_op|; the resistances oppose the motion in
+        // both cases and always stay on the demand side. (An earlier reading, traction ≥
+        // |F_op + ΣR|, let the resistances help braking.)
+        let operational = 0.5 * self.loads.external_along_kn;
+        let required = res.total_kn() + operational.abs();
         TrackOutcome {
             bearing_capacity_kpa: q_b,
             capacity_kn: capacity,
             vertical_margin_kn: capacity - n,
             traction_kn: traction,
             resistances: res,
+            operational_kn: operational,
             required_kn: required,
-            horizontal_margin_kn: traction - required.abs(),
+            horizontal_margin_kn: traction - required,
             penetrated,
             touching,
         }
@@ -301,8 +318,12 @@ pub struct TrackOutcome {
     pub vertical_margin_kn: f64,
     pub traction_kn: f64,
     pub resistances: Resistances,
-    /// This track's share of F_req [kN] (negative: it must brake).
+    /// This track's share of the operational force F_op [kN] (eq. 5.38; negative downhill:
+    /// the track must brake it).
+    pub operational_kn: f64,
+    /// The traction this track must deliver, ΣR + |F_op| [kN] (eq. 5.38, MODEL-NOTES §6).
     pub required_kn: f64,
+    /// F_eff = traction − required [kN] (eq. 5.38).
     pub horizontal_margin_kn: f64,
     pub penetrated: usize,
     pub touching: usize,
@@ -370,6 +391,9 @@ pub struct TrackReport {
     pub traction_kn: f64,
     pub resistances: Resistances,
     pub resistance_total_kn: f64,
+    /// This track's share of the operational force F_op [kN] (negative downhill: braking).
+    pub operational_kn: f64,
+    /// ΣR + |F_op| [kN] for this track (eq. 5.38, MODEL-NOTES §6).
     pub required_kn: f64,
     pub horizontal_margin_kn: f64,
     pub elements: Vec<ElementReport>,
@@ -415,7 +439,11 @@ pub struct Breakdown {
     pub element_length_m: f64,
     /// Grouser height h [m]: a grouser is in at most this far (0 for a flat belt).
     pub grouser_height_m: f64,
-    /// Total required force F_req [kN], both tracks (MODEL-NOTES §6).
+    /// The operational force ΣF_operational of eq. 5.38 [kN], both tracks: F_cut,hor + extra
+    /// + current x + W·sin(pitch); negative downhill, where the tracks must brake it.
+    pub operational_force_kn: f64,
+    /// The traction both tracks must deliver, ΣR + |ΣF_operational| [kN] (eq. 5.38,
+    /// MODEL-NOTES §6).
     pub required_force_kn: f64,
     pub tracks: Vec<TrackReport>,
 }
@@ -459,7 +487,7 @@ impl PitchCase<'_> {
                     x_m: el.x_m,
                     normal_kn: el.normal_kn,
                     contact: el.contact,
-                    residual: soil.kind == SoilKind::Cohesive && j + 1 >= self.residual_element,
+                    residual: self.is_residual(soil, j),
                     mode: et.mode,
                     mode_label: et.mode.label(soil.kind),
                     pressure_kpa: et.pressure_kpa,
@@ -485,6 +513,7 @@ impl PitchCase<'_> {
                 traction_kn: o.traction_kn,
                 resistances: o.resistances,
                 resistance_total_kn: o.resistances.total_kn(),
+                operational_kn: o.operational_kn,
                 required_kn: o.required_kn,
                 horizontal_margin_kn: o.horizontal_margin_kn,
                 elements,
@@ -496,7 +525,7 @@ impl PitchCase<'_> {
         } else {
             combine(&outcomes[0], &outcomes[1])
         };
-        let required_total = l.external_along_kn + outcomes.iter().map(|o| o.resistances.total_kn()).sum::<f64>();
+        let required_total = l.external_along_kn.abs() + outcomes.iter().map(|o| o.resistances.total_kn()).sum::<f64>();
         PointReport {
             soil: soil.kind,
             pitch_deg: self.pitch_deg,
@@ -535,6 +564,7 @@ impl PitchCase<'_> {
                 residual_element: self.residual_element,
                 element_length_m: self.geometry.length_m,
                 grouser_height_m: self.geometry.grouser_depth_limit_m(),
+                operational_force_kn: l.external_along_kn,
                 required_force_kn: required_total,
                 tracks,
             },
@@ -558,9 +588,59 @@ mod tests {
         s.soil.residual_displacement_m = 0.6;
         assert_eq!(residual_element(&s, 0.2, 30), 15);
         s.environment.slip_ratio = 0.0;
-        assert_eq!(residual_element(&s, 0.2, 30), 31);
+        assert_eq!(residual_element(&s, 0.2, 30), 30);
         s.soil.residual_element = 7;
         assert_eq!(residual_element(&s, 0.2, 30), 7);
+    }
+
+    #[test]
+    fn residual_strength_starts_behind_the_first_n_res_elements() {
+        // N_res = 1 (Table 7.9's n_e = 1): element 1 keeps the peak, elements 2… are residual.
+        // Level, tool off, S_t = 4, Su 60 on the CS4 elements: the front element's traction is
+        // A_g·α(60)·60·contact and the second's A_g·α(15)·15 (MODEL-NOTES §4).
+        let mut s = presets::cohesive();
+        s.soil.sensitivity = 4.0;
+        s.soil.residual_element = 1;
+        s.tool.active = false;
+        let pc = PitchCase::new(&s, 0.0);
+        let soil = SoilState::new(&s, 60.0);
+        let r = pc.explain(&soil);
+        let els = &r.breakdown.tracks[0].elements;
+        assert!(!els[0].residual && els[1].residual && els[els.len() - 1].residual);
+        let ag = s.tracks.grouser_length_m * s.tracks.track_width_m;
+        let peak = ag * (1.0 - 60.0 / 110.0) * 60.0;
+        let resid = ag * (1.0 - 15.0 / 110.0) * 15.0;
+        for (k, want) in [(0, peak), (1, resid)] {
+            if els[k].mode == ShearMode::Surface {
+                assert!((els[k].traction_kn - want * els[k].contact).abs() < 1e-9, "element {k}");
+            }
+        }
+        // S_t = 1: the same with any N_res.
+        s.soil.sensitivity = 1.0;
+        let a = PitchCase::new(&s, 0.0).margins(&SoilState::new(&s, 60.0));
+        s.soil.residual_element = 20;
+        let b = PitchCase::new(&s, 0.0).margins(&SoilState::new(&s, 60.0));
+        assert_eq!(a, b);
+    }
+
+    #[test]
+    fn eq_5_38_keeps_the_resistances_on_the_demand_side() {
+        // Downhill the operational force turns negative and is braked: F_eff = T − ΣR − |F_op|.
+        // Uphill F_eff = T − ΣR − F_op. The old reading T − |F_op + ΣR| would differ by 2ΣR
+        // downhill (MODEL-NOTES §6).
+        let mut s = presets::granular();
+        s.tool.active = false;
+        for pitch in [-25.0, 15.0] {
+            let pc = PitchCase::new(&s, pitch);
+            let soil = SoilState::new(&s, 40.0);
+            let t = &pc.explain(&soil).breakdown.tracks[0];
+            // W·sin(pitch)/2 per track, nothing else operational here.
+            let op = 0.5 * s.trencher.submerged_weight_t * 9.81 * f64::to_radians(pitch).sin();
+            assert!((t.operational_kn - op).abs() < 1e-9);
+            let r = t.resistance_total_kn;
+            assert!(r > 0.0);
+            assert!((t.horizontal_margin_kn - (t.traction_kn - r - op.abs())).abs() < 1e-9);
+        }
     }
 
     #[test]

@@ -111,15 +111,9 @@ pub fn element_traction(
         let t = match soil.kind {
             // §5.1, eq. 5.1/5.2: friction σ'·tan δ integrated over the element.
             SoilKind::Granular => normal_kn * soil.tan_delta,
-            // §5.2, eq. 5.3–5.5: adhesion α·Su (α·Su/S_t past N_res) over the touching area.
-            SoilKind::Cohesive => {
-                let su = if residual {
-                    soil.residual_su_kpa
-                } else {
-                    soil.cohesion_kpa
-                };
-                soil.alpha * su * g.length_m * g.width_m * contact
-            }
+            // §5.2, eq. 5.3–5.5: adhesion α·Su (α(Su_r)·Su_r behind the first N_res elements,
+            // MODEL-NOTES §4) over the touching area.
+            SoilKind::Cohesive => soil.acting_su_kpa(residual).1 * g.length_m * g.width_m * contact,
         };
         return ElementTraction {
             mode: ShearMode::Flat,
@@ -146,14 +140,6 @@ pub fn element_traction(
     }
 }
 
-fn su_of(soil: &SoilState, residual: bool) -> f64 {
-    if residual {
-        soil.residual_su_kpa
-    } else {
-        soil.cohesion_kpa
-    }
-}
-
 /// Mode 1, block failure.
 fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, residual: bool) -> f64 {
     let h = g.grouser_height_m;
@@ -163,8 +149,8 @@ fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, resid
         SoilKind::Cohesive => {
             // CS1, eq. 5.34: F = A_b,g·αSu + A_s,g·αSu + A_b,s·Su + A_s,s·Su with
             // A_b,g = L_g·B, A_s,g = 2·L_g·h, A_b,s = (L_e − L_g)·B, A_s,s = 2·(L_e − L_g)·h.
-            let su = su_of(soil, residual);
-            let grouser = (lg * g.width_m + 2.0 * lg * h) * soil.alpha * su;
+            let (su, adhesion) = soil.acting_su_kpa(residual);
+            let grouser = (lg * g.width_m + 2.0 * lg * h) * adhesion;
             let soil_soil = (ls * g.width_m + 2.0 * ls * h) * su;
             (grouser + soil_soil) * contact
         }
@@ -194,13 +180,13 @@ fn wedge(g: &ElementGeometry, soil: &SoilState, normal: f64, d: f64, contact: f6
             // W = ½·γ'·B·d²; N_s·sin45 = W + A_b,s·Su·cos45;
             // F = αSu·(L_g·B + 2·L_g·d) + A_b,s·Su·sin45 + A_s,s·Su + N_s·cos45.
             // (This is Rankine's passive force B·(½γ'd² + 2·Su·d) plus the side shear.)
-            let su = su_of(soil, residual);
+            let (su, adhesion) = soil.acting_su_kpa(residual);
             let (s45, c45) = (FRAC_PI_4.sin(), FRAC_PI_4.cos());
             let plane = b * d / s45;
             let sides = d * d;
             let w = 0.5 * soil.gamma * b * d * d;
             let n_s = (w + plane * su * c45) / s45;
-            let grouser = soil.alpha * su * (lg * b + 2.0 * lg * d);
+            let grouser = adhesion * (lg * b + 2.0 * lg * d);
             (grouser + plane * su * s45 + sides * su + n_s * c45) * contact
         }
         SoilKind::Granular => {
@@ -237,8 +223,8 @@ fn surface(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, res
     match soil.kind {
         // GS4, eq. 5.27/5.28: F = N_A·tanδ.
         SoilKind::Granular => normal * soil.tan_delta,
-        // CS4, eq. 5.37: F = A_b,grouser·α·Su.
-        SoilKind::Cohesive => g.grouser_length_m * g.width_m * soil.alpha * su_of(soil, residual) * contact,
+        // CS4, eq. 5.37: F = A_b,grouser·α·Su (α at the acting strength, MODEL-NOTES §4).
+        SoilKind::Cohesive => g.grouser_length_m * g.width_m * soil.acting_su_kpa(residual).1 * contact,
     }
 }
 
@@ -311,7 +297,9 @@ mod tests {
 
     #[test]
     fn cs4_eq_5_37_and_residual_eq_5_32() {
-        // Su 60: α = 1 − 60/110 = 0.454545; F = 0.195·0.454545·60 = 5.31818 kN; S_t = 4 → /4.
+        // Su 60: α = 1 − 60/110 = 0.454545; F = 0.195·0.454545·60 = 5.31818 kN. Residual, S_t = 4:
+        // Su_r = 15, α(15) = 1 − 15/110 = 0.863636, F = 0.195·0.863636·15 = 2.52614 kN
+        // (MODEL-NOTES §4: the adhesion factor at the acting strength).
         let mut s = presets::cohesive();
         s.soil.sensitivity = 4.0;
         s.tracks.track_width_m = 1.5;
@@ -322,7 +310,7 @@ mod tests {
         assert_eq!(e.mode, ShearMode::Surface);
         assert!((e.traction_kn - 5.318_18).abs() < 1e-4);
         let r = element_traction(&geom(), &st, 10.0, 1.0, true);
-        assert!((r.traction_kn - 5.318_18 / 4.0).abs() < 1e-4);
+        assert!((r.traction_kn - 2.526_14).abs() < 1e-4, "{}", r.traction_kn);
     }
 
     #[test]

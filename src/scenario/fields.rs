@@ -381,13 +381,13 @@ pub static FIELDS: &[FieldSpec] = &[
     FieldSpec {
         key: "residual_element",
         group: Group::Soil,
-        label: "Residual element (0 = eq. 2.10)",
+        label: "Peak elements N_res (0 = eq. 2.10)",
         unit: "-",
         min: 0.0,
         max: 1000.0,
         integer: true,
         applies: Applies::Cohesive,
-        help: "First element, counted from the front, at residual strength; 0 takes it from eq. 2.10.",
+        help: "Elements, counted from the front, that keep the peak strength (the thesis's n_e); the ones behind them shear at residual strength Su/S_t. 0 takes it from eq. 2.10.",
         get: |s: &Scenario| f64::from(s.soil.residual_element),
         set: |s: &mut Scenario, v: f64| {
             // Range-checked by validate(); clamp so the cast is always defined.
