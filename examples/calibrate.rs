@@ -1,71 +1,153 @@
-//! How the CBT2400 presets' estimated inputs were calibrated (MODEL-NOTES §8): a seeded random
-//! search, then a coordinate refinement, over the inputs the thesis does not print — one
-//! machine (weight, centre of gravity, grouser height, tool position) for both soils, tool
-//! forces per soil — minimising the summed |model − thesis|/aim over the 20 figures of
-//! Tables 7.2 and 7.14. Run: `cargo run --release --example calibrate [iterations] [seed] [both|cohesive|granular]`.
-//! It prints the best set; the presets carry it, rounded, with their reasons.
+//! How each CBT2400 preset's estimated inputs were calibrated (MODEL-NOTES §8): one preset per
+//! soil chapter, each against its own base case and the slider cases of
+//! `assets/thesis-cases.json`. A seeded random search, then a coordinate refinement, over the
+//! inputs the thesis does not print, within physically plausible bounds.
+//!
+//! Objective, in the order the issue and MODEL-NOTES §8 set: the base case's governing limits
+//! (which lower limit governs at which pitch, as the thesis's text describes them) and the
+//! responses to the sliders first, the absolute figures second.
+//!
+//! Run: `cargo run --release --example calibrate -- cohesive|granular [iterations] [seed]`.
+//! It prints the best set and its tally; the presets carry it, rounded, with their reasons.
 
-use trencher_mobility::{presets, validation, Scenario};
+use trencher_mobility::model::envelope::{Envelope, Governing};
+use trencher_mobility::validation::{self, Tally};
+use trencher_mobility::{presets, Scenario};
 
-const NAMES: [&str; 8] = [
-    "weight_t",
-    "cog_x_m",
-    "cog_z_m",
-    "grouser_h_m",
-    "tool_x_m",
-    "clay_F_kn",
-    "clay_fvert",
-    "sand_F_share",
+/// The estimated inputs: name, lower and upper bound. Bounds are the plausible ones, not the
+/// widest valid: a submerged weight for a machine of this footprint, a centre of gravity within
+/// the track length and 1–3.5 m up on a body 3–6 m tall, a body 6–12 m long, track spacing
+/// (centre to centre) 2.5–5.5 m with the body as wide as the tracks' outer edges, grousers
+/// 3–20 cm, the sword 3–6.5 m behind the contact centre, a tool force up to 500 kN and a
+/// vertical factor within ±0.5.
+const PARAMS: [(&str, f64, f64); 10] = [
+    ("submerged_weight_t", 30.0, 250.0),
+    ("cog_x_m", -2.5, 1.5),
+    ("cog_z_m", 1.0, 3.5),
+    ("body_length_m", 6.0, 12.0),
+    ("body_height_m", 3.0, 6.0),
+    ("track_spacing_m", 2.5, 5.5),
+    ("grouser_height_m", 0.03, 0.20),
+    ("tool_x_m", -6.5, -3.0),
+    ("cutting_force_kn", 0.0, 500.0),
+    ("cutting_vertical_factor", -0.5, 0.5),
 ];
-// Bounds are the plausible ones, not the widest valid: a centre of gravity 1.5–3.5 m up on a
-// machine about 4.5 m tall, the sword 3–6 m behind the contact centre, grousers 3–20 cm, and
-// a jetting force in sand no larger than in clay (§3.2: "limited in sand"), given as a share.
-const LO: [f64; 8] = [20.0, -2.5, 1.5, 0.03, -6.0, 0.0, -0.5, 0.0];
-const HI: [f64; 8] = [250.0, 1.5, 3.5, 0.20, -3.0, 500.0, 0.5, 1.0];
-const SAND_FVERT: f64 = 0.0;
+const N: usize = PARAMS.len();
 
-fn apply(x: &[f64; 8]) -> (Scenario, Scenario) {
-    let mut c = presets::cohesive();
-    let mut g = presets::granular();
-    for s in [&mut c, &mut g] {
-        s.trencher.submerged_weight_t = x[0];
-        s.trencher.cog_x_m = x[1];
-        s.trencher.cog_z_m = x[2];
-        s.tracks.grouser_height_m = x[3];
-        s.tool.tool_x_m = x[4];
-    }
-    c.tool.cutting_force_kn = x[5];
-    c.tool.cutting_vertical_factor = x[6];
-    g.tool.cutting_force_kn = x[7] * x[5];
-    g.tool.cutting_vertical_factor = SAND_FVERT;
-    (c, g)
+fn apply(base: &Scenario, x: &[f64; N]) -> Scenario {
+    let mut s = base.clone();
+    s.trencher.submerged_weight_t = x[0];
+    s.trencher.cog_x_m = x[1];
+    s.trencher.cog_z_m = x[2];
+    s.trencher.body_length_m = x[3];
+    s.trencher.body_height_m = x[4];
+    s.tracks.track_spacing_m = x[5];
+    s.trencher.body_width_m = x[5] + s.tracks.track_width_m;
+    s.tracks.grouser_height_m = x[6];
+    s.tool.tool_x_m = x[7];
+    s.tool.cutting_force_kn = x[8];
+    s.tool.cutting_vertical_factor = x[9];
+    s
 }
 
-/// Which base cases count: "both" (the presets), or "cohesive"/"granular" alone, to show what
-/// one soil would take if the other did not constrain the machine.
-fn only() -> String {
-    std::env::args().nth(3).unwrap_or_else(|| "both".into())
+fn read(s: &Scenario) -> [f64; N] {
+    [
+        s.trencher.submerged_weight_t,
+        s.trencher.cog_x_m,
+        s.trencher.cog_z_m,
+        s.trencher.body_length_m,
+        s.trencher.body_height_m,
+        s.tracks.track_spacing_m,
+        s.tracks.grouser_height_m,
+        s.tool.tool_x_m,
+        s.tool.cutting_force_kn,
+        s.tool.cutting_vertical_factor,
+    ]
 }
 
-fn cost(x: &[f64; 8]) -> f64 {
-    let (c, g) = apply(x);
-    let mut total = 0.0;
-    let which = only();
-    for (t, s) in validation::THESIS.iter().zip([c, g]) {
-        if which != "both" && !t.preset.ends_with(which.as_str()) {
-            continue;
+/// Which lower limit the thesis's text says governs at a pitch, where it says so.
+/// Clay (§7.1.1): the vertical limit between about −20° and 0°, digging in (the horizontal
+/// lower limit) between 0° and +10° and below −20°. Sand (§7.1.2): the vertical limit from −30°
+/// to about +10°.
+fn expected_governing(cohesive: bool, pitch: f64) -> Option<Governing> {
+    if cohesive {
+        if (-18.0..=-1.0).contains(&pitch) {
+            Some(Governing::Vertical)
+        } else if (2.0..=10.0).contains(&pitch) || pitch <= -23.0 {
+            Some(Governing::Horizontal)
+        } else {
+            None
         }
-        let Ok(env) = trencher_mobility::envelope(&s) else {
-            return f64::INFINITY;
+    } else if (-30.0..=9.0).contains(&pitch) {
+        Some(Governing::Vertical)
+    } else {
+        None
+    }
+}
+
+/// Shape misses of a base envelope: the share of the pitches named by the text whose governing
+/// limit differs (or that are not mobile), and for sand the distance of the vertical limit's
+/// minimum from −6° (§7.1.2).
+fn shape_cost(env: &Envelope, cohesive: bool) -> f64 {
+    let mut named = 0.0;
+    let mut wrong = 0.0;
+    for (k, &p) in env.pitch_deg.iter().enumerate() {
+        let Some(want) = expected_governing(cohesive, p) else { continue };
+        if env.max_pitch_deg.is_some_and(|m| p > m) || env.min_pitch_deg.is_some_and(|m| p < m) {
+            continue; // beyond the thesis's own pitch limits: no governing limit to compare
+        }
+        named += 1.0;
+        if env.governing_lower[k] != Some(want) {
+            wrong += 1.0;
+        }
+    }
+    let mut c = if named > 0.0 { wrong / named } else { 1.0 };
+    if !cohesive {
+        let argmin = env
+            .pitch_deg
+            .iter()
+            .zip(&env.vertical_lower)
+            .filter(|(p, _)| (-30.0..=10.0).contains(*p))
+            .filter_map(|(p, v)| v.map(|v| (*p, v)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(p, _)| p);
+        c += argmin.map(|p| ((p + 6.0).abs() / 10.0).min(1.0)).unwrap_or(1.0);
+    }
+    c
+}
+
+struct Eval {
+    cost: f64,
+    tally: Tally,
+    shape: f64,
+}
+
+fn evaluate(preset: &str, s: &Scenario) -> Eval {
+    let cohesive = preset.ends_with("cohesive");
+    let Ok(results) = validation::evaluate_preset(preset, s) else {
+        return Eval {
+            cost: f64::INFINITY,
+            tally: Tally::default(),
+            shape: f64::INFINITY,
         };
-        for r in validation::compare(t, &env) {
-            total += match r.difference() {
-                Some(d) => d.abs() / r.aim,
-                None => 20.0,
-            };
+    };
+    let tally = Tally::of(&results);
+    let shape = shape_cost(&results[0].envelope, cohesive);
+    // A miss counts 1, plus a little for how far it is, so the search can move towards it.
+    let miss = |d: Option<f64>, aim: f64| 1.0 + 0.05 * d.map(|d| (d.abs() / aim).min(10.0)).unwrap_or(10.0);
+    let mut figures = 0.0;
+    let mut responses = 0.0;
+    for r in &results {
+        for f in r.figures.iter().filter(|f| !f.within_aim()) {
+            figures += miss(f.difference(), f.aim);
+        }
+        for x in r.responses.iter().filter(|x| !x.right()) {
+            responses += miss(x.model.map(|m| m - x.thesis), x.aim);
         }
     }
-    total
+    // Shapes and responses first, figures second (per share, so both soils weigh alike).
+    let cost = 3.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + figures / tally.figures.max(1) as f64;
+    Eval { cost, tally, shape }
 }
 
 /// xorshift64*, seeded: the search is repeatable.
@@ -75,73 +157,88 @@ impl Rng {
         self.0 ^= self.0 >> 12;
         self.0 ^= self.0 << 25;
         self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545F4914F6CDD1D) >> 11) as f64 / (1u64 << 53) as f64
+        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
     }
 }
 
+fn fmt(x: &[f64; N]) -> String {
+    PARAMS
+        .iter()
+        .zip(x)
+        .map(|((n, _, _), v)| format!("{n}={v:.3}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn report(label: &str, e: &Eval, x: &[f64; N]) {
+    let t = &e.tally;
+    println!(
+        "{label}: cost {:.3}  shape {:.2}  figures {}/{}  responses {}/{}  reversed {}\n  {}",
+        e.cost,
+        e.shape,
+        t.figures_within,
+        t.figures,
+        t.responses_right,
+        t.responses,
+        t.total_area_reversed,
+        fmt(x)
+    );
+}
+
 fn main() {
-    let iterations: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(3000);
-    let seed = std::env::args()
-        .nth(2)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(0x9E37_79B9_7F4A_7C15u64);
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let soil = args.first().map(String::as_str).unwrap_or("cohesive");
+    let (preset, base) = match soil {
+        "cohesive" => ("cbt2400-cohesive", presets::cohesive()),
+        "granular" => ("cbt2400-granular", presets::granular()),
+        other => {
+            eprintln!("calibrate: soil `{other}`: expected cohesive or granular");
+            std::process::exit(2);
+        }
+    };
+    let iterations: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(600);
+    let seed: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(12345);
     let mut rng = Rng(seed | 1);
-    let s0 = (presets::cohesive(), presets::granular());
-    let mut best = [
-        s0.0.trencher.submerged_weight_t,
-        s0.0.trencher.cog_x_m,
-        s0.0.trencher.cog_z_m,
-        s0.0.tracks.grouser_height_m,
-        s0.0.tool.tool_x_m,
-        s0.0.tool.cutting_force_kn,
-        s0.0.tool.cutting_vertical_factor,
-        (s0.1.tool.cutting_force_kn / s0.0.tool.cutting_force_kn.max(1.0)).min(1.0),
-    ];
-    let mut best_cost = cost(&best);
-    println!("start: cost {best_cost:.2}");
+
+    let mut best = read(&base);
+    let mut best_eval = evaluate(preset, &base);
+    report("start (the preset)", &best_eval, &best);
     for it in 0..iterations {
-        // Half global samples, half local perturbations of the best.
+        // First half: a third global samples, the rest local moves; then local moves only.
+        let global = it < iterations / 2 && it % 3 == 0;
+        let scale = if it < iterations / 2 { 0.15 } else { 0.05 };
         let mut x = best;
-        let global = it % 2 == 0 && it < iterations / 2;
-        for k in 0..8 {
-            let span = HI[k] - LO[k];
+        for (k, (_, lo, hi)) in PARAMS.iter().enumerate() {
             x[k] = if global {
-                LO[k] + rng.next() * span
+                lo + rng.next() * (hi - lo)
+            } else if rng.next() < 0.4 {
+                (x[k] + (rng.next() - 0.5) * (hi - lo) * scale).clamp(*lo, *hi)
             } else {
-                (x[k] + (rng.next() - 0.5) * span * 0.1).clamp(LO[k], HI[k])
+                x[k]
             };
         }
-        let c = cost(&x);
-        if c < best_cost {
-            best_cost = c;
+        let e = evaluate(preset, &apply(&base, &x));
+        if e.cost < best_eval.cost {
             best = x;
-            println!("{it:>6}: cost {c:.2}  {}", fmt(&best));
+            best_eval = e;
+            report(&format!("{it:>5}"), &best_eval, &best);
         }
     }
     // Coordinate refinement.
-    let mut step: Vec<f64> = (0..8).map(|k| (HI[k] - LO[k]) * 0.02).collect();
-    for _round in 0..6 {
-        for k in 0..8 {
+    let mut step: Vec<f64> = PARAMS.iter().map(|(_, lo, hi)| (hi - lo) * 0.03).collect();
+    for _round in 0..4 {
+        for k in 0..N {
             for dir in [-1.0, 1.0] {
                 let mut x = best;
-                x[k] = (x[k] + dir * step[k]).clamp(LO[k], HI[k]);
-                let c = cost(&x);
-                if c < best_cost {
-                    best_cost = c;
+                x[k] = (x[k] + dir * step[k]).clamp(PARAMS[k].1, PARAMS[k].2);
+                let e = evaluate(preset, &apply(&base, &x));
+                if e.cost < best_eval.cost {
                     best = x;
+                    best_eval = e;
                 }
             }
             step[k] *= 0.6;
         }
     }
-    println!("best: cost {best_cost:.2}\n{}", fmt(&best));
-}
-
-fn fmt(x: &[f64; 8]) -> String {
-    NAMES
-        .iter()
-        .zip(x)
-        .map(|(n, v)| format!("{n}={v:.3}"))
-        .collect::<Vec<_>>()
-        .join(" ")
+    report("best", &best_eval, &best);
 }

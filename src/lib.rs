@@ -8,7 +8,8 @@
 //! * [`chart`]: drawing the envelope with plotters (SVG natively, canvas in the browser)
 //! * [`report`]: CSV and text renderings of an envelope
 //! * [`share`]: the scenario in a link, and the checks on links and uploads
-//! * [`validation`]: the thesis's base-case figures beside the model's
+//! * [`thesis`]: the thesis's chapter 7 cases (inputs and reported figures)
+//! * [`validation`]: every thesis case's figures and responses beside the model's
 //!
 //! See ARCHITECTURE.md for the map from the thesis to the code.
 
@@ -20,6 +21,7 @@ pub mod presets;
 pub mod report;
 pub mod scenario;
 pub mod share;
+pub mod thesis;
 pub mod validation;
 
 pub use model::envelope::{check, envelope, envelope_with, Envelope, EnvelopeOptions};

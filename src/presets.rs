@@ -7,6 +7,7 @@
 //! The machine is the same in both presets; only the tool loads differ, as a jet sword loads
 //! clay and sand very differently (§3.2).
 
+use crate::scenario::fields::{FieldSpec, FIELDS};
 use crate::scenario::{AdhesionModel, Environment, Scenario, Soil, SoilKind, Tool, Tracks, Trencher};
 
 /// A named scenario.
@@ -160,6 +161,28 @@ pub fn granular() -> Scenario {
             tool_x_m: -5.53,
         },
     }
+}
+
+/// One input whose value differs between the presets.
+#[derive(Clone)]
+pub struct Difference {
+    pub field: &'static FieldSpec,
+    /// The value in each preset, in the order of [`all`].
+    pub values: Vec<f64>,
+}
+
+/// The inputs (machine estimates and soil) whose values differ between the presets: what a
+/// user should know before comparing the two soils on one machine (MODEL-NOTES §8).
+pub fn differences() -> Vec<Difference> {
+    let scenarios: Vec<Scenario> = PRESETS.iter().map(Preset::scenario).collect();
+    FIELDS
+        .iter()
+        .filter_map(|f| {
+            let values: Vec<f64> = scenarios.iter().map(|s| (f.get)(s)).collect();
+            let first = *values.first()?;
+            values.iter().any(|v| *v != first).then_some(Difference { field: f, values })
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -20,6 +20,17 @@ fn presets_and_show() {
     let out = mobility(&["presets"]);
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("cbt2400-cohesive") && text.contains("cbt2400-granular"));
+    // The machine estimates that differ between the presets are listed with their values.
+    let c = trencher_mobility::presets::cohesive();
+    let g = trencher_mobility::presets::granular();
+    assert_ne!(c.trencher.submerged_weight_t, g.trencher.submerged_weight_t);
+    let row = text
+        .lines()
+        .find(|l| l.starts_with("submerged_weight_t "))
+        .expect("weight row");
+    let fmt = trencher_mobility::scenario::fields::fmt_num;
+    assert!(row.contains(&fmt(c.trencher.submerged_weight_t)) && row.contains(&fmt(g.trencher.submerged_weight_t)), "{row}");
+    assert!(!text.lines().any(|l| l.starts_with("track_length_m ")), "same in both: not listed");
     let v = json(&mobility(&["show", "--preset", "cbt2400-granular"]));
     assert_eq!(v["soil"]["kind"], "granular");
 }

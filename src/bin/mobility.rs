@@ -151,9 +151,7 @@ mod cli {
     fn run(cli: Cli) -> Result<(), Fail> {
         match cli.command {
             Command::Presets => {
-                for p in presets::all() {
-                    println!("{:<18} {}\n{:<18} {}", p.id, p.title, "", p.description);
-                }
+                print!("{}", report::presets_text());
                 Ok(())
             }
             Command::Show { preset } => {
