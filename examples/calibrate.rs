@@ -146,7 +146,7 @@ fn evaluate(preset: &str, s: &Scenario) -> Eval {
         }
     }
     // Shapes and responses first, figures second (per share, so both soils weigh alike).
-    let cost = 3.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + figures / tally.figures.max(1) as f64;
+    let cost = 2.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + 1.5 * figures / tally.figures.max(1) as f64;
     Eval { cost, tally, shape }
 }
 
@@ -201,8 +201,15 @@ fn main() {
     let mut rng = Rng(seed | 1);
 
     let mut best = read(&base);
-    let mut best_eval = evaluate(preset, &base);
-    report("start (the preset)", &best_eval, &best);
+    if let Ok(start) = std::env::var("CAL_START") {
+        for (k, v) in start.split(',').filter_map(|v| v.trim().parse::<f64>().ok()).take(N).enumerate() {
+            best[k] = v.clamp(PARAMS[k].1, PARAMS[k].2);
+        }
+    }
+    let base_start = apply(&base, &best);
+    let base = &base_start;
+    let mut best_eval = evaluate(preset, base);
+    report("start", &best_eval, &best);
     for it in 0..iterations {
         // First half: a third global samples, the rest local moves; then local moves only.
         let global = it < iterations / 2 && it % 3 == 0;
@@ -217,7 +224,7 @@ fn main() {
                 x[k]
             };
         }
-        let e = evaluate(preset, &apply(&base, &x));
+        let e = evaluate(preset, &apply(base, &x));
         if e.cost < best_eval.cost {
             best = x;
             best_eval = e;
@@ -231,7 +238,7 @@ fn main() {
             for dir in [-1.0, 1.0] {
                 let mut x = best;
                 x[k] = (x[k] + dir * step[k]).clamp(PARAMS[k].1, PARAMS[k].2);
-                let e = evaluate(preset, &apply(&base, &x));
+                let e = evaluate(preset, &apply(base, &x));
                 if e.cost < best_eval.cost {
                     best = x;
                     best_eval = e;
@@ -241,4 +248,27 @@ fn main() {
         }
     }
     report("best", &best_eval, &best);
+    // The cases of the best set, one line each: thesis / model for max and min pitch, total
+    // and effective area ratio, and the needed strengths.
+    if let Ok(results) = validation::evaluate_preset(preset, &apply(base, &best)) {
+        for r in &results {
+            let cells: Vec<String> = r
+                .figures
+                .iter()
+                .map(|f| {
+                    let v = |x: Option<f64>| x.map(|x| format!("{x:.0}")).unwrap_or_else(|| "-".into());
+                    format!("{}{}/{}", if f.within_aim() { "" } else { "*" }, v(f.thesis), v(f.model))
+                })
+                .collect();
+            println!(
+                "  {:<34} fig {:>2}/{:<2} resp {}/{}  {}",
+                r.case.id(),
+                r.figures_within(),
+                r.figures.len(),
+                r.responses_right(),
+                r.responses.len(),
+                cells.join(" ")
+            );
+        }
+    }
 }
