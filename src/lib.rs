@@ -7,6 +7,8 @@
 //! * [`presets`]: the calibrated CBT2400-like base cases (Tables 7.1, 7.13)
 //! * [`chart`]: drawing the envelope with plotters (SVG natively, canvas in the browser)
 //! * [`report`]: CSV and text renderings of an envelope
+//! * [`route`]: route risk along a cable route (thesis §8.3): route CSV, verdicts per station,
+//!   stretches at risk, the strip chart
 //! * [`share`]: the scenario in a link, and the checks on links and uploads
 //! * [`validation`]: the thesis's base-case figures beside the model's
 //!
@@ -18,6 +20,7 @@ pub mod chart;
 pub mod model;
 pub mod presets;
 pub mod report;
+pub mod route;
 pub mod scenario;
 pub mod share;
 pub mod validation;

@@ -1,0 +1,432 @@
+//! The route's strip chart along KP, generic over plotters backends (SVG natively, a canvas
+//! in the browser), in four panels sharing the KP axis:
+//! the seabed profile; the pitch in the direction of travel; the strength present (with its
+//! CPT range) against the needed window, the envelope's mobile strengths at the station's
+//! pitch; and the risk ribbon in the envelope's colours (yellow sinking, blue digging in,
+//! green slipping on the surface), for the range's low end, the interpreted value and the
+//! high end.
+
+use super::verdicts::{Station, Verdict};
+use super::Assessment;
+use crate::chart::{HORIZONTAL_LOWER, HORIZONTAL_UPPER, MOBILE, VERTICAL};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// Colour of tipping (not on the envelope chart: no strength helps there).
+pub const TIPPING: RGBColor = RGBColor(170, 30, 30);
+
+/// The colour of a verdict on the ribbon.
+pub fn verdict_color(v: Verdict) -> RGBColor {
+    match v {
+        Verdict::Mobile => MOBILE,
+        Verdict::Sinking => VERTICAL,
+        Verdict::DiggingIn => HORIZONTAL_LOWER,
+        Verdict::SlippingOnSurface => HORIZONTAL_UPPER,
+        Verdict::Tipping => TIPPING,
+    }
+}
+
+/// Where the panels landed, to map a pointer back to a KP and a station.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StripGeometry {
+    /// The panels' common plot span in backend pixels: left, top (of the first panel),
+    /// right, bottom (of the ribbon).
+    pub left: i32,
+    pub top: i32,
+    pub right: i32,
+    pub bottom: i32,
+    pub kp_min: f64,
+    pub kp_max: f64,
+}
+
+impl StripGeometry {
+    /// KP under a backend pixel, or `None` outside the panels.
+    pub fn to_kp(&self, x: f64, y: f64) -> Option<f64> {
+        let (l, t, r, b) = (self.left as f64, self.top as f64, self.right as f64, self.bottom as f64);
+        if x < l || x > r || y < t || y > b || r <= l {
+            return None;
+        }
+        Some(self.kp_min + (x - l) / (r - l) * (self.kp_max - self.kp_min))
+    }
+}
+
+/// The station whose stretch holds `kp` (the nearest at the ends), or `None` without stations.
+pub fn station_at(stations: &[Station], kp: f64) -> Option<usize> {
+    if stations.is_empty() {
+        return None;
+    }
+    let i = stations.partition_point(|s| s.to_kp_km < kp);
+    Some(i.min(stations.len() - 1))
+}
+
+/// Options of the strip chart.
+#[derive(Clone, Copy, Debug)]
+pub struct StripExtras {
+    /// Multiplier for line widths and type (device pixel ratio); 1 = CSS pixels.
+    pub scale: f64,
+    /// A marked station (index), e.g. the hovered one.
+    pub marker: Option<usize>,
+}
+
+impl Default for StripExtras {
+    fn default() -> Self {
+        StripExtras {
+            scale: 1.0,
+            marker: None,
+        }
+    }
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+/// At most two points (the lowest and highest) per pixel column, in KP order, so a line over
+/// 100,000 stations keeps every peak at the cost of a few thousand points.
+fn thin(points: impl Iterator<Item = (f64, f64)>, x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
+    let mut out: Vec<(f64, f64)> = Vec::new();
+    let span = (x1 - x0).max(f64::MIN_POSITIVE);
+    let mut current: Option<(usize, (f64, f64), (f64, f64))> = None;
+    let flush = |out: &mut Vec<(f64, f64)>, c: (usize, (f64, f64), (f64, f64))| {
+        let (_, lo, hi) = c;
+        if lo.0 <= hi.0 {
+            out.push(lo);
+            if hi != lo {
+                out.push(hi);
+            }
+        } else {
+            out.push(hi);
+            out.push(lo);
+        }
+    };
+    for p in points {
+        let col = (((p.0 - x0) / span) * columns as f64).floor().max(0.0) as usize;
+        match current {
+            Some((c, lo, hi)) if c == col => {
+                current = Some((c, if p.1 < lo.1 { p } else { lo }, if p.1 > hi.1 { p } else { hi }));
+            }
+            other => {
+                if let Some(c) = other {
+                    flush(&mut out, c);
+                }
+                current = Some((col, p, p));
+            }
+        }
+    }
+    if let Some(c) = current {
+        flush(&mut out, c);
+    }
+    out
+}
+
+/// Runs of consecutive stations where `f` gives a value, thinned to `stride`.
+fn runs<T: Copy>(stations: &[Station], stride: usize, f: impl Fn(&Station) -> Option<T>) -> Vec<Vec<(f64, T)>> {
+    let mut out: Vec<Vec<(f64, T)>> = Vec::new();
+    let mut open = false;
+    let n = stations.len();
+    for (i, s) in stations.iter().enumerate() {
+        match f(s) {
+            Some(v) if i % stride == 0 || i + 1 == n || !open => {
+                if !open {
+                    out.push(Vec::new());
+                }
+                if let Some(r) = out.last_mut() {
+                    r.push((s.kp_km, v));
+                }
+                open = true;
+            }
+            Some(_) => {}
+            None => open = false,
+        }
+    }
+    out
+}
+
+type Chart<'a, DB> =
+    ChartContext<'a, DB, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>;
+
+/// Draw the strip chart of `a` on `root`, filling it. Returns where the panels landed.
+pub fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Assessment,
+    extras: &StripExtras,
+) -> Result<StripGeometry, String> {
+    let k = if extras.scale > 0.0 { extras.scale } else { 1.0 };
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    let font = |size: f64| ("sans-serif", size * k).into_font();
+    root.fill(&WHITE).map_err(err)?;
+    let st = &a.stations;
+    let (w, h) = root.dim_in_pixel();
+    let (kp0, mut kp1) = (a.summary.start_kp_km, a.summary.end_kp_km);
+    if kp1 <= kp0 {
+        kp1 = kp0 + 0.001;
+    }
+    let columns = (w as usize).max(1);
+    let stride = (st.len() / (2 * columns)).max(1);
+
+    let title_h = (26.0 * k) as u32;
+    let (title, body) = root.split_vertically(title_h);
+    title
+        .draw_text(
+            &format!(
+                "Route risk, driven {} (KP {:.3} … {:.3} km) — {}",
+                a.direction.as_str(),
+                kp0,
+                kp1,
+                a.scenario
+            ),
+            &font(15.0).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
+            ((w / 2) as i32, (6.0 * k) as i32),
+        )
+        .map_err(err)?;
+    let body_h = h.saturating_sub(title_h) as f64;
+    let heights = [0.22, 0.18, 0.38];
+    let (p_depth, rest) = body.split_vertically((body_h * heights[0]) as u32);
+    let (p_pitch, rest) = rest.split_vertically((body_h * heights[1]) as u32);
+    let (p_strength, p_ribbon) = rest.split_vertically((body_h * heights[2]) as u32);
+    let y_area = px(62.0);
+    let right = px(16.0);
+    let mesh = |chart: &mut Chart<'_, DB>, y_desc: &str, x_desc: Option<&str>| -> Result<(), String> {
+        let mut m = chart.configure_mesh();
+        m.y_desc(y_desc)
+            .y_labels(4)
+            .x_labels(10)
+            .x_label_formatter(&|v| format!("{v:.1}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(font(11.0))
+            .axis_desc_style(font(12.0))
+            .max_light_lines(1)
+            .light_line_style(RGBColor(242, 242, 242))
+            .bold_line_style(RGBColor(220, 220, 220));
+        match x_desc {
+            Some(d) => m.x_desc(d),
+            None => m.x_label_formatter(&|_| String::new()),
+        };
+        m.draw().map_err(err)
+    };
+    let line = |c: RGBColor, width: f64| ShapeStyle {
+        color: c.to_rgba(),
+        filled: false,
+        stroke_width: px(width),
+    };
+
+    // Seabed level (−depth).
+    let (dmin, dmax) = st
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(-s.depth_m), hi.max(-s.depth_m)));
+    let pad = ((dmax - dmin) * 0.1).max(0.5);
+    let (dmin, dmax) = if dmin.is_finite() { (dmin - pad, dmax + pad) } else { (-1.0, 1.0) };
+    let mut c = ChartBuilder::on(&p_depth)
+        .margin_right(right)
+        .margin_top(px(4.0))
+        .y_label_area_size(y_area)
+        .x_label_area_size(px(4.0))
+        .build_cartesian_2d(kp0..kp1, dmin..dmax)
+        .map_err(err)?;
+    mesh(&mut c, "seabed, −depth [m]", None)?;
+    let top_px = c.plotting_area().get_pixel_range().1.start;
+    let profile = thin(st.iter().map(|s| (s.kp_km, -s.depth_m)), kp0, kp1, columns);
+    c.draw_series(AreaSeries::new(profile.iter().copied(), dmin, RGBColor(205, 185, 150).mix(0.6)))
+        .map_err(err)?;
+    c.draw_series(LineSeries::new(profile, line(RGBColor(120, 90, 50), 1.5)))
+        .map_err(err)?;
+
+    // Pitch.
+    let pmax = st.iter().fold(5.0_f64, |m, s| m.max(s.pitch_deg.abs())).ceil();
+    let mut c = ChartBuilder::on(&p_pitch)
+        .margin_right(right)
+        .y_label_area_size(y_area)
+        .x_label_area_size(px(4.0))
+        .build_cartesian_2d(kp0..kp1, -pmax..pmax)
+        .map_err(err)?;
+    mesh(&mut c, "pitch [°] (uphill > 0)", None)?;
+    c.draw_series(LineSeries::new(vec![(kp0, 0.0), (kp1, 0.0)], line(RGBColor(160, 160, 160), 1.0)))
+        .map_err(err)?;
+    c.draw_series(LineSeries::new(
+        thin(st.iter().map(|s| (s.kp_km, s.pitch_deg)), kp0, kp1, columns),
+        line(RGBColor(60, 60, 60), 1.5),
+    ))
+    .map_err(err)?;
+
+    // Strength present against the needed window.
+    let smax = st
+        .iter()
+        .flat_map(|s| [Some(s.strength), s.strength_high, s.needed.map(|n| n[1])])
+        .flatten()
+        .fold(110.0_f64, f64::max);
+    let smax = (smax / 10.0).ceil() * 10.0;
+    let mut c = ChartBuilder::on(&p_strength)
+        .margin_right(right)
+        .y_label_area_size(y_area)
+        .x_label_area_size(px(4.0))
+        .build_cartesian_2d(kp0..kp1, 0.0..smax)
+        .map_err(err)?;
+    mesh(&mut c, "Su [kPa] · RD [%]", None)?;
+    for run in runs(st, stride, |s| s.needed) {
+        let mut poly: Vec<(f64, f64)> = run.iter().map(|&(x, n)| (x, n[1])).collect();
+        poly.extend(run.iter().rev().map(|&(x, n)| (x, n[0])));
+        c.draw_series(std::iter::once(Polygon::new(poly, MOBILE.mix(0.35))))
+            .map_err(err)?;
+    }
+    let range = |s: &Station| match (s.strength_low, s.strength_high) {
+        (None, None) => None,
+        (l, h) => Some([l.unwrap_or(s.strength), h.unwrap_or(s.strength)]),
+    };
+    for run in runs(st, stride, range) {
+        let mut poly: Vec<(f64, f64)> = run.iter().map(|&(x, r)| (x, r[1])).collect();
+        poly.extend(run.iter().rev().map(|&(x, r)| (x, r[0])));
+        c.draw_series(std::iter::once(Polygon::new(poly, RGBColor(90, 90, 90).mix(0.18))))
+            .map_err(err)?;
+    }
+    // One line per soil stretch, so clay and sand are not joined.
+    let mut from = 0;
+    while from < st.len() {
+        let mut to = from + 1;
+        while to < st.len() && st[to].soil == st[from].soil {
+            to += 1;
+        }
+        let color = match st[from].soil {
+            crate::scenario::SoilKind::Cohesive => RGBColor(110, 60, 140),
+            crate::scenario::SoilKind::Granular => RGBColor(190, 110, 20),
+        };
+        c.draw_series(LineSeries::new(
+            thin(st[from..to].iter().map(|s| (s.kp_km, s.strength)), kp0, kp1, columns),
+            line(color, 2.0),
+        ))
+        .map_err(err)?;
+        from = to;
+    }
+    c.draw_series(std::iter::once(Text::new(
+        "shaded green: needed window · grey: CPT range · purple clay, orange sand",
+        (kp0, smax),
+        font(10.5).color(&RGBColor(70, 70, 70)).pos(Pos::new(HPos::Left, VPos::Top)),
+    )))
+    .map_err(err)?;
+
+    // Risk ribbon: rows low end, interpreted, high end (top to bottom: high, interpreted, low).
+    let ranged = a.summary.low.is_some();
+    let rows: Vec<(&str, fn(&Station) -> Verdict)> = if ranged {
+        vec![
+            ("low", |s| s.low.map_or(s.verdict, |e| e.verdict)),
+            ("CPT", |s| s.verdict),
+            ("high", |s| s.high.map_or(s.verdict, |e| e.verdict)),
+        ]
+    } else {
+        vec![("CPT", |s| s.verdict)]
+    };
+    let nrows = rows.len() as f64;
+    let mut c = ChartBuilder::on(&p_ribbon)
+        .margin_right(right)
+        .margin_bottom(px(4.0))
+        .y_label_area_size(y_area)
+        .x_label_area_size(px(38.0))
+        .build_cartesian_2d(kp0..kp1, 0.0..nrows)
+        .map_err(err)?;
+    {
+        let mut m = c.configure_mesh();
+        m.x_desc("KP [km]")
+            .x_labels(10)
+            .y_labels(0)
+            .disable_y_mesh()
+            .x_label_formatter(&|v| format!("{v:.1}"))
+            .label_style(font(11.0))
+            .axis_desc_style(font(12.0))
+            .max_light_lines(1)
+            .light_line_style(RGBColor(242, 242, 242))
+            .bold_line_style(RGBColor(220, 220, 220));
+        m.draw().map_err(err)?;
+    }
+    for (r, (label, pick)) in rows.iter().enumerate() {
+        let y0 = r as f64 + 0.12;
+        let y1 = r as f64 + 0.88;
+        let mut i = 0;
+        while i < st.len() {
+            let v = pick(&st[i]);
+            let mut j = i + 1;
+            while j < st.len() && pick(&st[j]) == v {
+                j += 1;
+            }
+            let (x0, x1) = (st[i].from_kp_km, st[j - 1].to_kp_km.max(st[i].from_kp_km));
+            c.draw_series(std::iter::once(Rectangle::new(
+                [(x0, y0), (x1, y1)],
+                verdict_color(v).filled(),
+            )))
+            .map_err(err)?;
+            i = j;
+        }
+        c.draw_series(std::iter::once(Text::new(
+            label.to_string(),
+            (kp0, r as f64 + 0.5),
+            font(10.5).color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center)),
+        )))
+        .map_err(err)?;
+    }
+    if let Some(s) = extras.marker.and_then(|i| st.get(i)) {
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(s.kp_km, 0.0), (s.kp_km, nrows)],
+            line(BLACK, 1.5),
+        )))
+        .map_err(err)?;
+    }
+    let (xr, yr) = c.plotting_area().get_pixel_range();
+    // Legend of the ribbon's colours, under the KP axis on the right.
+    let lx = (w as f64 - 10.0 * k) as i32;
+    let ly = (h as f64 - 8.0 * k) as i32;
+    let mut x = lx;
+    for v in Verdict::ALL.iter().rev() {
+        let label = v.as_str().replace('_', " ");
+        let tw = root
+            .estimate_text_size(&label, &font(10.5).into())
+            .map(|(w, _)| w as i32)
+            .unwrap_or(7 * label.len() as i32);
+        x -= tw;
+        root.draw_text(
+            &label,
+            &font(10.5).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Bottom)),
+            (x, ly),
+        )
+        .map_err(err)?;
+        let sw = (12.0 * k) as i32;
+        x -= sw + (4.0 * k) as i32;
+        root.draw(&Rectangle::new(
+            [(x, ly - (10.0 * k) as i32), (x + sw, ly - (2.0 * k) as i32)],
+            verdict_color(*v).filled(),
+        ))
+        .map_err(err)?;
+        x -= (12.0 * k) as i32;
+    }
+    root.present().map_err(err)?;
+    Ok(StripGeometry {
+        left: xr.start,
+        top: top_px,
+        right: xr.end,
+        bottom: yr.end,
+        kp_min: kp0,
+        kp_max: kp1,
+    })
+}
+
+/// The strip chart as an SVG document of `width` × `height` pixels.
+pub fn svg(a: &Assessment, width: u32, height: u32, extras: &StripExtras) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        draw(&root, a, extras)?;
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thin_keeps_extremes_per_column() {
+        let pts: Vec<(f64, f64)> = (0..1000).map(|i| (i as f64 / 1000.0, if i == 517 { 9.0 } else { 0.0 })).collect();
+        let t = thin(pts.into_iter(), 0.0, 1.0, 10);
+        assert!(t.len() <= 20, "{}", t.len());
+        assert!(t.contains(&(0.517, 9.0)));
+        assert!(t.windows(2).all(|w| w[0].0 <= w[1].0));
+    }
+}

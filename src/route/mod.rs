@@ -1,0 +1,107 @@
+//! Route risk (thesis §8.3, "Operational use"): the mobility model run along a cable route.
+//!
+//! The thesis's steps map onto the modules:
+//! 1. the route's bathymetry and top-layer material, 2. the CPTs along it: one CSV,
+//!    read by [`parse`];
+//! 3. the soil approximated between them: [`stations`] interpolates empty cells, resamples
+//!    the route and takes the pitch from the seabed over the track length;
+//! 4. the model run over the route: [`verdicts`] evaluates each station with the same code as
+//!    `mobility check` ([`PitchCase::margins`](crate::model::stability::PitchCase::margins)),
+//!    [`summary`] finds the stretches at risk, [`output`] prints them and [`chart`] draws
+//!    the strip chart.
+
+pub mod chart;
+pub mod output;
+pub mod parse;
+pub mod stations;
+pub mod summary;
+pub mod verdicts;
+
+use crate::scenario::Scenario;
+use serde::Serialize;
+use std::fmt;
+
+pub use parse::MAX_ROUTE_BYTES;
+pub use stations::{Direction, Route, RoutePoint};
+pub use summary::{RangeSummary, Stretch, Summary, VerdictShare};
+pub use verdicts::{EndResult, Station, Verdict};
+
+/// Why a route was refused: where (line of the file, column) and what was expected.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct RouteError {
+    /// Line of the file (1 = the header); `None` for the file as a whole.
+    pub line: Option<usize>,
+    pub column: Option<String>,
+    pub message: String,
+}
+
+impl RouteError {
+    /// An error about the whole file or the options.
+    pub fn whole(message: impl Into<String>) -> RouteError {
+        RouteError {
+            line: None,
+            column: None,
+            message: message.into(),
+        }
+    }
+}
+
+impl fmt::Display for RouteError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match (self.line, &self.column) {
+            (Some(l), Some(c)) if !c.is_empty() => write!(f, "line {l}, column `{c}`: {}", self.message),
+            (Some(l), _) => write!(f, "line {l}: {}", self.message),
+            (None, Some(c)) if !c.is_empty() => write!(f, "column `{c}`: {}", self.message),
+            _ => write!(f, "{}", self.message),
+        }
+    }
+}
+
+impl std::error::Error for RouteError {}
+
+/// How to run a route.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RouteOptions {
+    pub direction: Direction,
+    /// Resample the route every this many metres; `None` evaluates the file's rows.
+    pub step_m: Option<f64>,
+}
+
+impl Default for RouteOptions {
+    fn default() -> Self {
+        RouteOptions {
+            direction: Direction::Forward,
+            step_m: None,
+        }
+    }
+}
+
+/// A route's assessment: every station and the summary.
+#[derive(Clone, Debug, Serialize)]
+pub struct Assessment {
+    /// The scenario's name.
+    pub scenario: String,
+    pub direction: Direction,
+    pub step_m: Option<f64>,
+    pub stations: Vec<Station>,
+    pub summary: Summary,
+}
+
+/// Read a route file (see [`parse`] for the columns and [`stations`] for the interpolation).
+pub fn read(bytes: &[u8]) -> Result<Route, RouteError> {
+    Route::from_rows(parse::parse_rows(bytes)?)
+}
+
+/// Run the model over a route: stations, verdicts, summary.
+pub fn assess(scenario: &Scenario, route: &Route, options: &RouteOptions) -> Result<Assessment, RouteError> {
+    let points = route.stations(scenario.tracks.track_length_m, options)?;
+    let stations = verdicts::evaluate(scenario, &points)?;
+    let summary = summary::summarise(&stations);
+    Ok(Assessment {
+        scenario: scenario.name.clone(),
+        direction: options.direction,
+        step_m: options.step_m,
+        stations,
+        summary,
+    })
+}

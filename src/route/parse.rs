@@ -1,0 +1,358 @@
+//! Reading a route CSV (the thesis's §8.3 step one and two: the route's bathymetry and top
+//! layer, and the CPTs along it) with the `csv` crate and serde.
+//!
+//! The whole file is refused at the first bad cell, with its line, its column and what was
+//! expected; nothing here panics. A UTF-8 byte order mark and CRLF line endings are accepted.
+
+use super::RouteError;
+use crate::scenario::{fields, SoilKind};
+use serde::Deserialize;
+
+/// Largest route file accepted [bytes]: 20 MB.
+pub const MAX_ROUTE_BYTES: usize = 20_000_000;
+
+/// The columns a route may have, required first.
+pub const REQUIRED: [&str; 4] = ["kp_km", "depth_m", "soil", "strength"];
+/// The optional columns.
+pub const OPTIONAL: [&str; 7] = [
+    "strength_low",
+    "strength_high",
+    "sensitivity",
+    "cross_slope_deg",
+    "current_speed_ms",
+    "current_angle_deg",
+    "note",
+];
+
+/// One row as written; empty cells are `None`.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+pub struct RawRow {
+    pub kp_km: Option<f64>,
+    pub depth_m: Option<f64>,
+    pub soil: Option<String>,
+    pub strength: Option<f64>,
+    #[serde(default)]
+    pub strength_low: Option<f64>,
+    #[serde(default)]
+    pub strength_high: Option<f64>,
+    #[serde(default)]
+    pub sensitivity: Option<f64>,
+    #[serde(default)]
+    pub cross_slope_deg: Option<f64>,
+    #[serde(default)]
+    pub current_speed_ms: Option<f64>,
+    #[serde(default)]
+    pub current_angle_deg: Option<f64>,
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
+/// One checked row: KP given, every number finite and in its range; other cells may be empty.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// Line of the file (1 = the header).
+    pub line: usize,
+    pub kp_km: f64,
+    pub depth_m: Option<f64>,
+    pub soil: Option<SoilKind>,
+    pub strength: Option<f64>,
+    pub strength_low: Option<f64>,
+    pub strength_high: Option<f64>,
+    pub sensitivity: Option<f64>,
+    pub cross_slope_deg: Option<f64>,
+    pub current_speed_ms: Option<f64>,
+    pub current_angle_deg: Option<f64>,
+    pub note: String,
+    /// Which optional columns the file has.
+    pub has: Columns,
+}
+
+/// Which optional columns the header names.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Columns {
+    pub strength_low: bool,
+    pub strength_high: bool,
+    pub sensitivity: bool,
+    pub cross_slope_deg: bool,
+    pub current_speed_ms: bool,
+    pub current_angle_deg: bool,
+    pub note: bool,
+}
+
+/// What a numeric column holds, for messages.
+pub fn expected(column: &str) -> &'static str {
+    match column {
+        "kp_km" => "a number in km",
+        "depth_m" => "a number in m (water depth, positive down)",
+        "strength" | "strength_low" | "strength_high" => "a number: Su in kPa (cohesive) or RD in % (granular)",
+        "sensitivity" => "a number (S_t, 1 … 100)",
+        "cross_slope_deg" => "a number in ° (−30 … 30)",
+        "current_speed_ms" => "a number in m/s (0 … 5)",
+        "current_angle_deg" => "a number in ° (−360 … 360)",
+        _ => "text",
+    }
+}
+
+fn at(line: usize, column: &str, message: impl Into<String>) -> RouteError {
+    RouteError {
+        line: Some(line),
+        column: Some(column.to_string()),
+        message: message.into(),
+    }
+}
+
+fn line_of(pos: Option<&csv::Position>) -> Option<usize> {
+    pos.map(|p| p.line() as usize)
+}
+
+/// Parse the route file's bytes into checked rows (at least one).
+pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
+    if bytes.len() > MAX_ROUTE_BYTES {
+        return Err(RouteError::whole(format!(
+            "the file is {:.1} MB; a route file may be at most 20 MB",
+            bytes.len() as f64 / 1e6
+        )));
+    }
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(RouteError::whole(format!(
+            "the file is empty; expected a header row naming the columns {} and one row per station",
+            REQUIRED.join(", ")
+        )));
+    }
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .trim(csv::Trim::All)
+        .flexible(false)
+        .from_reader(bytes);
+    let headers = reader.headers().map_err(csv_error)?.clone();
+    let names: Vec<String> = headers.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
+    for (i, n) in names.iter().enumerate() {
+        if !REQUIRED.contains(&n.as_str()) && !OPTIONAL.contains(&n.as_str()) {
+            return Err(at(
+                1,
+                n,
+                format!(
+                    "unknown column `{n}`; expected the columns {} and optionally {}",
+                    REQUIRED.join(", "),
+                    OPTIONAL.join(", ")
+                ),
+            ));
+        }
+        if names[..i].contains(n) {
+            return Err(at(1, n, format!("column `{n}` appears twice")));
+        }
+    }
+    for r in REQUIRED {
+        if !names.iter().any(|n| n == r) {
+            return Err(at(1, r, format!("missing required column `{r}` ({})", expected(r))));
+        }
+    }
+    let has = |c: &str| names.iter().any(|n| n == c);
+    let cols = Columns {
+        strength_low: has("strength_low"),
+        strength_high: has("strength_high"),
+        sensitivity: has("sensitivity"),
+        cross_slope_deg: has("cross_slope_deg"),
+        current_speed_ms: has("current_speed_ms"),
+        current_angle_deg: has("current_angle_deg"),
+        note: has("note"),
+    };
+    let header_record = csv::StringRecord::from(names.clone());
+    let mut rows: Vec<Row> = Vec::new();
+    let mut record = csv::StringRecord::new();
+    loop {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(csv_error(e)),
+        }
+        let line = line_of(record.position()).unwrap_or(rows.len() + 2);
+        // A row of empty cells (a spreadsheet's trailing line) carries nothing: skip it.
+        if record.iter().all(|c| c.is_empty()) {
+            continue;
+        }
+        let raw: RawRow = record.deserialize(Some(&header_record)).map_err(|e| {
+            let column = match e.kind() {
+                csv::ErrorKind::Deserialize { err, .. } => err
+                    .field()
+                    .and_then(|f| names.get(f as usize))
+                    .cloned()
+                    .unwrap_or_default(),
+                _ => String::new(),
+            };
+            let got = names
+                .iter()
+                .position(|n| *n == column)
+                .and_then(|i| record.get(i))
+                .unwrap_or("");
+            at(line, &column, format!("expected {}, got `{got}`", expected(&column)))
+        })?;
+        rows.push(check_row(line, raw, cols, rows.last())?);
+    }
+    if rows.is_empty() {
+        return Err(RouteError {
+            line: Some(1),
+            column: None,
+            message: "the file has a header but no rows; expected one row per station".into(),
+        });
+    }
+    Ok(rows)
+}
+
+fn csv_error(e: csv::Error) -> RouteError {
+    match e.kind() {
+        csv::ErrorKind::Utf8 { pos, .. } => RouteError {
+            line: line_of(pos.as_ref()),
+            column: None,
+            message: "not UTF-8 text; expected a CSV file saved as UTF-8".into(),
+        },
+        csv::ErrorKind::UnequalLengths { pos, expected_len, len } => RouteError {
+            line: line_of(pos.as_ref()),
+            column: None,
+            message: format!("{len} cells where the header has {expected_len}; expected one cell per column"),
+        },
+        _ => RouteError::whole(format!("not a readable CSV file: {e}")),
+    }
+}
+
+/// Check one row: finite numbers, physical ranges, KP increasing.
+fn check_row(line: usize, raw: RawRow, has: Columns, prev: Option<&Row>) -> Result<Row, RouteError> {
+    let finite = |c: &str, v: Option<f64>| -> Result<Option<f64>, RouteError> {
+        match v {
+            Some(x) if !x.is_finite() => Err(at(line, c, format!("expected {}, got `{x}`", expected(c)))),
+            v => Ok(v),
+        }
+    };
+    let kp = finite("kp_km", raw.kp_km)?
+        .ok_or_else(|| at(line, "kp_km", "expected a number in km; every row needs its kilometre point"))?;
+    if let Some(p) = prev {
+        if kp <= p.kp_km {
+            return Err(at(
+                line,
+                "kp_km",
+                format!(
+                    "expected a KP above {} km (line {}): KP must increase strictly, got {} km",
+                    fields::fmt_num(p.kp_km),
+                    p.line,
+                    fields::fmt_num(kp)
+                ),
+            ));
+        }
+    }
+    let soil = match raw.soil.as_deref().map(str::trim) {
+        None | Some("") => None,
+        Some(s) => Some(match s.to_ascii_lowercase().as_str() {
+            "cohesive" => SoilKind::Cohesive,
+            "granular" => SoilKind::Granular,
+            _ => return Err(at(line, "soil", format!("expected `cohesive` or `granular`, got `{s}`"))),
+        }),
+    };
+    let mut strengths = [None; 3];
+    for (k, (c, v)) in [
+        ("strength", raw.strength),
+        ("strength_low", raw.strength_low),
+        ("strength_high", raw.strength_high),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let v = finite(c, v)?;
+        if let Some(x) = v {
+            strength_in_range(line, c, x, soil)?;
+        }
+        strengths[k] = v;
+    }
+    let [strength, strength_low, strength_high] = strengths;
+    let pairs = [
+        (strength_low, strength, "strength_low", "strength"),
+        (strength, strength_high, "strength", "strength_high"),
+        (strength_low, strength_high, "strength_low", "strength_high"),
+    ];
+    for (a, b, ca, cb) in pairs {
+        if let (Some(a), Some(b)) = (a, b) {
+            if a > b {
+                return Err(at(
+                    line,
+                    ca,
+                    format!(
+                        "expected {ca} ≤ {cb}, got {} > {}",
+                        fields::fmt_num(a),
+                        fields::fmt_num(b)
+                    ),
+                ));
+            }
+        }
+    }
+    let field = |c: &str, key: &str, v: Option<f64>| -> Result<Option<f64>, RouteError> {
+        let v = finite(c, v)?;
+        if let (Some(x), Some(spec)) = (v, fields::find(key)) {
+            if let Some(problem) = spec.problem(x) {
+                return Err(at(line, c, format!("{problem} (column {c})")));
+            }
+        }
+        Ok(v)
+    };
+    Ok(Row {
+        line,
+        kp_km: kp,
+        depth_m: finite("depth_m", raw.depth_m)?,
+        soil,
+        strength,
+        strength_low,
+        strength_high,
+        sensitivity: field("sensitivity", "sensitivity", raw.sensitivity)?,
+        cross_slope_deg: field("cross_slope_deg", "roll_deg", raw.cross_slope_deg)?,
+        current_speed_ms: field("current_speed_ms", "current_speed_ms", raw.current_speed_ms)?,
+        current_angle_deg: field("current_angle_deg", "current_angle_deg", raw.current_angle_deg)?,
+        note: raw.note.unwrap_or_default(),
+        has,
+    })
+}
+
+/// Physical ranges (not the chart's): Su ≥ 0 kPa, RD 0 … 100 %. A row without a soil is
+/// checked against both once its soil is known (see `stations`).
+pub fn strength_in_range(line: usize, column: &str, x: f64, soil: Option<SoilKind>) -> Result<(), RouteError> {
+    match soil {
+        Some(SoilKind::Granular) if !(0.0..=100.0).contains(&x) => Err(at(
+            line,
+            column,
+            format!(
+                "RD = {} % is outside 0 … 100 %; expected a relative density in % for granular soil",
+                fields::fmt_num(x)
+            ),
+        )),
+        Some(SoilKind::Cohesive) | None if x < 0.0 => Err(at(
+            line,
+            column,
+            format!(
+                "Su = {} kPa is negative; expected an undrained shear strength ≥ 0 kPa for cohesive soil",
+                fields::fmt_num(x)
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_any_column_order_bom_and_crlf() {
+        let text = "\u{feff}soil,strength,depth_m,kp_km\r\ncohesive,20,30,0\r\n,,31,0.5\r\n";
+        let rows = parse_rows(text.as_bytes()).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].soil, Some(SoilKind::Cohesive));
+        assert_eq!(rows[1].soil, None);
+        assert_eq!(rows[1].depth_m, Some(31.0));
+        assert_eq!(rows[1].line, 3);
+    }
+
+    #[test]
+    fn names_line_and_column() {
+        let e = parse_rows(b"kp_km,depth_m,soil,strength\n0,30,cohesive,20\n1,abc,cohesive,20\n").unwrap_err();
+        assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("depth_m")));
+        assert!(e.message.contains("abc"), "{e}");
+    }
+}
