@@ -61,6 +61,34 @@ mod cli {
         },
         /// Print the thesis's base-case figures beside the model's (Markdown).
         Validate,
+        /// Run the model along a route (thesis §8.3): verdict per station, stretches at risk.
+        Route {
+            #[command(flatten)]
+            input: Input,
+            /// The route CSV: kp_km, depth_m, soil, strength (and optionally strength_low,
+            /// strength_high, sensitivity, cross_slope_deg, current_speed_ms,
+            /// current_angle_deg, note).
+            #[arg(long)]
+            route: PathBuf,
+            #[arg(long, value_enum, default_value_t = RouteDirection::Forward)]
+            direction: RouteDirection,
+            /// Resample the route every this many metres (default: the file's rows).
+            #[arg(long)]
+            step_m: Option<f64>,
+            #[arg(long, value_enum, default_value_t = Format::Table)]
+            format: Format,
+            /// Write to this file instead of standard output.
+            #[arg(long)]
+            out: Option<PathBuf>,
+        },
+    }
+
+    #[derive(Clone, Copy, ValueEnum)]
+    enum RouteDirection {
+        /// Towards increasing KP.
+        Forward,
+        /// Towards decreasing KP.
+        Reverse,
     }
 
     #[derive(Args)]
@@ -184,6 +212,45 @@ mod cli {
                         },
                     )
                     .map_err(|e| Fail(1, e))?,
+                };
+                emit(&text, out.as_ref())
+            }
+            Command::Route {
+                input,
+                route,
+                direction,
+                step_m,
+                format,
+                out,
+            } => {
+                let s = load(&input)?;
+                let meta =
+                    std::fs::metadata(&route).map_err(|e| bad(format!("route file {}: {e}", route.display())))?;
+                if meta.len() > trencher_mobility::route::MAX_ROUTE_BYTES as u64 {
+                    return Err(bad(format!(
+                        "route file {}: {:.1} MB; a route file may be at most 20 MB",
+                        route.display(),
+                        meta.len() as f64 / 1e6
+                    )));
+                }
+                let bytes =
+                    std::fs::read(&route).map_err(|e| bad(format!("route file {}: {e}", route.display())))?;
+                let r = trencher_mobility::route::read(&bytes).map_err(|e| bad(format!("{}: {e}", route.display())))?;
+                let options = trencher_mobility::route::RouteOptions {
+                    direction: match direction {
+                        RouteDirection::Forward => trencher_mobility::route::Direction::Forward,
+                        RouteDirection::Reverse => trencher_mobility::route::Direction::Reverse,
+                    },
+                    step_m,
+                };
+                let a = trencher_mobility::route::assess(&s, &r, &options)
+                    .map_err(|e| bad(format!("{}: {e}", route.display())))?;
+                use trencher_mobility::route::{chart as strip, output};
+                let text = match format {
+                    Format::Json => output::json(&a).map_err(|e| Fail(1, e))?,
+                    Format::Csv => output::csv(&a).map_err(|e| Fail(1, e))?,
+                    Format::Table => output::table(&a),
+                    Format::Svg => strip::svg(&a, 1200, 720, &strip::StripExtras::default()).map_err(|e| Fail(1, e))?,
                 };
                 emit(&text, out.as_ref())
             }
