@@ -233,8 +233,7 @@ mod cli {
                         meta.len() as f64 / 1e6
                     )));
                 }
-                let bytes =
-                    std::fs::read(&route).map_err(|e| bad(format!("route file {}: {e}", route.display())))?;
+                let bytes = std::fs::read(&route).map_err(|e| bad(format!("route file {}: {e}", route.display())))?;
                 let r = trencher_mobility::route::read(&bytes).map_err(|e| bad(format!("{}: {e}", route.display())))?;
                 let options = trencher_mobility::route::RouteOptions {
                     direction: match direction {

@@ -84,11 +84,17 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 
 /// At most two points (the lowest and highest) per pixel column, in KP order, so a line over
 /// 100,000 stations keeps every peak at the cost of a few thousand points.
+/// A pixel column being collected: its index, lowest and highest point.
+type Column = (usize, (f64, f64), (f64, f64));
+
+/// A ribbon row: its label and which verdict it shows.
+type RibbonRow = (&'static str, fn(&Station) -> Verdict);
+
 fn thin(points: impl Iterator<Item = (f64, f64)>, x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
     let span = (x1 - x0).max(f64::MIN_POSITIVE);
-    let mut current: Option<(usize, (f64, f64), (f64, f64))> = None;
-    let flush = |out: &mut Vec<(f64, f64)>, c: (usize, (f64, f64), (f64, f64))| {
+    let mut current: Option<Column> = None;
+    let flush = |out: &mut Vec<(f64, f64)>, c: Column| {
         let (_, lo, hi) = c;
         if lo.0 <= hi.0 {
             out.push(lo);
@@ -212,11 +218,15 @@ pub fn draw<DB: DrawingBackend>(
     };
 
     // Seabed level (−depth).
-    let (dmin, dmax) = st
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| (lo.min(-s.depth_m), hi.max(-s.depth_m)));
+    let (dmin, dmax) = st.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+        (lo.min(-s.depth_m), hi.max(-s.depth_m))
+    });
     let pad = ((dmax - dmin) * 0.1).max(0.5);
-    let (dmin, dmax) = if dmin.is_finite() { (dmin - pad, dmax + pad) } else { (-1.0, 1.0) };
+    let (dmin, dmax) = if dmin.is_finite() {
+        (dmin - pad, dmax + pad)
+    } else {
+        (-1.0, 1.0)
+    };
     let mut c = ChartBuilder::on(&p_depth)
         .margin_right(right)
         .margin_top(px(4.0))
@@ -227,8 +237,12 @@ pub fn draw<DB: DrawingBackend>(
     mesh(&mut c, "seabed, −depth [m]", None)?;
     let top_px = c.plotting_area().get_pixel_range().1.start;
     let profile = thin(st.iter().map(|s| (s.kp_km, -s.depth_m)), kp0, kp1, columns);
-    c.draw_series(AreaSeries::new(profile.iter().copied(), dmin, RGBColor(205, 185, 150).mix(0.6)))
-        .map_err(err)?;
+    c.draw_series(AreaSeries::new(
+        profile.iter().copied(),
+        dmin,
+        RGBColor(205, 185, 150).mix(0.6),
+    ))
+    .map_err(err)?;
     c.draw_series(LineSeries::new(profile, line(RGBColor(120, 90, 50), 1.5)))
         .map_err(err)?;
 
@@ -241,8 +255,11 @@ pub fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(kp0..kp1, -pmax..pmax)
         .map_err(err)?;
     mesh(&mut c, "pitch [°] (uphill > 0)", None)?;
-    c.draw_series(LineSeries::new(vec![(kp0, 0.0), (kp1, 0.0)], line(RGBColor(160, 160, 160), 1.0)))
-        .map_err(err)?;
+    c.draw_series(LineSeries::new(
+        vec![(kp0, 0.0), (kp1, 0.0)],
+        line(RGBColor(160, 160, 160), 1.0),
+    ))
+    .map_err(err)?;
     c.draw_series(LineSeries::new(
         thin(st.iter().map(|s| (s.kp_km, s.pitch_deg)), kp0, kp1, columns),
         line(RGBColor(60, 60, 60), 1.5),
@@ -300,13 +317,15 @@ pub fn draw<DB: DrawingBackend>(
     c.draw_series(std::iter::once(Text::new(
         "shaded green: needed window · grey: CPT range · purple clay, orange sand",
         (kp0, smax),
-        font(10.5).color(&RGBColor(70, 70, 70)).pos(Pos::new(HPos::Left, VPos::Top)),
+        font(10.5)
+            .color(&RGBColor(70, 70, 70))
+            .pos(Pos::new(HPos::Left, VPos::Top)),
     )))
     .map_err(err)?;
 
     // Risk ribbon: rows low end, interpreted, high end (top to bottom: high, interpreted, low).
     let ranged = a.summary.low.is_some();
-    let rows: Vec<(&str, fn(&Station) -> Verdict)> = if ranged {
+    let rows: Vec<RibbonRow> = if ranged {
         vec![
             ("low", |s| s.low.map_or(s.verdict, |e| e.verdict)),
             ("CPT", |s| s.verdict),
@@ -423,7 +442,9 @@ mod tests {
 
     #[test]
     fn thin_keeps_extremes_per_column() {
-        let pts: Vec<(f64, f64)> = (0..1000).map(|i| (i as f64 / 1000.0, if i == 517 { 9.0 } else { 0.0 })).collect();
+        let pts: Vec<(f64, f64)> = (0..1000)
+            .map(|i| (i as f64 / 1000.0, if i == 517 { 9.0 } else { 0.0 }))
+            .collect();
         let t = thin(pts.into_iter(), 0.0, 1.0, 10);
         assert!(t.len() <= 20, "{}", t.len());
         assert!(t.contains(&(0.517, 9.0)));

@@ -71,7 +71,11 @@ pub fn json(a: &Assessment) -> Result<String, String> {
 
 fn section(out: &mut String, title: &str, r: &RangeSummary) {
     let _ = writeln!(out, "\n{title}");
-    let _ = writeln!(out, "  {:<20} {:>10} {:>8} {:>9}", "verdict", "length km", "share %", "stations");
+    let _ = writeln!(
+        out,
+        "  {:<20} {:>10} {:>8} {:>9}",
+        "verdict", "length km", "share %", "stations"
+    );
     for v in &r.by_verdict {
         if v.stations > 0 {
             let _ = writeln!(

@@ -101,8 +101,9 @@ fn at(line: usize, column: &str, message: impl Into<String>) -> RouteError {
     }
 }
 
-fn line_of(pos: Option<&csv::Position>) -> Option<usize> {
-    pos.map(|p| p.line() as usize)
+/// The line of a byte offset (csv's own line count is off with CRLF line endings).
+fn line_of(bytes: &[u8], pos: Option<&csv::Position>) -> Option<usize> {
+    pos.map(|p| LineCounter { bytes, at: 0, line: 1 }.line_at(p.byte() as usize))
 }
 
 /// Parse the route file's bytes into checked rows (at least one).
@@ -125,7 +126,7 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
         .trim(csv::Trim::All)
         .flexible(false)
         .from_reader(bytes);
-    let headers = reader.headers().map_err(csv_error)?.clone();
+    let headers = reader.headers().map_err(|e| csv_error(bytes, e))?.clone();
     let names: Vec<String> = headers.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
     for (i, n) in names.iter().enumerate() {
         if !REQUIRED.contains(&n.as_str()) && !OPTIONAL.contains(&n.as_str()) {
@@ -161,13 +162,18 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
     let header_record = csv::StringRecord::from(names.clone());
     let mut rows: Vec<Row> = Vec::new();
     let mut record = csv::StringRecord::new();
+    let mut lines = LineCounter { bytes, at: 0, line: 1 };
     loop {
         match reader.read_record(&mut record) {
             Ok(true) => {}
             Ok(false) => break,
-            Err(e) => return Err(csv_error(e)),
+            Err(e) => return Err(csv_error(bytes, e)),
         }
-        let line = line_of(record.position()).unwrap_or(rows.len() + 2);
+        // The line from the record's byte offset: csv's own line count is off with CRLF.
+        let line = match record.position() {
+            Some(p) => lines.line_at(p.byte() as usize),
+            None => rows.len() + 2,
+        };
         // A row of empty cells (a spreadsheet's trailing line) carries nothing: skip it.
         if record.iter().all(|c| c.is_empty()) {
             continue;
@@ -200,15 +206,40 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
     Ok(rows)
 }
 
-fn csv_error(e: csv::Error) -> RouteError {
+/// Line numbers of byte offsets, counted forward (offsets come in increasing order).
+struct LineCounter<'a> {
+    bytes: &'a [u8],
+    at: usize,
+    line: usize,
+}
+
+impl LineCounter<'_> {
+    fn line_at(&mut self, byte: usize) -> usize {
+        // With CRLF a record's offset may point at the previous line's '\n': skip terminators.
+        let mut to = byte.min(self.bytes.len());
+        while matches!(self.bytes.get(to), Some(b'\r' | b'\n')) {
+            to += 1;
+        }
+        if to > self.at {
+            self.line += self
+                .bytes
+                .get(self.at..to)
+                .map_or(0, |s| s.iter().filter(|&&b| b == b'\n').count());
+            self.at = to;
+        }
+        self.line
+    }
+}
+
+fn csv_error(bytes: &[u8], e: csv::Error) -> RouteError {
     match e.kind() {
         csv::ErrorKind::Utf8 { pos, .. } => RouteError {
-            line: line_of(pos.as_ref()),
+            line: line_of(bytes, pos.as_ref()),
             column: None,
             message: "not UTF-8 text; expected a CSV file saved as UTF-8".into(),
         },
         csv::ErrorKind::UnequalLengths { pos, expected_len, len } => RouteError {
-            line: line_of(pos.as_ref()),
+            line: line_of(bytes, pos.as_ref()),
             column: None,
             message: format!("{len} cells where the header has {expected_len}; expected one cell per column"),
         },
@@ -224,8 +255,13 @@ fn check_row(line: usize, raw: RawRow, has: Columns, prev: Option<&Row>) -> Resu
             v => Ok(v),
         }
     };
-    let kp = finite("kp_km", raw.kp_km)?
-        .ok_or_else(|| at(line, "kp_km", "expected a number in km; every row needs its kilometre point"))?;
+    let kp = finite("kp_km", raw.kp_km)?.ok_or_else(|| {
+        at(
+            line,
+            "kp_km",
+            "expected a number in km; every row needs its kilometre point",
+        )
+    })?;
     if let Some(p) = prev {
         if kp <= p.kp_km {
             return Err(at(
@@ -245,7 +281,13 @@ fn check_row(line: usize, raw: RawRow, has: Columns, prev: Option<&Row>) -> Resu
         Some(s) => Some(match s.to_ascii_lowercase().as_str() {
             "cohesive" => SoilKind::Cohesive,
             "granular" => SoilKind::Granular,
-            _ => return Err(at(line, "soil", format!("expected `cohesive` or `granular`, got `{s}`"))),
+            _ => {
+                return Err(at(
+                    line,
+                    "soil",
+                    format!("expected `cohesive` or `granular`, got `{s}`"),
+                ))
+            }
         }),
     };
     let mut strengths = [None; 3];
@@ -346,7 +388,9 @@ mod tests {
         assert_eq!(rows[0].soil, Some(SoilKind::Cohesive));
         assert_eq!(rows[1].soil, None);
         assert_eq!(rows[1].depth_m, Some(31.0));
-        assert_eq!(rows[1].line, 3);
+        assert_eq!(rows[1].line, 3, "{rows:?}");
+        let e = parse_rows(b"kp_km,depth_m,soil,strength\r\n0,30,cohesive,20\r\n1,x,cohesive,20\r\n").unwrap_err();
+        assert_eq!(e.line, Some(3), "{e}");
     }
 
     #[test]

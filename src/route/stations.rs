@@ -272,7 +272,9 @@ impl Route {
         if b <= a {
             return 0.0;
         }
-        ((self.depth_at(a) - self.depth_at(b)) / ((b - a) * 1000.0)).atan().to_degrees()
+        ((self.depth_at(a) - self.depth_at(b)) / ((b - a) * 1000.0))
+            .atan()
+            .to_degrees()
     }
 
     /// The route at `kp` between the rows (see the module's rules).
@@ -310,7 +312,11 @@ impl Route {
             kp_km: kp,
             depth_m: lerp(a.depth_m, b.depth_m),
             soil: near.soil,
-            strength: if same { lerp(a.strength, b.strength) } else { near.strength },
+            strength: if same {
+                lerp(a.strength, b.strength)
+            } else {
+                near.strength
+            },
             strength_low: soil_opt(a.strength_low, b.strength_low, near.strength_low),
             strength_high: soil_opt(a.strength_high, b.strength_high, near.strength_high),
             sensitivity: soil_opt(a.sensitivity, b.sensitivity, near.sensitivity),
@@ -359,8 +365,16 @@ impl Route {
         let mut out = Vec::with_capacity(n);
         for k in 0..n {
             let p = &points[k];
-            let lo = if k > 0 { 0.5 * (p.kp_km + points[k - 1].kp_km) } else { p.kp_km };
-            let hi = if k + 1 < n { 0.5 * (p.kp_km + points[k + 1].kp_km) } else { p.kp_km };
+            let lo = if k > 0 {
+                0.5 * (p.kp_km + points[k - 1].kp_km)
+            } else {
+                p.kp_km
+            };
+            let hi = if k + 1 < n {
+                0.5 * (p.kp_km + points[k + 1].kp_km)
+            } else {
+                p.kp_km
+            };
             out.push(StationPoint {
                 kp_km: p.kp_km,
                 from_kp_km: lo,
