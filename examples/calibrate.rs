@@ -92,7 +92,9 @@ fn shape_cost(env: &Envelope, cohesive: bool) -> f64 {
     let mut named = 0.0;
     let mut wrong = 0.0;
     for (k, &p) in env.pitch_deg.iter().enumerate() {
-        let Some(want) = expected_governing(cohesive, p) else { continue };
+        let Some(want) = expected_governing(cohesive, p) else {
+            continue;
+        };
         if env.max_pitch_deg.is_some_and(|m| p > m) || env.min_pitch_deg.is_some_and(|m| p < m) {
             continue; // beyond the thesis's own pitch limits: no governing limit to compare
         }
@@ -146,7 +148,8 @@ fn evaluate(preset: &str, s: &Scenario) -> Eval {
         }
     }
     // Shapes and responses first, figures second (per share, so both soils weigh alike).
-    let cost = 2.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + 1.5 * figures / tally.figures.max(1) as f64;
+    let cost =
+        2.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + 1.5 * figures / tally.figures.max(1) as f64;
     Eval { cost, tally, shape }
 }
 
@@ -199,10 +202,20 @@ fn main() {
     let iterations: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(600);
     let seed: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(12345);
     let mut rng = Rng(seed | 1);
+    // CAL_FIXED=6,… keeps those inputs (by index in PARAMS) where they start, e.g. an estimate
+    // the two presets share.
+    let fixed: Vec<usize> = std::env::var("CAL_FIXED")
+        .map(|v| v.split(',').filter_map(|k| k.trim().parse().ok()).collect())
+        .unwrap_or_default();
 
     let mut best = read(&base);
     if let Ok(start) = std::env::var("CAL_START") {
-        for (k, v) in start.split(',').filter_map(|v| v.trim().parse::<f64>().ok()).take(N).enumerate() {
+        for (k, v) in start
+            .split(',')
+            .filter_map(|v| v.trim().parse::<f64>().ok())
+            .take(N)
+            .enumerate()
+        {
             best[k] = v.clamp(PARAMS[k].1, PARAMS[k].2);
         }
     }
@@ -216,6 +229,9 @@ fn main() {
         let scale = if it < iterations / 2 { 0.15 } else { 0.05 };
         let mut x = best;
         for (k, (_, lo, hi)) in PARAMS.iter().enumerate() {
+            if fixed.contains(&k) {
+                continue;
+            }
             x[k] = if global {
                 lo + rng.next() * (hi - lo)
             } else if rng.next() < 0.4 {
@@ -233,8 +249,9 @@ fn main() {
     }
     // Coordinate refinement.
     let mut step: Vec<f64> = PARAMS.iter().map(|(_, lo, hi)| (hi - lo) * 0.03).collect();
-    for _round in 0..4 {
-        for k in 0..N {
+    let rounds = if iterations == 0 { 0 } else { 4 };
+    for _round in 0..rounds {
+        for k in (0..N).filter(|k| !fixed.contains(k)) {
             for dir in [-1.0, 1.0] {
                 let mut x = best;
                 x[k] = (x[k] + dir * step[k]).clamp(PARAMS[k].1, PARAMS[k].2);
@@ -257,7 +274,12 @@ fn main() {
                 .iter()
                 .map(|f| {
                     let v = |x: Option<f64>| x.map(|x| format!("{x:.0}")).unwrap_or_else(|| "-".into());
-                    format!("{}{}/{}", if f.within_aim() { "" } else { "*" }, v(f.thesis), v(f.model))
+                    format!(
+                        "{}{}/{}",
+                        if f.within_aim() { "" } else { "*" },
+                        v(f.thesis),
+                        v(f.model)
+                    )
                 })
                 .collect();
             println!(

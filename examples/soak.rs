@@ -82,9 +82,14 @@ fn finite_point(r: &PointReport) -> bool {
         ]
         .iter()
         .all(|v| v.is_finite())
-            && t.elements.iter().all(|e| e.traction_kn.is_finite() && e.normal_kn.is_finite())
+            && t.elements
+                .iter()
+                .all(|e| e.traction_kn.is_finite() && e.normal_kn.is_finite())
     });
-    r.vertical_margin_kn.is_finite() && r.horizontal_margin_kn.is_finite() && b.required_force_kn.is_finite() && tracks_ok
+    r.vertical_margin_kn.is_finite()
+        && r.horizontal_margin_kn.is_finite()
+        && b.required_force_kn.is_finite()
+        && tracks_ok
 }
 
 fn sound_envelope(e: &Envelope) -> bool {
@@ -95,7 +100,10 @@ fn sound_envelope(e: &Envelope) -> bool {
         && e.vertical_lower.iter().all(inside)
         && e.horizontal_lower.iter().all(inside)
         && e.horizontal_upper.iter().all(inside)
-        && e.mobile.iter().flatten().all(|[a, b]| a <= b && inside(&Some(*a)) && inside(&Some(*b)))
+        && e.mobile
+            .iter()
+            .flatten()
+            .all(|[a, b]| a <= b && inside(&Some(*a)) && inside(&Some(*b)))
         && e.max_pitch_deg.is_none_or(f64::is_finite)
         && e.min_pitch_deg.is_none_or(f64::is_finite)
 }

@@ -2,10 +2,18 @@
 //!
 //! What the thesis fixes (MODEL-NOTES §8): tracks 6.0 m × 1.5 m, grouser length 0.13 m,
 //! element 0.2 m, trench depth 3.3 m, progress speed 0.27 m/s, Cd = 2, and the inputs of
-//! Tables 7.1 and 7.13. The rest is not published and is estimated here, then calibrated once
-//! against Tables 7.2 and 7.14 (see `docs/validation.md` for the residuals, figure by figure).
-//! The machine is the same in both presets; only the tool loads differ, as a jet sword loads
-//! clay and sand very differently (§3.2).
+//! Tables 7.1 and 7.13. The rest is not published and is estimated, then calibrated
+//! (`examples/calibrate.rs`) within physically plausible bounds.
+//!
+//! Two presets, one per soil chapter (MODEL-NOTES §8): one machine cannot meet both base cases
+//! under the printed formulas (sand at RD ≈ 20 % near −6° needs N ≈ 1.8 MN on the full track
+//! area, clay at Su ≈ 10 kPa about half that), so each preset is the CBT2400 as its own soil
+//! chapter implies. The published facts and the grouser height are the same in both; the
+//! submerged weight, centre of gravity, body, track spacing, tool position and tool forces are
+//! each calibrated against that soil's base case and case tables (`assets/thesis-cases.json`):
+//! the governing limits and the slider responses first, the figures second. Switching the soil
+//! of a preset keeps that preset's machine. [`differences`] lists what differs;
+//! `docs/validation.md` gives the residual figure by figure and case by case.
 
 use crate::scenario::fields::{FieldSpec, FIELDS};
 use crate::scenario::{AdhesionModel, Environment, Scenario, Soil, SoilKind, Tool, Tracks, Trencher};
@@ -34,13 +42,13 @@ static PRESETS: [Preset; 2] = [
     Preset {
         id: "cbt2400-cohesive",
         title: "CBT2400, cohesive base case",
-        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current.",
+        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current. Machine as estimated for the clay chapter (96.9 t submerged).",
         make: cohesive,
     },
     Preset {
         id: "cbt2400-granular",
         title: "CBT2400, granular base case",
-        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s.",
+        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s. Machine as estimated for the sand chapter (168.4 t submerged).",
         make: granular,
     },
 ];
@@ -50,36 +58,92 @@ pub fn find(id: &str) -> Option<&'static Preset> {
     PRESETS.iter().find(|p| p.id == id)
 }
 
-/// The trencher itself: one machine for both soils.
-fn cbt2400() -> (Trencher, Tracks) {
+/// The published track and grouser facts (§7.2.1, §7.2.2, MODEL-NOTES §4) with the estimated
+/// grouser height and the track spacing of a preset.
+fn tracks(track_spacing_m: f64) -> Tracks {
+    Tracks {
+        track_length_m: 6.0, // §7.2.1
+        track_width_m: 1.5,  // §7.2.1
+        track_spacing_m,
+        flat_track: false,
+        grouser_length_m: 0.13, // §7.2.2
+        // Estimate, calibrated on the clay cases within 3–20 cm (where clay grousers stop
+        // penetrating); the sand cases barely depend on it (GS1 block failure throughout), so
+        // both presets share it.
+        grouser_height_m: 0.134,
+        element_length_m: 0.2, // MODEL-NOTES §4 (from eq. 2.10 and the case study)
+    }
+}
+
+/// The CBT2400 as the clay chapter (§7.1.1, Tables 7.2–7.10, 7.25) implies. Every value is an
+/// estimate calibrated by `cargo run --release --example calibrate -- cohesive 1500 4711`
+/// within the plausible bounds stated there.
+fn clay_machine() -> (Trencher, Tracks, Tool) {
+    let spacing = 5.5; // centre to centre; at the top of its 2.5–5.5 m range (roll barely matters in clay, §7.1.1)
     (
         Trencher {
-            // Estimate, calibrated (examples/calibrate.rs). The clay "on ice" limits of Table 7.2
-            // (Su 70 at +5°, 95 at −5°) fix it: with CS4 traction α·Su·L_g·B on every element,
-            // 2·W·sin 5° equals the traction difference between Su 70 and 95, W ≈ 85 t.
-            submerged_weight_t: 88.2,
-            // Estimate, calibrated: the load sits well behind the middle on level ground, so that
-            // the sand needs RD ≈ 23 % at 0° and 20 % at −5° (Table 7.14) on a reduced L'.
-            cog_x_m: -1.90,
+            // The "on ice" limits of Table 7.2 (Su 70 at +5°, 85 at 0°, 95 at −5°) with CS4
+            // adhesion α·Su·L_g·B on every element set W·sin 5° per track: W ≈ 85–100 t.
+            submerged_weight_t: 96.9,
+            // A little behind the middle and low: the sword's moment (178 kN at 3.3 m depth)
+            // brings the load to about the middle on level ground, so the vertical limit
+            // governs between −20° and 0° with Su ≈ 10 kPa (Table 7.2).
+            cog_x_m: -0.76,
             cog_y_m: 0.0,
-            // Estimate, calibrated within 1.5–3.5 m (a body about 4.5 m tall on its tracks).
-            cog_z_m: 2.15,
-            // Estimates of the body seen by the current (not used in the base cases).
-            body_length_m: 8.0,
-            body_width_m: 5.0,
-            body_height_m: 4.5,
+            cog_z_m: 1.37,
+            // The body the current sees: 9.6 m long, as wide as the tracks' outer edges
+            // (spacing + width), 6 m tall (the top of the 3–6 m range).
+            body_length_m: 9.6,
+            body_width_m: spacing + 1.5,
+            body_height_m: 6.0,
             drag_coefficient: 2.0, // Table 7.1
         },
-        Tracks {
-            track_length_m: 6.0, // §7.2.1
-            track_width_m: 1.5,  // §7.2.1
-            // Estimate: tracks close under a 5 m wide body.
-            track_spacing_m: 3.5,
-            flat_track: false,
-            grouser_length_m: 0.13, // §7.2.2
-            // Estimate, calibrated within 3–20 cm: where clay grousers stop penetrating.
-            grouser_height_m: 0.117,
-            element_length_m: 0.2, // MODEL-NOTES §4 (from eq. 2.10 and the case study)
+        tracks(spacing),
+        Tool {
+            active: true,
+            trench_depth_m: 3.3, // Table 7.1
+            // In clay the sword acts like a knife (§3.2): the cutting force is large and lifts
+            // the machine a little (f_vert 0.32); it sets the "on ice" limit at 0°.
+            cutting_force_kn: 178.0,
+            cutting_vertical_factor: 0.32,
+            extra_force_kn: 0.0,
+            tool_x_m: -4.48,
+        },
+    )
+}
+
+/// The CBT2400 as the sand chapter (§7.1.2, Tables 7.14–7.18, 7.26) implies. Every value is an
+/// estimate calibrated by `cargo run --release --example calibrate -- granular 1500 4712`.
+fn sand_machine() -> (Trencher, Tracks, Tool) {
+    let spacing = 3.11;
+    (
+        Trencher {
+            // RD ≈ 20 % near −6° on the full track area needs N ≈ 1.8 MN (MODEL-NOTES §8):
+            // with the tool's small vertical force that is about 170 t submerged.
+            submerged_weight_t: 168.4,
+            // Nearly centred and high: the load is over the middle near −6°, where the vertical
+            // limit has its minimum, and moves back uphill, so RD 20–25 % is needed at −5° … +5°
+            // (Table 7.14).
+            cog_x_m: -0.45,
+            cog_y_m: 0.0,
+            cog_z_m: 3.16,
+            // The body the current sees, at the top of the plausible ranges (12 m long, 6 m
+            // tall): the sand cases respond to currents (Tables 7.16–7.18), and the drag of a
+            // body of this size is still a tenth of the weight at 2 m/s.
+            body_length_m: 12.0,
+            body_width_m: spacing + 1.5,
+            body_height_m: 6.0,
+            drag_coefficient: 2.0, // Table 7.13
+        },
+        tracks(spacing),
+        Tool {
+            active: true,
+            trench_depth_m: 3.3, // Table 7.13
+            // Jetting forces are limited in sand (§3.2).
+            cutting_force_kn: 46.2,
+            cutting_vertical_factor: 0.01,
+            extra_force_kn: 0.0,
+            tool_x_m: -5.84,
         },
     )
 }
@@ -118,48 +182,29 @@ fn soil(kind: SoilKind) -> Soil {
     }
 }
 
-/// Table 7.1, the cohesive base case.
+/// Table 7.1, the cohesive base case, on the clay chapter's machine.
 pub fn cohesive() -> Scenario {
-    let (trencher, tracks) = cbt2400();
+    let (trencher, tracks, tool) = clay_machine();
     Scenario {
         name: "CBT2400 cohesive base case".into(),
         soil: soil(SoilKind::Cohesive),
         trencher,
         tracks,
         environment: environment(),
-        tool: Tool {
-            active: true,
-            trench_depth_m: 3.3, // Table 7.1
-            // Estimate, calibrated: in clay the sword acts like a knife (§3.2); with the weight
-            // this puts the "on ice" limit at 0° near Table 7.2's 85 kPa.
-            cutting_force_kn: 121.8,
-            cutting_vertical_factor: 0.0,
-            extra_force_kn: 0.0,
-            // Estimate, calibrated within 3–6 m behind the contact centre (matters only with f_vert ≠ 0).
-            tool_x_m: -5.53,
-        },
+        tool,
     }
 }
 
-/// Table 7.13, the granular base case.
+/// Table 7.13, the granular base case, on the sand chapter's machine.
 pub fn granular() -> Scenario {
-    let (trencher, tracks) = cbt2400();
+    let (trencher, tracks, tool) = sand_machine();
     Scenario {
         name: "CBT2400 granular base case".into(),
         soil: soil(SoilKind::Granular),
         trencher,
         tracks,
         environment: environment(),
-        tool: Tool {
-            active: true,
-            trench_depth_m: 3.3, // Table 7.13
-            // Estimate, calibrated, and bounded by the clay force: jetting forces are limited in
-            // sand (§3.2). It sets the maximum pitch of 25° (Table 7.14).
-            cutting_force_kn: 7.4,
-            cutting_vertical_factor: 0.0,
-            extra_force_kn: 0.0,
-            tool_x_m: -5.53,
-        },
+        tool,
     }
 }
 
@@ -180,7 +225,10 @@ pub fn differences() -> Vec<Difference> {
         .filter_map(|f| {
             let values: Vec<f64> = scenarios.iter().map(|s| (f.get)(s)).collect();
             let first = *values.first()?;
-            values.iter().any(|v| *v != first).then_some(Difference { field: f, values })
+            values
+                .iter()
+                .any(|v| *v != first)
+                .then_some(Difference { field: f, values })
         })
         .collect()
 }
@@ -190,7 +238,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn presets_are_found_and_share_the_machine() {
+    fn presets_are_found_and_differ_only_in_estimates() {
         assert_eq!(
             find("cbt2400-cohesive").unwrap().scenario().soil.kind,
             SoilKind::Cohesive
@@ -200,7 +248,32 @@ mod tests {
             SoilKind::Granular
         );
         assert!(find("nope").is_none());
-        assert_eq!(cohesive().trencher, granular().trencher);
-        assert_eq!(cohesive().tracks, granular().tracks);
+        let (c, g) = (cohesive(), granular());
+        // The published facts are shared (MODEL-NOTES §8) …
+        for s in [&c, &g] {
+            assert_eq!(s.tracks.track_length_m, 6.0);
+            assert_eq!(s.tracks.track_width_m, 1.5);
+            assert_eq!(s.tracks.grouser_length_m, 0.13);
+            assert_eq!(s.tracks.element_length_m, 0.2);
+            assert_eq!(s.tool.trench_depth_m, 3.3);
+            assert_eq!(s.environment.progress_speed_ms, 0.27);
+            assert_eq!(s.trencher.drag_coefficient, 2.0);
+        }
+        assert_eq!(c.tracks.grouser_height_m, g.tracks.grouser_height_m);
+        // … and what differs is listed, only among the estimates and the soil's own inputs.
+        let keys: Vec<&str> = differences().iter().map(|d| d.field.key).collect();
+        assert!(
+            keys.contains(&"submerged_weight_t") && keys.contains(&"cutting_force_kn"),
+            "{keys:?}"
+        );
+        for k in [
+            "track_length_m",
+            "track_width_m",
+            "grouser_length_m",
+            "trench_depth_m",
+            "drag_coefficient",
+        ] {
+            assert!(!keys.contains(&k), "{k} must be the same in both presets");
+        }
     }
 }

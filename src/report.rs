@@ -167,6 +167,36 @@ pub fn table(env: &Envelope) -> String {
     out
 }
 
+/// `mobility presets`: every preset, then the inputs whose values differ between them (the
+/// machine estimates each soil chapter implies, MODEL-NOTES §8, and the soil's own inputs).
+pub fn presets_text() -> String {
+    use std::fmt::Write;
+    let all = crate::presets::all();
+    let mut out = String::new();
+    for p in all {
+        let _ = writeln!(out, "{:<18} {}\n{:<18} {}", p.id, p.title, "", p.description);
+    }
+    let _ = writeln!(
+        out,
+        "\nThe presets differ in these inputs (each is the CBT2400 as its own soil chapter implies;\n\
+         switching the soil of a preset keeps that preset's machine):\n"
+    );
+    let _ = write!(out, "{:<28} {:<6}", "input", "unit");
+    for p in all {
+        let _ = write!(out, " {:>18}", p.id);
+    }
+    out.push('\n');
+    for d in crate::presets::differences() {
+        let _ = write!(out, "{:<28} {:<6}", d.field.key, d.field.unit);
+        for v in &d.values {
+            let _ = write!(out, " {:>18}", crate::scenario::fields::fmt_num(*v));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,33 +229,4 @@ mod tests {
         let t = table(&env);
         assert!(t.contains("Maximum pitch") && t.contains("Su needed min–max (0°) [kPa]"));
     }
-}
-
-/// `mobility presets`: every preset, then the inputs whose values differ between them (the
-/// machine estimates each soil chapter implies, MODEL-NOTES §8, and the soil's own inputs).
-pub fn presets_text() -> String {
-    use std::fmt::Write;
-    let all = crate::presets::all();
-    let mut out = String::new();
-    for p in all {
-        let _ = writeln!(out, "{:<18} {}\n{:<18} {}", p.id, p.title, "", p.description);
-    }
-    let _ = writeln!(
-        out,
-        "\nThe presets differ in these inputs (each is the CBT2400 as its own soil chapter implies;\n\
-         switching the soil of a preset keeps that preset's machine):\n"
-    );
-    let _ = write!(out, "{:<28} {:<6}", "input", "unit");
-    for p in all {
-        let _ = write!(out, " {:>18}", p.id);
-    }
-    out.push('\n');
-    for d in crate::presets::differences() {
-        let _ = write!(out, "{:<28} {:<6}", d.field.key, d.field.unit);
-        for v in &d.values {
-            let _ = write!(out, " {:>18}", crate::scenario::fields::fmt_num(*v));
-        }
-        out.push('\n');
-    }
-    out
 }

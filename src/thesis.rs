@@ -102,7 +102,8 @@ impl ThesisCase {
 
     /// The scenario of this case: its preset with its settings, validated.
     pub fn scenario(&self) -> Result<Scenario, String> {
-        let p = presets::find(&self.preset).ok_or_else(|| format!("thesis case {}: no preset {}", self.id(), self.preset))?;
+        let p = presets::find(&self.preset)
+            .ok_or_else(|| format!("thesis case {}: no preset {}", self.id(), self.preset))?;
         let mut s = self.applied_to(&p.scenario())?;
         s.name = format!("{} — {}", p.title, self.title());
         Ok(s)
@@ -399,7 +400,10 @@ mod tests {
         assert!(!r(5.9, -4.0).right());
         assert!(r(-10.0, -19.9).right());
         assert!(!r(-10.0, -20.5).right());
-        let none = ResponseRow { model: None, ..r(1.0, 1.0) };
+        let none = ResponseRow {
+            model: None,
+            ..r(1.0, 1.0)
+        };
         assert!(!none.right());
     }
 

@@ -30,7 +30,10 @@ impl CaseResult {
         self.responses
             .iter()
             .find(|r| r.figure.starts_with("Total"))
-            .is_some_and(|r| r.model.is_some_and(|m| m * r.thesis < 0.0 && (m - r.thesis).abs() > r.aim))
+            .is_some_and(|r| {
+                r.model
+                    .is_some_and(|m| m * r.thesis < 0.0 && (m - r.thesis).abs() > r.aim)
+            })
     }
 }
 
@@ -133,7 +136,10 @@ fn yes(b: bool) -> &'static str {
 }
 
 fn summary_table(out: &mut String, results: &[CaseResult]) {
-    let _ = writeln!(out, "| Soil | Cases | Figures within the aim | Responses right | Total area ratio reversed by > 3 points |");
+    let _ = writeln!(
+        out,
+        "| Soil | Cases | Figures within the aim | Responses right | Total area ratio reversed by > 3 points |"
+    );
     let _ = writeln!(out, "|---|---:|---:|---:|---:|");
     let soils = [("Cohesive", "cbt2400-cohesive"), ("Granular", "cbt2400-granular")];
     for (name, preset) in soils {
@@ -214,7 +220,13 @@ fn details(out: &mut String, r: &CaseResult) {
             .collect::<Vec<_>>()
             .join(", ")
     };
-    let _ = writeln!(out, "<a id=\"{}\"></a>\n\n### Table {}, {} ({settings})\n", c.id(), c.table, c.case);
+    let _ = writeln!(
+        out,
+        "<a id=\"{}\"></a>\n\n### Table {}, {} ({settings})\n",
+        c.id(),
+        c.table,
+        c.case
+    );
     let _ = writeln!(out, "| Figure | Thesis | Model | Difference | Within aim |");
     let _ = writeln!(out, "|---|---:|---:|---:|:---:|");
     for f in &r.figures {
@@ -235,10 +247,20 @@ fn details(out: &mut String, r: &CaseResult) {
         );
     }
     if !r.responses.is_empty() {
-        let _ = writeln!(out, "\n| Response to the slider (case − base case) | Thesis | Model | Right |");
+        let _ = writeln!(
+            out,
+            "\n| Response to the slider (case − base case) | Thesis | Model | Right |"
+        );
         let _ = writeln!(out, "|---|---:|---:|:---:|");
         for x in &r.responses {
-            let _ = writeln!(out, "| {} | {:+.1} | {} | {} |", x.figure, x.thesis, signed(x.model), yes(x.right()));
+            let _ = writeln!(
+                out,
+                "| {} | {:+.1} | {} | {} |",
+                x.figure,
+                x.thesis,
+                signed(x.model),
+                yes(x.right())
+            );
         }
     }
     out.push('\n');
@@ -285,7 +307,10 @@ pub fn report() -> Result<String, String> {
             reversed.join("; ")
         );
     }
-    for (title, preset) in [("Cohesive cases", "cbt2400-cohesive"), ("Granular cases", "cbt2400-granular")] {
+    for (title, preset) in [
+        ("Cohesive cases", "cbt2400-cohesive"),
+        ("Granular cases", "cbt2400-granular"),
+    ] {
         let rs: Vec<CaseResult> = results.iter().filter(|r| r.case.preset == preset).cloned().collect();
         let _ = writeln!(out, "## {title}\n");
         overview(&mut out, &rs);
@@ -310,7 +335,16 @@ mod tests {
         assert!(rs[0].case.is_base_case() && rs[0].responses.is_empty());
         for r in &rs[1..] {
             assert_eq!(r.responses.len(), 4, "{}", r.case.id());
-            assert_eq!(r.figures.len(), r.case.thesis.needed.values().map(|v| if v.is_some() { 2 } else { 1 }).sum::<usize>() + 4);
+            assert_eq!(
+                r.figures.len(),
+                r.case
+                    .thesis
+                    .needed
+                    .values()
+                    .map(|v| if v.is_some() { 2 } else { 1 })
+                    .sum::<usize>()
+                    + 4
+            );
         }
         // A case is its settings on the base: the roll case's envelope is the preset's with roll.
         let mut s = presets::granular();

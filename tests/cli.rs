@@ -29,8 +29,14 @@ fn presets_and_show() {
         .find(|l| l.starts_with("submerged_weight_t "))
         .expect("weight row");
     let fmt = trencher_mobility::scenario::fields::fmt_num;
-    assert!(row.contains(&fmt(c.trencher.submerged_weight_t)) && row.contains(&fmt(g.trencher.submerged_weight_t)), "{row}");
-    assert!(!text.lines().any(|l| l.starts_with("track_length_m ")), "same in both: not listed");
+    assert!(
+        row.contains(&fmt(c.trencher.submerged_weight_t)) && row.contains(&fmt(g.trencher.submerged_weight_t)),
+        "{row}"
+    );
+    assert!(
+        !text.lines().any(|l| l.starts_with("track_length_m ")),
+        "same in both: not listed"
+    );
     let v = json(&mobility(&["show", "--preset", "cbt2400-granular"]));
     assert_eq!(v["soil"]["kind"], "granular");
 }

@@ -100,6 +100,7 @@ fn eccentricity_beyond_half_the_track_sinks() {
     let mut s = presets::cohesive();
     s.tool.active = true;
     s.tool.cutting_force_kn = 5000.0; // at 3.3 m depth: e far beyond L/2
+    s.tool.cutting_vertical_factor = 0.0; // (lifting it would tip it instead)
     let pc = PitchCase::new(&s, 0.0);
     assert!(pc.tracks[0].area.is_none());
     let m = pc.margins(&SoilState::new(&s, 110.0));

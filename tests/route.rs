@@ -46,7 +46,7 @@ fn six_stations_agree_with_mobility_check() {
     // Six CPT stations 100 m apart, each with bathymetry rows 5 m either side on one straight
     // slope, so that the pitch over the 6 m track centred on it is exactly that slope's.
     let pitches: [f64; 6] = [0.0, -8.0, 5.0, 3.0, -4.0, 10.0];
-    let strengths = [12.0, 45.0, 100.0, 30.0, 60.0, 20.0];
+    let strengths = [6.0, 45.0, 100.0, 30.0, 60.0, 12.0];
     let rolls = [0.0, 0.0, 5.0, -3.0, 0.0, 0.0];
     let mut text = String::from("kp_km,depth_m,soil,strength,cross_slope_deg\n");
     for (i, ((&p, &s), &r)) in pitches.iter().zip(&strengths).zip(&rolls).enumerate() {
@@ -243,9 +243,14 @@ fn bom_crlf_and_a_stiff_clay_are_accepted() {
     let a = route::assess(&presets::cohesive(), &r, &RouteOptions::default()).expect("assess");
     assert_eq!(a.stations.len(), 2);
     assert!(a.stations.iter().all(|s| s.above_chart));
-    // Evaluated (at the axis top, where SoilState caps it), not refused.
-    let at_top = trencher_mobility::check(&presets::cohesive(), 0.0, 110.0).expect("check");
-    assert_eq!(a.stations[0].horizontal_margin_kn, at_top.horizontal_margin_kn);
+    // Evaluated at its own strength, not refused and not capped at the chart's 110 kPa.
+    let s = presets::cohesive();
+    let pc = trencher_mobility::model::stability::PitchCase::new(&s, 0.0);
+    let m = pc.margins(&trencher_mobility::model::shear::SoilState::new(&s, 150.0));
+    assert_eq!(a.stations[0].horizontal_margin_kn, m.horizontal_kn);
+    assert_eq!(a.stations[0].vertical_margin_kn, m.vertical_kn);
+    let at_top = pc.margins(&trencher_mobility::model::shear::SoilState::new(&s, 110.0));
+    assert_ne!(m.vertical_kn, at_top.vertical_kn, "150 kPa carries more than 110 kPa");
 }
 
 #[test]

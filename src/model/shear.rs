@@ -138,11 +138,16 @@ pub struct SoilState {
 
 impl SoilState {
     /// The soil of `scenario` at `strength` (Su in kPa or RD in %). The caller has validated
-    /// the scenario; a strength outside the axis is clamped to it.
+    /// the scenario. A strength outside its physical range is clamped to it: Su ≥ 0 (a clay
+    /// stiffer than the chart's 110 kPa is a real soil and is evaluated as it is, e.g. on a
+    /// route), RD within 0–100 %; a non-finite strength counts as 0.
     pub fn new(scenario: &Scenario, strength: f64) -> SoilState {
         let s = &scenario.soil;
         let strength = if strength.is_finite() {
-            strength.clamp(0.0, s.kind.strength_max())
+            match s.kind {
+                SoilKind::Cohesive => strength.max(0.0),
+                SoilKind::Granular => strength.clamp(0.0, s.kind.strength_max()),
+            }
         } else {
             0.0
         };

@@ -138,7 +138,7 @@ pub fn table(a: &Assessment) -> String {
     if above > 0 {
         let _ = writeln!(
             out,
-            "{above} stations have Su above the chart's 110 kPa: evaluated at 110 kPa (the model caps there)."
+            "{above} stations have Su above the chart's 110 kPa: evaluated at their own strength (beyond the envelope chart's axis)."
         );
     }
     section(&mut out, "At the interpreted strength", &s.nominal);

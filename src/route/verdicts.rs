@@ -118,8 +118,8 @@ pub struct Station {
     pub needed_intervals: Vec<[f64; 2]>,
     /// The pitch the window was computed at (the station's, to 0.1°).
     pub window_pitch_deg: f64,
-    /// The strength lies above the chart's axis (Su > 110 kPa): the model evaluates it at the
-    /// axis top, as `SoilState::new` caps the strength there.
+    /// The strength lies above the chart's axis (Su > 110 kPa): evaluated as it is (a real,
+    /// stiff clay), but beyond what the envelope chart shows.
     pub above_chart: bool,
     /// Line of the nearest row of the route file, and its note.
     pub line: usize,
