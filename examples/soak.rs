@@ -13,33 +13,19 @@ use std::time::Instant;
 use trencher_mobility::scenario::{fields::FIELDS, Scenario, SoilKind};
 use trencher_mobility::{check, envelope, presets, Envelope, PointReport};
 
-/// xorshift64*, seeded: a soak run is repeatable.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn coin(&mut self) -> bool {
-        self.next() < 0.5
-    }
-}
-
-fn random_scenario(rng: &mut Rng) -> Scenario {
-    let granular = rng.coin();
+fn random_scenario(rng: &mut fastrand::Rng) -> Scenario {
+    let granular = rng.bool();
     let mut s = if granular {
         presets::granular()
     } else {
         presets::cohesive()
     };
-    let near = rng.coin();
+    let near = rng.bool();
     for f in FIELDS {
         let mut v = if near {
-            ((f.get)(&s) * (0.6 + 0.8 * rng.next())).clamp(f.min, f.max)
+            ((f.get)(&s) * (0.6 + 0.8 * rng.f64())).clamp(f.min, f.max)
         } else {
-            f.min + rng.next() * (f.max - f.min)
+            f.min + rng.f64() * (f.max - f.min)
         };
         if f.integer {
             v = v.round();
@@ -51,11 +37,11 @@ fn random_scenario(rng: &mut Rng) -> Scenario {
     } else {
         SoilKind::Cohesive
     };
-    s.tracks.flat_track = rng.next() < 0.2;
-    s.tool.active = rng.next() < 0.8;
+    s.tracks.flat_track = rng.f64() < 0.2;
+    s.tool.active = rng.f64() < 0.8;
     // Nine in ten are repaired so that the combination rules hold (as the property tests do);
     // the tenth is left as drawn, to exercise the refusals.
-    if rng.next() < 0.9 {
+    if rng.f64() < 0.9 {
         let t = &mut s.tracks;
         t.element_length_m = t.element_length_m.min(t.track_length_m);
         t.grouser_length_m = t.grouser_length_m.min(0.9 * t.element_length_m);
@@ -123,7 +109,7 @@ fn main() {
     let points = args.first().copied().unwrap_or(1_000_000);
     let envelopes = args.get(1).copied().unwrap_or(10_000);
     let seed = args.get(2).copied().unwrap_or(1);
-    let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut rng = fastrand::Rng::with_seed(seed);
     let mut c = Counts::default();
     let start = Instant::now();
 
@@ -135,8 +121,8 @@ fn main() {
             s = random_scenario(&mut rng);
         }
         k += 1;
-        let pitch = -90.0 + 180.0 * rng.next();
-        let strength = s.strength_max() * rng.next();
+        let pitch = -90.0 + 180.0 * rng.f64();
+        let strength = s.strength_max() * rng.f64();
         match catch_unwind(AssertUnwindSafe(|| check(&s, pitch, strength))) {
             Ok(Ok(r)) => {
                 c.points += 1;

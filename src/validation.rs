@@ -142,11 +142,10 @@ fn summary_table(out: &mut String, results: &[CaseResult]) {
     );
     let _ = writeln!(out, "|---|---:|---:|---:|---:|");
     let soils = [("Cohesive", "cbt2400-cohesive"), ("Granular", "cbt2400-granular")];
-    for (name, preset) in soils {
-        let t = Tally::of(results.iter().filter(|r| r.case.preset == preset));
+    let row = |out: &mut String, name: &str, t: Tally, b: &str| {
         let _ = writeln!(
             out,
-            "| {name} | {} | {} of {} ({:.0} %) | {} of {} ({:.0} %) | {} |",
+            "| {b}{name}{b} | {} | {b}{} of {} ({:.0} %){b} | {b}{} of {} ({:.0} %){b} | {} |",
             t.cases,
             t.figures_within,
             t.figures,
@@ -156,20 +155,17 @@ fn summary_table(out: &mut String, results: &[CaseResult]) {
             t.responses_pct(),
             t.total_area_reversed
         );
+    };
+    for (name, preset) in soils {
+        row(
+            out,
+            name,
+            Tally::of(results.iter().filter(|r| r.case.preset == preset)),
+            "",
+        );
     }
-    let t = Tally::of(results);
-    let _ = writeln!(
-        out,
-        "| **Both** | {} | **{} of {} ({:.0} %)** | **{} of {} ({:.0} %)** | {} |\n",
-        t.cases,
-        t.figures_within,
-        t.figures,
-        t.figures_pct(),
-        t.responses_right,
-        t.responses,
-        t.responses_pct(),
-        t.total_area_reversed
-    );
+    row(out, "Both", Tally::of(results), "**");
+    out.push('\n');
 }
 
 fn overview(out: &mut String, results: &[CaseResult]) {
