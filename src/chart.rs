@@ -8,12 +8,37 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+pub mod front;
+mod scene;
+pub mod side;
+
 /// Colour of the vertical lower limit (sinking).
 pub const VERTICAL: RGBColor = RGBColor(214, 160, 0);
 /// Colour of the horizontal lower limit (digging in).
 pub const HORIZONTAL_LOWER: RGBColor = RGBColor(31, 100, 200);
 /// Colour of the horizontal upper limit (slipping on the surface).
 pub const HORIZONTAL_UPPER: RGBColor = RGBColor(30, 150, 60);
+/// Colours of the shear modes, in the element chart and the side view: grouser in as a block
+/// (mode 1), as a wedge (mode 3), on top (mode 4), a flat belt, and no contact.
+pub fn mode_colour(mode: crate::model::traction::ShearMode) -> RGBColor {
+    use crate::model::traction::ShearMode;
+    match mode {
+        ShearMode::Block => RGBColor(20, 70, 160),
+        ShearMode::Wedge => RGBColor(90, 150, 230),
+        ShearMode::Surface => HORIZONTAL_UPPER,
+        ShearMode::Flat => RGBColor(150, 120, 60),
+        ShearMode::NoContact => RGBColor(190, 190, 190),
+    }
+}
+
+/// The legend of the shear modes: words and the mode they stand for.
+pub const MODE_LEGEND: [(&str, crate::model::traction::ShearMode); 4] = [
+    ("block (mode 1)", crate::model::traction::ShearMode::Block),
+    ("wedge (mode 3)", crate::model::traction::ShearMode::Wedge),
+    ("on top (mode 4)", crate::model::traction::ShearMode::Surface),
+    ("flat belt", crate::model::traction::ShearMode::Flat),
+];
+
 /// Shade of the mobile region.
 pub const MOBILE: RGBColor = RGBColor(110, 190, 140);
 /// Colour of the pinned baseline.
@@ -211,17 +236,86 @@ fn legend_entries(baseline: bool) -> Vec<(&'static str, RGBAColor, bool, bool)> 
     v
 }
 
+/// Which layers of the chart to draw. The browser draws the static layer (background, title,
+/// legend, axes, grid, labels) on one canvas once per size or soil change, and the dynamic
+/// layer (shading, curves, marker) on a transparent canvas above it on every change.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layers {
+    pub static_layer: bool,
+    pub dynamic_layer: bool,
+}
+
+impl Layers {
+    pub const ALL: Layers = Layers {
+        static_layer: true,
+        dynamic_layer: true,
+    };
+    pub const STATIC: Layers = Layers {
+        static_layer: true,
+        dynamic_layer: false,
+    };
+    pub const DYNAMIC: Layers = Layers {
+        static_layer: false,
+        dynamic_layer: true,
+    };
+}
+
+/// What the static layer depends on: when it is unchanged, the drawn static layer can be
+/// reused. The pixel size and scale of the canvas come with it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StaticKey {
+    pub width: u32,
+    pub height: u32,
+    pub scale: f64,
+    pub soil: crate::scenario::SoilKind,
+    pub strength_max: f64,
+    pub pitch_min: f64,
+    pub pitch_max: f64,
+    pub baseline: bool,
+}
+
+impl StaticKey {
+    /// The key of `env` drawn at `width` × `height` pixels.
+    pub fn new(env: &Envelope, extras: &ChartExtras<'_>, width: u32, height: u32) -> StaticKey {
+        StaticKey {
+            width,
+            height,
+            scale: extras.scale,
+            soil: env.soil,
+            strength_max: env.strength_max,
+            pitch_min: env.pitch_deg.first().copied().unwrap_or(-40.0),
+            pitch_max: env.pitch_deg.last().copied().unwrap_or(40.0),
+            baseline: extras.baseline.is_some(),
+        }
+    }
+}
+
 /// Draw the envelope on `root`, filling it. Returns where the plot area landed.
 pub fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     env: &Envelope,
     extras: &ChartExtras<'_>,
 ) -> Result<ChartGeometry, String> {
+    draw_layers(root, env, extras, Layers::ALL)
+}
+
+/// Draw some layers of the envelope chart on `root` (see [`Layers`]). Both layers compute the
+/// same layout from the same size, so the dynamic layer lands exactly on the static one.
+/// The dynamic layer alone does not clear `root`: the caller clears it (a canvas:
+/// `clearRect`), so that it stays transparent over the static layer.
+pub fn draw_layers<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    env: &Envelope,
+    extras: &ChartExtras<'_>,
+    layers: Layers,
+) -> Result<ChartGeometry, String> {
     let k = if extras.scale > 0.0 { extras.scale } else { 1.0 };
     let px = |v: f64| (v * k).round().max(1.0) as u32;
     let (w, _) = root.dim_in_pixel();
     let small = (w as f64) < 520.0 * k;
-    root.fill(&WHITE).map_err(err)?;
+    if layers.static_layer {
+        root.fill(&WHITE).map_err(err)?;
+    }
     let (pmin, pmax) = (
         env.pitch_deg.first().copied().unwrap_or(-40.0),
         env.pitch_deg.last().copied().unwrap_or(40.0),
@@ -262,6 +356,67 @@ pub fn draw<DB: DrawingBackend>(
     }
     let strip_h = (title_h + rows.len() as f64 * row_h + 4.0 * k).round() as u32;
     let (strip, plot) = root.split_vertically(strip_h);
+    if layers.static_layer {
+        draw_legend(&strip, &title, &title_font, &label_font, &legend, &rows, w, k)?;
+    }
+    let mut chart = ChartBuilder::on(&plot)
+        .margin(px(10.0))
+        .x_label_area_size(px(if small { 34.0 } else { 40.0 }))
+        .y_label_area_size(px(if small { 42.0 } else { 56.0 }))
+        .build_cartesian_2d(pmin..pmax, 0.0..env.strength_max)
+        .map_err(err)?;
+    if layers.static_layer {
+        chart
+            .configure_mesh()
+            .x_desc("Pitch [°] (uphill > 0)")
+            .y_desc(format!("{} [{}]", env.strength_name, env.strength_unit))
+            .x_labels(if small { 5 } else { 9 })
+            .y_labels(if small { 6 } else { 12 })
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0}"))
+            .label_style(font(if small { 10.0 } else { 12.0 }))
+            .axis_desc_style(font(if small { 11.0 } else { 13.0 }))
+            .max_light_lines(2)
+            .light_line_style(RGBColor(238, 238, 238))
+            .bold_line_style(RGBColor(215, 215, 215))
+            .draw()
+            .map_err(err)?;
+    }
+    if layers.dynamic_layer {
+        draw_dynamic(&mut chart, env, extras, k)?;
+    }
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    root.present().map_err(err)?;
+    Ok(ChartGeometry {
+        left: xr.start,
+        top: yr.start,
+        right: xr.end,
+        bottom: yr.end,
+        pitch_min: pmin,
+        pitch_max: pmax,
+        strength_max: env.strength_max,
+    })
+}
+
+type LegendEntry = (&'static str, RGBAColor, bool, bool);
+
+/// The title and the legend rows in the strip above the plot.
+#[allow(clippy::too_many_arguments)]
+fn draw_legend<DB: DrawingBackend>(
+    strip: &DrawingArea<DB, Shift>,
+    title: &str,
+    title_font: &FontDesc<'_>,
+    label_font: &FontDesc<'_>,
+    legend: &[LegendEntry],
+    rows: &[Vec<(f64, usize)>],
+    w: u32,
+    k: f64,
+) -> Result<(), String> {
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    let sw = 18.0 * k;
+    let gap = 6.0 * k;
+    let row_h = (if (w as f64) < 520.0 * k { 16.0 } else { 18.0 }) * k;
+    let title_h = (if (w as f64) < 520.0 * k { 20.0 } else { 26.0 }) * k;
     strip
         .draw_text(
             &title,
@@ -272,7 +427,9 @@ pub fn draw<DB: DrawingBackend>(
     for (r, row) in rows.iter().enumerate() {
         let cy = (title_h + (r as f64 + 0.5) * row_h) as i32;
         for &(x0, i) in row {
-            let (label, color, dashed, filled) = legend[i];
+            let Some(&(label, color, dashed, filled)) = legend.get(i) else {
+                continue;
+            };
             let x0 = x0 as i32;
             let l = sw as i32;
             let line = ShapeStyle {
@@ -310,56 +467,29 @@ pub fn draw<DB: DrawingBackend>(
                 .map_err(err)?;
         }
     }
-    let mut chart = ChartBuilder::on(&plot)
-        .margin(px(10.0))
-        .x_label_area_size(px(if small { 34.0 } else { 40.0 }))
-        .y_label_area_size(px(if small { 42.0 } else { 56.0 }))
-        .build_cartesian_2d(pmin..pmax, 0.0..env.strength_max)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .x_desc("Pitch [°] (uphill > 0)")
-        .y_desc(format!("{} [{}]", env.strength_name, env.strength_unit))
-        .x_labels(if small { 5 } else { 9 })
-        .y_labels(if small { 6 } else { 12 })
-        .x_label_formatter(&|v| format!("{v:.0}"))
-        .y_label_formatter(&|v| format!("{v:.0}"))
-        .label_style(font(if small { 10.0 } else { 12.0 }))
-        .axis_desc_style(font(if small { 11.0 } else { 13.0 }))
-        .max_light_lines(2)
-        .light_line_style(RGBColor(238, 238, 238))
-        .bold_line_style(RGBColor(215, 215, 215))
-        .draw()
-        .map_err(err)?;
+    Ok(())
+}
 
-    shade(&mut chart, env, MOBILE.mix(0.35))?;
+/// The dynamic layer: shading, the baseline, the three limits and the marker.
+fn draw_dynamic<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    env: &Envelope,
+    extras: &ChartExtras<'_>,
+    k: f64,
+) -> Result<(), String> {
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    shade(chart, env, MOBILE.mix(0.35))?;
     let width = px(2.0);
     if let Some(base) = extras.baseline {
         let all = vec![false; base.pitch_deg.len()];
-        curve(&mut chart, base, &base.vertical_lower, &all, BASELINE, px(1.5), true)?;
-        curve(&mut chart, base, &base.horizontal_lower, &all, BASELINE, px(1.5), true)?;
-        curve(&mut chart, base, &base.horizontal_upper, &all, BASELINE, px(1.5), true)?;
+        curve(chart, base, &base.vertical_lower, &all, BASELINE, px(1.5), true)?;
+        curve(chart, base, &base.horizontal_lower, &all, BASELINE, px(1.5), true)?;
+        curve(chart, base, &base.horizontal_upper, &all, BASELINE, px(1.5), true)?;
     }
     let (gv, gh, gu) = governing(env);
-    curve(&mut chart, env, &env.vertical_lower, &gv, VERTICAL, width, false)?;
-    curve(
-        &mut chart,
-        env,
-        &env.horizontal_lower,
-        &gh,
-        HORIZONTAL_LOWER,
-        width,
-        false,
-    )?;
-    curve(
-        &mut chart,
-        env,
-        &env.horizontal_upper,
-        &gu,
-        HORIZONTAL_UPPER,
-        width,
-        false,
-    )?;
+    curve(chart, env, &env.vertical_lower, &gv, VERTICAL, width, false)?;
+    curve(chart, env, &env.horizontal_lower, &gh, HORIZONTAL_LOWER, width, false)?;
+    curve(chart, env, &env.horizontal_upper, &gu, HORIZONTAL_UPPER, width, false)?;
     if let Some(m) = extras.marker {
         chart
             .draw_series(std::iter::once(Circle::new(
@@ -374,17 +504,7 @@ pub fn draw<DB: DrawingBackend>(
             .map_err(err)?;
     }
 
-    let (xr, yr) = chart.plotting_area().get_pixel_range();
-    root.present().map_err(err)?;
-    Ok(ChartGeometry {
-        left: xr.start,
-        top: yr.start,
-        right: xr.end,
-        bottom: yr.end,
-        pitch_min: pmin,
-        pitch_max: pmax,
-        strength_max: env.strength_max,
-    })
+    Ok(())
 }
 
 /// The breakdown's element chart: along the track (element 1 at the front), the traction of
@@ -450,11 +570,7 @@ pub fn draw_elements<DB: DrawingBackend>(
     chart
         .draw_series(track.elements.iter().map(|e| {
             let x = e.index as f64;
-            let c = if e.mode.penetrated() {
-                HORIZONTAL_LOWER
-            } else {
-                HORIZONTAL_UPPER
-            };
+            let c = mode_colour(e.mode);
             Rectangle::new([(x - 0.4, 0.0), (x + 0.4, e.traction_kn)], c.mix(0.75).filled())
         }))
         .map_err(err)?;

@@ -83,58 +83,113 @@ fn PointForm(state: AppState) -> impl IntoView {
     }
 }
 
+/// The breakdown as text: computed once per explained point; the view below is built once
+/// and each of its text nodes is written only when its text changes.
+#[derive(Clone, Debug, PartialEq, Default)]
+struct BreakdownText {
+    verdict: String,
+    margins: String,
+    loads: String,
+    sides: Vec<&'static str>,
+    rows: Vec<(&'static str, Vec<String>)>,
+    modes: String,
+}
+
+fn breakdown_text(r: &crate::model::stability::PointReport) -> BreakdownText {
+    let l = &r.breakdown.loads;
+    let verdict = if r.mobile {
+        "mobile".to_string()
+    } else {
+        failure_text(r.failure).to_string()
+    };
+    let governing_track = r.breakdown.governing_track();
+    let governing = governing_track.map(|t| t.side).unwrap_or("port");
+    let modes = governing_track
+        .map(|t| {
+            let mut counts: Vec<(&'static str, usize)> = Vec::new();
+            for e in &t.elements {
+                match counts.iter_mut().find(|(m, _)| *m == e.mode_label) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((e.mode_label, 1)),
+                }
+            }
+            counts
+                .iter()
+                .map(|(m, n)| format!("{m} × {n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        })
+        .unwrap_or_default();
+    BreakdownText {
+        verdict: format!("pitch {:.1}°, strength {:.1} {} — {}", r.pitch_deg, r.strength, r.strength_unit, verdict),
+        margins: format!(
+            " (vertical margin {:.1} kN, horizontal margin {:.1} kN)",
+            r.vertical_margin_kn, r.horizontal_margin_kn
+        ),
+        loads: format!(
+            "Loads: weight {:.0} kN, normal {:.0} kN, slope W·sin(pitch) {:.1} kN, current {:.1} kN along / {:.1} kN across, tool {:.1} kN (vertical {:.1} kN), extra {:.1} kN. Required force F_req {:.1} kN for both tracks.",
+            l.weight_kn, l.normal_kn, l.slope_kn, l.current_x_kn, l.current_y_kn, l.tool_horizontal_kn, l.tool_vertical_kn, l.extra_kn, r.breakdown.required_force_kn
+        ),
+        sides: r.breakdown.tracks.iter().map(|t| t.side).collect(),
+        rows: track_rows(&r.breakdown.tracks),
+        modes: format!(
+            "Shear modes on the {governing} track (it governs): {modes}. Residual strength from element {} on.",
+            r.breakdown.residual_element
+        ),
+    }
+}
+
 #[component]
 pub fn Breakdown(state: AppState) -> impl IntoView {
+    let text = Memo::new(move |_| state.selected.with(|r| r.as_deref().map(breakdown_text)));
+    let shown = move || text.with(|t| t.is_some());
+    let field = move |f: fn(&BreakdownText) -> String| move || text.with(|t| t.as_ref().map(f).unwrap_or_default());
+    let n_rows = Memo::new(move |_| text.with(|t| t.as_ref().map(|t| t.rows.len()).unwrap_or(0)));
+    let n_cols = Memo::new(move |_| text.with(|t| t.as_ref().map(|t| t.sides.len()).unwrap_or(0)));
+    let cell = move |i: usize, j: usize| {
+        move || {
+            text.with(|t| {
+                t.as_ref()
+                    .and_then(|t| t.rows.get(i))
+                    .and_then(|r| r.1.get(j))
+                    .cloned()
+                    .unwrap_or_default()
+            })
+        }
+    };
+    let row_label =
+        move |i: usize| move || text.with(|t| t.as_ref().and_then(|t| t.rows.get(i)).map(|r| r.0).unwrap_or(""));
+    let side = move |j: usize| move || text.with(|t| t.as_ref().and_then(|t| t.sides.get(j).copied()).unwrap_or(""));
     let body = move || {
-        state.selected.get().map(|r| {
-            let rows = track_rows(&r.breakdown.tracks);
-            let l = &r.breakdown.loads;
-            let verdict = if r.mobile { "mobile".to_string() } else { failure_text(r.failure).to_string() };
-            let sides: Vec<&'static str> = r.breakdown.tracks.iter().map(|t| t.side).collect();
-            let governing_track = r.breakdown.governing_track();
-            let governing = governing_track.map(|t| t.side).unwrap_or("port");
-            let modes = governing_track
-                .map(|t| {
-                    let mut counts: Vec<(&'static str, usize)> = Vec::new();
-                    for e in &t.elements {
-                        match counts.iter_mut().find(|(m, _)| *m == e.mode_label) {
-                            Some(c) => c.1 += 1,
-                            None => counts.push((e.mode_label, 1)),
-                        }
-                    }
-                    counts.iter().map(|(m, n)| format!("{m} × {n}")).collect::<Vec<_>>().join(", ")
-                })
-                .unwrap_or_default();
-            view! {
+        view! {
+            <div class:hidden=move || !shown()>
                 <p class="verdict" id="verdict">
-                    <strong>{format!("pitch {:.1}°, strength {:.1} {} — {}", r.pitch_deg, r.strength, r.strength_unit, verdict)}</strong>
-                    {format!(" (vertical margin {:.1} kN, horizontal margin {:.1} kN)", r.vertical_margin_kn, r.horizontal_margin_kn)}
+                    <strong>{field(|t| t.verdict.clone())}</strong>
+                    {field(|t| t.margins.clone())}
                 </p>
-                <p>
-                    {format!(
-                        "Loads: weight {:.0} kN, normal {:.0} kN, slope W·sin(pitch) {:.1} kN, current {:.1} kN along / {:.1} kN across, tool {:.1} kN (vertical {:.1} kN), extra {:.1} kN. Required force F_req {:.1} kN for both tracks.",
-                        l.weight_kn, l.normal_kn, l.slope_kn, l.current_x_kn, l.current_y_kn, l.tool_horizontal_kn, l.tool_vertical_kn, l.extra_kn, r.breakdown.required_force_kn
-                    )}
-                </p>
+                <p class="loads-line">{field(|t| t.loads.clone())}</p>
                 <table class="breakdown">
                     <thead>
-                        <tr><th scope="col">"Per track"</th>{sides.iter().map(|s| view! { <th scope="col">{*s}</th> }).collect_view()}</tr>
+                        <tr><th scope="col">"Per track"</th>{move || (0..n_cols.get()).map(|j| view! { <th scope="col">{side(j)}</th> }).collect_view()}</tr>
                     </thead>
                     <tbody>
-                        {rows.into_iter().map(|(label, vals)| view! {
-                            <tr><th scope="row">{label}</th>{vals.into_iter().map(|v| view! { <td class="num">{v}</td> }).collect_view()}</tr>
-                        }).collect_view()}
+                        {move || {
+                            let cols = n_cols.get();
+                            (0..n_rows.get()).map(|i| view! {
+                                <tr><th scope="row">{row_label(i)}</th>{(0..cols).map(|j| view! { <td class="num">{cell(i, j)}</td> }).collect_view()}</tr>
+                            }).collect_view()
+                        }}
                     </tbody>
                 </table>
-                <p class="modes">{format!("Shear modes on the {governing} track (it governs): {modes}. Residual strength from element {} on.", r.breakdown.residual_element)}</p>
-            }
-        })
+                <p class="modes">{field(|t| t.modes.clone())}</p>
+            </div>
+        }
     };
     view! {
         <section class="breakdown-panel" aria-label="Explain a point">
             <h2>"Explain a point"</h2>
             <PointForm state=state/>
-            {body}
+            {body()}
             <canvas
                 node_ref=state.element_canvas
                 class="elements"
@@ -143,7 +198,7 @@ pub fn Breakdown(state: AppState) -> impl IntoView {
                 aria-label="Traction and penetration depth per element along the governing track"
             ></canvas>
             <p class="modes" class:hidden=move || state.selected.with(|s| s.is_none())>
-                "Bars: traction per element, blue where the grouser is in the soil (modes 1 and 3), green where it stays on top (mode 4, flat belt). Yellow line: how far the grouser is in, from the penetration depth of eq. 4.20 up to the grouser height."
+                "Bars: traction per element, coloured by shear mode as in the side view: dark blue block (mode 1), light blue wedge (mode 3), green on top (mode 4), brown flat belt, grey no contact. Yellow line: how far the grouser is in, from the penetration depth of eq. 4.20 up to the grouser height."
             </p>
         </section>
     }

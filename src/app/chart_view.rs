@@ -2,16 +2,16 @@
 //! its box; hovering names the point, clicking explains it.
 
 use crate::app::{io, AppState};
-use crate::chart::{self, ChartExtras};
+use crate::chart::{self, ChartExtras, Layers, StaticKey};
 use crate::model::shear::SoilState;
 use crate::model::stability::{Failure, PitchCase};
 use leptos::prelude::*;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
-use std::sync::Arc;
+use std::cell::RefCell;
 
 /// Size the canvas's backing store to its CSS box × device pixel ratio.
-fn fit(canvas: &web_sys::HtmlCanvasElement, dpr: f64) -> (u32, u32) {
+pub fn fit(canvas: &web_sys::HtmlCanvasElement, dpr: f64) -> (u32, u32) {
     let w = (f64::from(canvas.client_width().max(1)) * dpr).round() as u32;
     let h = (f64::from(canvas.client_height().max(1)) * dpr).round() as u32;
     if canvas.width() != w {
@@ -23,40 +23,72 @@ fn fit(canvas: &web_sys::HtmlCanvasElement, dpr: f64) -> (u32, u32) {
     (w, h)
 }
 
-/// Draw the current envelope (and baseline, and marker) and the breakdown's element chart.
-pub fn draw(state: AppState) {
+thread_local! {
+    /// The static layer last drawn: on which canvas, and for what.
+    static STATIC_LAYER: RefCell<Option<(web_sys::HtmlCanvasElement, StaticKey)>> = const { RefCell::new(None) };
+}
+
+/// What one chart drawing did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Drawn {
+    /// The static layer was drawn again (first frame, size, soil or axis change).
+    pub static_drawn: bool,
+}
+
+/// Draw the current envelope (and baseline, and marker): the static layer only when what it
+/// shows changed, the dynamic layer always.
+pub fn draw(state: AppState) -> Drawn {
+    let mut drawn = Drawn::default();
     let dpr = io::device_pixel_ratio();
-    if let (Some(canvas), Some(env)) = (state.canvas.get_untracked(), state.envelope.get_untracked()) {
-        fit(&canvas, dpr);
-        if let Some(backend) = CanvasBackend::with_canvas_object(canvas) {
+    let (Some(bg), Some(fg), Some(env)) = (
+        state.canvas_static.get_untracked(),
+        state.canvas.get_untracked(),
+        state.envelope.get_untracked(),
+    ) else {
+        return drawn;
+    };
+    let (w, h) = fit(&fg, dpr);
+    fit(&bg, dpr);
+    let base = state.baseline.get_untracked();
+    let marker = state.selected.get_untracked().map(|r| (r.pitch_deg, r.strength));
+    let extras = ChartExtras {
+        baseline: base.as_deref(),
+        marker,
+        scale: dpr,
+    };
+    let key = StaticKey::new(&env, &extras, w, h);
+    let bg_el: &web_sys::HtmlCanvasElement = &bg;
+    let stale = STATIC_LAYER.with(|c| {
+        c.borrow()
+            .as_ref()
+            .is_none_or(|(canvas, k)| canvas != bg_el || *k != key)
+    });
+    if stale {
+        if let Some(backend) = CanvasBackend::with_canvas_object(bg_el.clone()) {
             let root = backend.into_drawing_area();
-            let base = state.baseline.get_untracked();
-            let marker = state.selected.get_untracked().map(|r| (r.pitch_deg, r.strength));
-            let extras = ChartExtras {
-                baseline: base.as_deref(),
-                marker,
-                scale: dpr,
-            };
-            match chart::draw(&root, &env, &extras) {
-                Ok(g) => {
+            if let Err(e) = chart::draw_layers(&root, &env, &extras, Layers::STATIC) {
+                state.notice.set(Some(format!("The chart could not be drawn: {e}")));
+                return drawn;
+            }
+            STATIC_LAYER.with(|c| *c.borrow_mut() = Some((bg_el.clone(), key)));
+            drawn.static_drawn = true;
+        }
+    }
+    let fg_el: &web_sys::HtmlCanvasElement = &fg;
+    io::clear_canvas(fg_el);
+    if let Some(backend) = CanvasBackend::with_canvas_object(fg_el.clone()) {
+        let root = backend.into_drawing_area();
+        match chart::draw_layers(&root, &env, &extras, Layers::DYNAMIC) {
+            Ok(g) => {
+                if state.geometry.get_untracked() != Some(g) {
                     state.geometry.set(Some(g));
-                    io::mark_first_chart();
                 }
-                Err(e) => state.notice.set(Some(format!("The chart could not be drawn: {e}"))),
+                io::mark_first_chart();
             }
+            Err(e) => state.notice.set(Some(format!("The chart could not be drawn: {e}"))),
         }
     }
-    if let (Some(canvas), Some(report)) = (state.element_canvas.get_untracked(), state.selected.get_untracked()) {
-        fit(&canvas, dpr);
-        if let Some(backend) = CanvasBackend::with_canvas_object(canvas) {
-            let root = backend.into_drawing_area();
-            // The weaker track is the one that governs; show it.
-            let t = report.breakdown.governing_track();
-            if let Some(t) = t {
-                let _ = chart::draw_elements(&root, t, report.breakdown.grouser_height_m, dpr);
-            }
-        }
-    }
+    drawn
 }
 
 /// Words for a failure mode.
@@ -78,11 +110,11 @@ fn data_at(state: AppState, ev: &web_sys::MouseEvent) -> Option<(f64, f64)> {
         .to_data(f64::from(ev.offset_x()) * dpr, f64::from(ev.offset_y()) * dpr)
 }
 
-/// Explain a point: the breakdown panel opens on it.
+/// Explain a point: the side and front views and the breakdown follow it.
 pub fn explain(state: AppState, pitch: f64, strength: f64) {
     let s = state.scenario.get_untracked();
     match crate::check(&s, pitch, strength) {
-        Ok(r) => state.selected.set(Some(Arc::new(r))),
+        Ok(_) => state.point.set(Some((pitch, strength))),
         Err(e) => state.notice.set(Some(format!("That point cannot be explained: {e}"))),
     }
 }
@@ -109,7 +141,9 @@ pub fn ChartView(state: AppState) -> impl IntoView {
         }
     };
     view! {
-        <figure class="chart">
+        <figure class="chart" id="chart">
+            <div class="chart-stack">
+            <canvas node_ref=state.canvas_static class="chart-static" aria-hidden="true"></canvas>
             <canvas
                 node_ref=state.canvas
                 id="envelope"
@@ -119,6 +153,7 @@ pub fn ChartView(state: AppState) -> impl IntoView {
                 on:mouseleave=move |_| state.hover.set(None)
                 on:click=on_click
             ></canvas>
+            </div>
             <figcaption class="hover" aria-live="polite">
                 {move || state.hover.get().unwrap_or_else(|| "Point at the chart to read a point; click to explain it.".into())}
             </figcaption>

@@ -144,33 +144,49 @@ pub fn Slider(
     }
 }
 
-/// The sliders of the issue: current, roll, sensitivity, residual element (or displacement with
-/// slip ratio), grouser size.
+/// The four headline sliders, always on the first screen: current, roll, sensitivity,
+/// grouser height.
 #[component]
 pub fn Sliders(state: AppState) -> impl IntoView {
     view! {
         <fieldset class="group sliders">
             <legend>"What-ifs"</legend>
             <Slider state=state key="current_speed_ms" min=0.0 max=3.0 step=0.05/>
-            <Slider state=state key="current_angle_deg" min=0.0 max=180.0 step=5.0/>
             <Slider state=state key="roll_deg" min=-20.0 max=20.0 step=0.5/>
             <Slider state=state key="sensitivity" min=1.0 max=16.0 step=0.5 clay_only=true/>
-            <Slider state=state key="residual_element" min=0.0 max=30.0 step=1.0 clay_only=true/>
-            <Slider state=state key="residual_displacement_m" min=0.0 max=1.0 step=0.01 clay_only=true/>
-            <Slider state=state key="slip_ratio" min=0.0 max=0.8 step=0.01/>
-            <Slider state=state key="grouser_length_m" min=0.02 max=0.19 step=0.005/>
             <Slider state=state key="grouser_height_m" min=0.0 max=0.3 step=0.005/>
+            <details class="more-sliders" id="more-sliders">
+                <summary>"More what-ifs"</summary>
+                <Slider state=state key="current_angle_deg" min=0.0 max=180.0 step=5.0/>
+                <Slider state=state key="residual_element" min=0.0 max=30.0 step=1.0 clay_only=true/>
+                <Slider state=state key="residual_displacement_m" min=0.0 max=1.0 step=0.01 clay_only=true/>
+                <Slider state=state key="slip_ratio" min=0.0 max=0.8 step=0.01/>
+                <Slider state=state key="grouser_length_m" min=0.02 max=0.19 step=0.005/>
+            </details>
         </fieldset>
     }
+}
+
+/// The preset on screen: its id when the scenario is exactly that preset, else "custom".
+fn preset_on_screen(state: AppState) -> &'static str {
+    state.scenario.with(|s| {
+        presets::all()
+            .iter()
+            .find(|p| p.scenario() == *s)
+            .map(|p| p.id)
+            .unwrap_or("custom")
+    })
 }
 
 /// Soil switch, preset picker, flat track and tool switches.
 #[component]
 pub fn Switches(state: AppState) -> impl IntoView {
     let set_soil = move |k: SoilKind| {
-        state.selected.set(None);
+        state.playing.set(false);
+        state.point.set(Some(crate::app::state::DEFAULT_POINT));
         state.scenario.update(|s| s.soil.kind = k);
     };
+    let on_screen = Memo::new(move |_| preset_on_screen(state));
     let pick = move |ev: web_sys::Event| {
         if let Some(p) = presets::find(&event_target_value(&ev)) {
             state.replace(p.scenario());
@@ -183,8 +199,11 @@ pub fn Switches(state: AppState) -> impl IntoView {
             <div class="field">
                 <label for="preset">"Preset"</label>
                 <select id="preset" on:change=pick>
-                    <option value="" selected=true disabled=true>"Load a preset…"</option>
-                    {presets::all().iter().map(|p| view! { <option value=p.id title=p.description>{p.title}</option> }).collect_view()}
+                    {presets::all().iter().map(|p| {
+                        let id = p.id;
+                        view! { <option value=id title=p.description prop:selected=move || on_screen.get() == id>{p.title}</option> }
+                    }).collect_view()}
+                    <option value="custom" disabled=true prop:selected=move || on_screen.get() == "custom">"Custom (edited)"</option>
                 </select>
             </div>
             <div class="radio" role="radiogroup" aria-label="Soil">

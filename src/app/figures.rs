@@ -1,23 +1,30 @@
-//! The thesis's figures beside the chart, with the pinned baseline, now and difference.
+//! The thesis's figures beside the chart, with the pinned baseline, now and difference. The
+//! table is built once per row count and column set; each cell is a text node written only
+//! when its text changes (one slider step rewrites only the figures that moved). A further
+//! column (e.g. the thesis's own figures) is one more optional field of the row.
 
 use crate::app::AppState;
-use crate::report::figure_rows;
+use crate::report::{figure_rows, FigureRow};
 use leptos::prelude::*;
 
 #[component]
 pub fn Figures(state: AppState) -> impl IntoView {
-    let rows = move || {
-        let now = state.envelope.get()?;
+    let rows = Memo::new(move |_| {
+        let now = state.envelope.get();
         let base = state.baseline.get();
-        Some(figure_rows(&now, base.as_deref()))
-    };
+        now.map(|now| figure_rows(&now, base.as_deref())).unwrap_or_default()
+    });
     let pinned = move || state.baseline.with(|b| b.is_some());
+    let count = Memo::new(move |_| rows.with(|r| r.len()));
+    let text = move |i: usize, f: fn(&FigureRow) -> Option<String>| {
+        move || rows.with(|r| r.get(i).and_then(f).unwrap_or_default())
+    };
     view! {
         <section class="figures" aria-label="Figures">
             <div class="figures-head">
                 <h2>"Figures"</h2>
-                <button id="pin" on:click=move |_| state.baseline.set(state.envelope.get_untracked())>"Pin as baseline"</button>
-                <button id="unpin" disabled=move || !pinned() on:click=move |_| state.baseline.set(None)>"Clear pin"</button>
+                <button id="pin" class="no-print" on:click=move |_| state.baseline.set(state.envelope.get_untracked())>"Pin as baseline"</button>
+                <button id="unpin" class="no-print" disabled=move || !pinned() on:click=move |_| state.baseline.set(None)>"Clear pin"</button>
             </div>
             <table id="figures">
                 <thead>
@@ -29,12 +36,12 @@ pub fn Figures(state: AppState) -> impl IntoView {
                     </tr>
                 </thead>
                 <tbody>
-                    {move || rows().unwrap_or_default().into_iter().map(|r| view! {
+                    {move || (0..count.get()).map(|i| view! {
                         <tr>
-                            <th scope="row">{r.label}</th>
-                            {r.baseline.map(|b| view! { <td class="num">{b}</td> })}
-                            <td class="num now">{r.now}</td>
-                            {r.difference.map(|d| view! { <td class="num diff">{d}</td> })}
+                            <th scope="row">{text(i, |r| Some(r.label.clone()))}</th>
+                            <Show when=pinned><td class="num">{text(i, |r| r.baseline.clone())}</td></Show>
+                            <td class="num now">{text(i, |r| Some(r.now.clone()))}</td>
+                            <Show when=pinned><td class="num diff">{text(i, |r| r.difference.clone())}</td></Show>
                         </tr>
                     }).collect_view()}
                 </tbody>

@@ -37,9 +37,24 @@ pub fn device_pixel_ratio() -> f64 {
         .unwrap_or(1.0)
 }
 
+/// One frame's work, for the timing record.
+#[derive(Clone, Copy, Debug)]
+pub struct Timing {
+    /// The envelope (and the explained point) [ms].
+    pub compute_ms: f64,
+    /// The envelope chart [ms].
+    pub draw_ms: f64,
+    /// Whether the chart's static layer was drawn again (size or soil changed).
+    pub static_drawn: bool,
+    /// The side and front views and the element chart [ms].
+    pub views_ms: f64,
+    /// From the input event's time stamp to the end of drawing [ms].
+    pub input_to_drawn_ms: Option<f64>,
+}
+
 /// Append one frame's timing to `window.__mobilityTimings` (read by the end-to-end test and
-/// by anyone curious in the console): compute and draw time, and input-to-drawn time.
-pub fn record_timing(compute_ms: f64, draw_ms: f64, input_to_drawn_ms: Option<f64>) {
+/// by anyone curious in the console).
+pub fn record_timing(t: Timing) {
     let Some(w) = window() else { return };
     let key = JsValue::from_str("__mobilityTimings");
     let list = match Reflect::get(&w, &key).ok().and_then(|v| v.dyn_into::<Array>().ok()) {
@@ -55,12 +70,14 @@ pub fn record_timing(compute_ms: f64, draw_ms: f64, input_to_drawn_ms: Option<f6
         list.shift();
     }
     let o = Object::new();
-    let _ = Reflect::set(&o, &"compute".into(), &compute_ms.into());
-    let _ = Reflect::set(&o, &"draw".into(), &draw_ms.into());
+    let _ = Reflect::set(&o, &"compute".into(), &t.compute_ms.into());
+    let _ = Reflect::set(&o, &"draw".into(), &t.draw_ms.into());
+    let _ = Reflect::set(&o, &"staticDrawn".into(), &t.static_drawn.into());
+    let _ = Reflect::set(&o, &"views".into(), &t.views_ms.into());
     let _ = Reflect::set(
         &o,
         &"total".into(),
-        &input_to_drawn_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
+        &t.input_to_drawn_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
     );
     list.push(&o);
 }
@@ -100,12 +117,53 @@ pub fn download_text(filename: &str, mime: &str, text: &str) -> Result<(), Strin
     r
 }
 
-/// Offer a canvas as a PNG download.
-pub fn download_canvas_png(filename: &str, canvas: &web_sys::HtmlCanvasElement) -> Result<(), String> {
-    let url = canvas
-        .to_data_url_with_type("image/png")
-        .map_err(|e| format!("{e:?}"))?;
-    click_download(filename, &url).map_err(|e| format!("{e:?}"))
+/// Offer canvases, stacked in order (the chart's static layer, then its dynamic layer), as
+/// one PNG download.
+pub fn download_canvas_png(filename: &str, layers: &[web_sys::HtmlCanvasElement]) -> Result<(), String> {
+    fn e<T: std::fmt::Debug>(e: T) -> String {
+        format!("{e:?}")
+    }
+    let doc = window().and_then(|w| w.document()).ok_or("no document")?;
+    let first = layers.first().ok_or("no chart")?;
+    let out: web_sys::HtmlCanvasElement = doc.create_element("canvas").map_err(e)?.dyn_into().map_err(e)?;
+    out.set_width(first.width());
+    out.set_height(first.height());
+    let ctx: web_sys::CanvasRenderingContext2d = out
+        .get_context("2d")
+        .map_err(e)?
+        .ok_or("no 2d context")?
+        .dyn_into()
+        .map_err(e)?;
+    for c in layers {
+        ctx.draw_image_with_html_canvas_element(c, 0.0, 0.0).map_err(e)?;
+    }
+    let url = out.to_data_url_with_type("image/png").map_err(e)?;
+    click_download(filename, &url).map_err(e)
+}
+
+/// Clear a canvas to transparent (the chart's dynamic layer, before it is drawn again).
+pub fn clear_canvas(canvas: &web_sys::HtmlCanvasElement) {
+    let ctx = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok());
+    if let Some(ctx) = ctx {
+        ctx.clear_rect(0.0, 0.0, f64::from(canvas.width()), f64::from(canvas.height()));
+    }
+}
+
+/// Open the browser's print dialog (the page has a print layout: the report).
+pub fn print() {
+    if let Some(w) = window() {
+        let _ = w.print();
+    }
+}
+
+/// Today's date as YYYY-MM-DD (local time), for the printed report.
+pub fn today() -> String {
+    let d = js_sys::Date::new_0();
+    format!("{:04}-{:02}-{:02}", d.get_full_year(), d.get_month() + 1, d.get_date())
 }
 
 /// Read an uploaded file as bytes (size-checked first by the caller).

@@ -7,9 +7,12 @@ mod chart_view;
 mod controls;
 mod figures;
 mod io;
+mod machine;
+mod print;
 mod share_bar;
 mod state;
 mod teach;
+pub mod trust;
 
 pub use state::AppState;
 
@@ -63,13 +66,17 @@ pub fn App() -> impl IntoView {
     state::connect(state);
     let title = move || state.scenario.with(|s| s.name.clone());
     view! {
-        <header class="top">
-            <h1>"Trencher mobility"</h1>
-            <p class="sub">"Where a subsea tracked trencher can drive, sinks or slips — the model of Holzhaus (2021, TU Delft)"</p>
+        <print::PrintHeader state=state/>
+        <header class="top no-print">
+            <div class="top-text">
+                <h1>"Trencher mobility"</h1>
+                <p class="sub">"Where a subsea tracked trencher can drive, sinks or slips — the model of Holzhaus (2021, TU Delft)"</p>
+            </div>
+            <print::ReportButton/>
         </header>
         <Banner state=state/>
         <main class="layout">
-            <section class="controls" aria-label="Inputs">
+            <section class="controls no-print" aria-label="Inputs">
                 <controls::Switches state=state/>
                 <controls::Sliders state=state/>
                 <controls::FieldPanel state=state/>
@@ -79,10 +86,13 @@ pub fn App() -> impl IntoView {
                 <h2 class="case-title">{title}</h2>
                 <chart_view::ChartView state=state/>
                 <figures::Figures state=state/>
+                <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
+                <trust::Trust/>
+                <print::InputsTable state=state/>
                 <teach::Teach/>
             </section>
         </main>
-        <footer>"Model: F.C. Holzhaus, MSc thesis, TU Delft 2021. Figures are the model's; see docs/validation.md for how they compare with the thesis."</footer>
+        <footer class="no-print">"Model: F.C. Holzhaus, MSc thesis, TU Delft 2021. The figures are the model's; “How far to trust it” above compares them with the thesis."</footer>
     }
 }

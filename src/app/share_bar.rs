@@ -33,8 +33,10 @@ pub fn ShareBar(state: AppState) -> impl IntoView {
         }
     };
     let download_png = move |_| {
-        if let Some(c) = state.canvas.get_untracked() {
-            report(io::download_canvas_png("envelope.png", &c));
+        if let (Some(bg), Some(fg)) = (state.canvas_static.get_untracked(), state.canvas.get_untracked()) {
+            let bg: &web_sys::HtmlCanvasElement = &bg;
+            let fg: &web_sys::HtmlCanvasElement = &fg;
+            report(io::download_canvas_png("envelope.png", &[bg.clone(), fg.clone()]));
         }
     };
     let upload = move |ev: web_sys::Event| {

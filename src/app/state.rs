@@ -30,15 +30,28 @@ pub struct AppState {
     pub notice: RwSignal<Option<String>>,
     /// What the pointer is over.
     pub hover: RwSignal<Option<String>>,
-    /// The explained point.
+    /// The explained point (pitch [°], strength [kPa or %]): it stays as the sliders move and
+    /// is explained again with every scenario change.
+    pub point: RwSignal<Option<(f64, f64)>>,
+    /// The explained point's breakdown, recomputed at each frame's work from `point`.
     pub selected: RwSignal<Option<Arc<PointReport>>>,
+    /// The pitch sweep is running.
+    pub playing: RwSignal<bool>,
     /// Where the plot area is on the canvas (device pixels).
     pub geometry: RwSignal<Option<ChartGeometry>>,
     /// Frames drawn so far (tests wait on it).
     pub frames: RwSignal<u64>,
+    /// The chart's dynamic layer (curves, shading, marker) …
     pub canvas: NodeRef<leptos::html::Canvas>,
+    /// … over its static layer (axes, grid, labels, legend).
+    pub canvas_static: NodeRef<leptos::html::Canvas>,
     pub element_canvas: NodeRef<leptos::html::Canvas>,
+    pub side_canvas: NodeRef<leptos::html::Canvas>,
+    pub front_canvas: NodeRef<leptos::html::Canvas>,
 }
+
+/// The point explained when the app opens: level, at a middling strength.
+pub const DEFAULT_POINT: (f64, f64) = (0.0, 30.0);
 
 thread_local! {
     static FRAME_REQUESTED: Cell<bool> = const { Cell::new(false) };
@@ -49,6 +62,8 @@ thread_local! {
     static RECOMPUTE: Cell<bool> = const { Cell::new(false) };
     /// Time stamp of the oldest input event not yet drawn [ms since navigation].
     static INPUT_AT: Cell<Option<f64>> = const { Cell::new(None) };
+    /// Generation of the last URL write request: the URL is written once the inputs rest.
+    static URL_GENERATION: Cell<u64> = const { Cell::new(0) };
 }
 
 impl AppState {
@@ -75,17 +90,23 @@ impl AppState {
             problems: RwSignal::new(Vec::new()),
             notice: RwSignal::new(notice),
             hover: RwSignal::new(None),
+            point: RwSignal::new(Some(DEFAULT_POINT)),
             selected: RwSignal::new(None),
+            playing: RwSignal::new(false),
             geometry: RwSignal::new(None),
             frames: RwSignal::new(0),
             canvas: NodeRef::new(),
+            canvas_static: NodeRef::new(),
             element_canvas: NodeRef::new(),
+            side_canvas: NodeRef::new(),
+            front_canvas: NodeRef::new(),
         }
     }
 
     /// Replace the whole scenario (preset, upload, link).
     pub fn replace(&self, s: Scenario) {
-        self.selected.set(None);
+        self.playing.set(false);
+        self.point.set(Some(DEFAULT_POINT));
         self.scenario.set(s);
         self.epoch.update(|e| *e += 1);
     }
@@ -144,20 +165,56 @@ impl AppState {
                 Ok(env) => {
                     self.envelope.set(Some(Arc::new(env)));
                     self.problems.set(Vec::new());
-                    io::set_location_hash(&share::to_fragment(&s));
+                    self.write_url_later();
                     computed = true;
                 }
                 Err(e) => self.problems.set(e.0),
             }
         }
+        // The explained point, again for this scenario (an invalid scenario keeps the last).
+        if let Some((p, x)) = self.point.get_untracked() {
+            if let Ok(r) = crate::check(&s, p, x.clamp(0.0, s.strength_max())) {
+                self.selected.set(Some(Arc::new(r)));
+            }
+        }
         let t1 = io::now_ms();
-        crate::app::chart_view::draw(self);
+        let chart = crate::app::chart_view::draw(self);
         let t2 = io::now_ms();
+        crate::app::machine::draw(self, &s);
+        let t3 = io::now_ms();
         self.frames.update(|f| *f += 1);
         let input = INPUT_AT.with(|c| c.take());
         if computed {
-            io::record_timing(t1 - t0, t2 - t1, input.map(|t| t2 - t));
+            io::record_timing(io::Timing {
+                compute_ms: t1 - t0,
+                draw_ms: t2 - t1,
+                static_drawn: chart.static_drawn,
+                views_ms: t3 - t2,
+                input_to_drawn_ms: input.map(|t| t3 - t),
+            });
         }
+    }
+
+    /// Write the scenario into the URL once the inputs have rested for 250 ms (the end of a
+    /// drag), not on every slider step: it costs nothing during the drag.
+    fn write_url_later(self) {
+        let gen = URL_GENERATION.with(|g| {
+            let n = g.get() + 1;
+            g.set(n);
+            n
+        });
+        set_timeout(
+            move || {
+                if URL_GENERATION.with(|g| g.get()) == gen {
+                    if let Some(s) = self.scenario.try_get_untracked() {
+                        if s.validate().is_ok() {
+                            io::set_location_hash(&share::to_fragment(&s));
+                        }
+                    }
+                }
+            },
+            std::time::Duration::from_millis(250),
+        );
     }
 }
 
@@ -176,7 +233,7 @@ pub fn connect(state: AppState) {
     });
     Effect::new(move |_| {
         state.baseline.track();
-        state.selected.track();
+        state.point.track();
         state.schedule(false);
     });
     let resize = window_event_listener(leptos::ev::resize, move |_| state.schedule(false));

@@ -1,0 +1,173 @@
+//! "How far to trust it": the validation summary of `mobility validate` (docs/validation.md),
+//! built into the app at compile time and shown in the app itself. The document is read as
+//! plain Markdown (headings, paragraphs, lists, tables), so it may change freely: the summary
+//! is what comes before the first table of the document, plus each section's one-line
+//! verdict ("… within the aim"); the whole document follows one click away.
+
+use leptos::prelude::*;
+
+/// docs/validation.md as it was when the app was built.
+pub const VALIDATION_MD: &str = include_str!("../../docs/validation.md");
+
+/// One block of the document.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Block {
+    Heading(usize, String),
+    Paragraph(String),
+    List(Vec<String>),
+    /// Header cells, then rows.
+    Table(Vec<String>, Vec<Vec<String>>),
+}
+
+fn cells(line: &str) -> Vec<String> {
+    let t = line.trim().trim_start_matches('|').trim_end_matches('|');
+    t.split('|').map(|c| inline(c.trim())).collect()
+}
+
+/// Inline Markdown to text: emphasis and code marks dropped, links to their text.
+pub fn inline(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    let mut rest = s;
+    while let Some(i) = rest.find('[') {
+        let (before, after) = rest.split_at(i);
+        out.push_str(before);
+        match (after.find("]("), after.find(')')) {
+            (Some(m), Some(e)) if m < e => {
+                out.push_str(&after[1..m]);
+                rest = &after[e + 1..];
+            }
+            _ => {
+                out.push('[');
+                rest = &after[1..];
+            }
+        }
+    }
+    out.push_str(rest);
+    out.replace("**", "").replace('`', "")
+}
+
+/// Split Markdown into blocks.
+pub fn parse(md: &str) -> Vec<Block> {
+    let mut blocks = Vec::new();
+    let mut para: Vec<&str> = Vec::new();
+    let mut list: Vec<String> = Vec::new();
+    let mut table: Vec<&str> = Vec::new();
+    let flush = |blocks: &mut Vec<Block>, para: &mut Vec<&str>, list: &mut Vec<String>, table: &mut Vec<&str>| {
+        if !para.is_empty() {
+            blocks.push(Block::Paragraph(inline(&para.join(" "))));
+            para.clear();
+        }
+        if !list.is_empty() {
+            blocks.push(Block::List(std::mem::take(list)));
+        }
+        if !table.is_empty() {
+            let mut rows = table
+                .iter()
+                .filter(|l| !l.chars().all(|c| matches!(c, '|' | '-' | ':' | ' ')))
+                .map(|l| cells(l));
+            let head = rows.next().unwrap_or_default();
+            blocks.push(Block::Table(head, rows.collect()));
+            table.clear();
+        }
+    };
+    for line in md.lines() {
+        let t = line.trim();
+        if t.is_empty() {
+            flush(&mut blocks, &mut para, &mut list, &mut table);
+        } else if t.starts_with('#') {
+            flush(&mut blocks, &mut para, &mut list, &mut table);
+            let level = t.chars().take_while(|c| *c == '#').count();
+            blocks.push(Block::Heading(level, inline(t.trim_start_matches('#').trim())));
+        } else if t.starts_with('|') {
+            if !para.is_empty() || !list.is_empty() {
+                flush(&mut blocks, &mut para, &mut list, &mut table);
+            }
+            table.push(t);
+        } else if let Some(item) = t.strip_prefix("* ").or_else(|| t.strip_prefix("- ")) {
+            if !para.is_empty() || !table.is_empty() {
+                flush(&mut blocks, &mut para, &mut list, &mut table);
+            }
+            list.push(inline(item));
+        } else if !list.is_empty() && line.starts_with("  ") {
+            if let Some(last) = list.last_mut() {
+                last.push(' ');
+                last.push_str(&inline(t));
+            }
+        } else {
+            if !table.is_empty() || !list.is_empty() {
+                flush(&mut blocks, &mut para, &mut list, &mut table);
+            }
+            para.push(t);
+        }
+    }
+    flush(&mut blocks, &mut para, &mut list, &mut table);
+    blocks
+}
+
+/// The summary: every block before the document's first table (its title and any summary the
+/// document opens with), then, per section with a table, its heading and the paragraphs that
+/// state how many figures are within the aim.
+pub fn summary(blocks: &[Block]) -> Vec<Block> {
+    let first_table = blocks
+        .iter()
+        .position(|b| matches!(b, Block::Table(..)))
+        .unwrap_or(blocks.len());
+    // The heading that owns the first table is the start of the detail.
+    let cut = blocks[..first_table]
+        .iter()
+        .rposition(|b| matches!(b, Block::Heading(..)))
+        .filter(|&i| i > 0)
+        .unwrap_or(first_table);
+    let mut out: Vec<Block> = blocks[..cut].to_vec();
+    let mut heading: Option<&Block> = None;
+    for b in &blocks[cut..] {
+        match b {
+            Block::Heading(..) => heading = Some(b),
+            Block::Paragraph(p) if p.contains("within the aim") && p.len() < 200 => {
+                if let Some(h) = heading.take() {
+                    out.push(h.clone());
+                }
+                out.push(b.clone());
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+fn render(blocks: Vec<Block>) -> impl IntoView {
+    blocks
+        .into_iter()
+        .map(|b| match b {
+            Block::Heading(1, t) => view! { <h3>{t}</h3> }.into_any(),
+            Block::Heading(_, t) => view! { <h4>{t}</h4> }.into_any(),
+            Block::Paragraph(t) => view! { <p>{t}</p> }.into_any(),
+            Block::List(items) => view! { <ul>{items.into_iter().map(|i| view! { <li>{i}</li> }).collect_view()}</ul> }.into_any(),
+            Block::Table(head, rows) => view! {
+                <table class="validation">
+                    <thead><tr>{head.into_iter().map(|h| view! { <th scope="col">{h}</th> }).collect_view()}</tr></thead>
+                    <tbody>{rows.into_iter().map(|r| view! {
+                        <tr>{r.into_iter().map(|c| view! { <td>{c}</td> }).collect_view()}</tr>
+                    }).collect_view()}</tbody>
+                </table>
+            }
+            .into_any(),
+        })
+        .collect_view()
+}
+
+#[component]
+pub fn Trust() -> impl IntoView {
+    let blocks = parse(VALIDATION_MD);
+    let short = summary(&blocks);
+    view! {
+        <section class="trust" id="trust" aria-label="How far to trust it">
+            <h2>"How far to trust it"</h2>
+            <div class="trust-summary" id="trust-summary">{render(short)}</div>
+            <details class="trust-all no-print">
+                <summary>"Every figure beside the thesis's, and why"</summary>
+                {render(blocks)}
+            </details>
+        </section>
+    }
+}

@@ -1,0 +1,255 @@
+//! The front view (roll) of an explained point, seen from behind, to scale: the seabed
+//! inclined at the roll, the two tracks with their normal forces (eq. 4.13), their effective
+//! widths B′ = B − 2·|e_B| against the width B (eq. 4.18), and which track governs.
+
+use super::scene::{self, arrow_length, draw_arrow, label, Mapper};
+use crate::model::stability::PointReport;
+use crate::scenario::Scenario;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, VPos};
+
+/// One track as the front view draws it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrontTrack {
+    pub side: &'static str,
+    /// Track centre across the vehicle, + to starboard [m].
+    pub y_m: f64,
+    pub width_m: f64,
+    /// Normal force N_track [kN] (eq. 4.13); ≤ 0 when the track lifts off.
+    pub normal_kn: f64,
+    /// Eccentricity across the track e_B [m] (+ to starboard).
+    pub ecc_across_m: f64,
+    /// B′ = B − 2·|e_B| (eq. 4.18), 0 when the load leaves the track [m].
+    pub effective_width_m: f64,
+    /// The track that decides the point (the smaller margin of the failing check).
+    pub governs: bool,
+}
+
+/// Everything the front view draws, in the vehicle frame (y across, + starboard; z up from
+/// the seabed) [m]; the drawing rotates it by the roll (roll > 0: starboard lower).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrontScene {
+    pub roll_deg: f64,
+    pub body_width_m: f64,
+    pub body_height_m: f64,
+    pub band_m: f64,
+    pub tracks: Vec<FrontTrack>,
+    pub caption: String,
+}
+
+impl FrontScene {
+    pub fn new(s: &Scenario, r: &PointReport) -> FrontScene {
+        let d = s.tracks.track_spacing_m;
+        let b = s.tracks.track_width_m;
+        let gov = super::side::shown_track(r);
+        let tracks: Vec<FrontTrack> = r
+            .breakdown
+            .tracks
+            .iter()
+            .enumerate()
+            .map(|(i, t)| FrontTrack {
+                side: t.side,
+                y_m: if i == 0 { -0.5 * d } else { 0.5 * d },
+                width_m: b,
+                normal_kn: t.normal_kn,
+                ecc_across_m: t.ecc_across_m,
+                effective_width_m: if t.normal_kn > 0.0 {
+                    (b - 2.0 * t.ecc_across_m.abs()).max(0.0)
+                } else {
+                    0.0
+                },
+                governs: gov == Some(i),
+            })
+            .collect();
+        let caption = format!(
+            "From behind, roll {:.1}°: {} governs",
+            s.environment.roll_deg,
+            gov.and_then(|i| tracks.get(i)).map(|t| t.side).unwrap_or("—")
+        );
+        FrontScene {
+            roll_deg: s.environment.roll_deg,
+            body_width_m: s.trencher.body_width_m.max(d + b),
+            body_height_m: s.trencher.body_height_m.max(0.6),
+            band_m: (0.25 * s.trencher.body_height_m).clamp(0.3, 1.2),
+            tracks,
+            caption,
+        }
+    }
+
+    /// Vehicle frame → world (y horizontal, z up), rotated by the roll: starboard (y > 0)
+    /// goes down for roll > 0.
+    pub fn to_world(&self, p: (f64, f64)) -> (f64, f64) {
+        let a = -self.roll_deg.to_radians();
+        (p.0 * a.cos() - p.1 * a.sin(), p.0 * a.sin() + p.1 * a.cos())
+    }
+}
+
+/// Draw the front view on `root`, filling it.
+pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, scale: f64) -> Result<(), String> {
+    let k = if scale > 0.0 { scale } else { 1.0 };
+    let (w, h) = root.dim_in_pixel();
+    root.fill(&RGBColor(235, 244, 250)).map_err(scene::err)?;
+    let half = 0.5 * sc.body_width_m;
+    let reach = 0.45 * sc.body_height_m.max(1.0);
+    let top = sc.body_height_m + reach + 0.6;
+    let pts = [
+        (-half - 0.6, -0.9),
+        (half + 0.6, -0.9),
+        (-half - 0.6, top),
+        (half + 0.6, top),
+    ];
+    let caption_h = 24.0 * k;
+    let m = Mapper::fit(
+        scene::bounds(pts.iter().map(|p| sc.to_world(*p))),
+        f64::from(w),
+        f64::from(h) - caption_h,
+        12.0 * k,
+    );
+    let map = |p: (f64, f64)| {
+        let (x, y) = m.px(sc.to_world(p));
+        (x, y + caption_h as i32)
+    };
+    let ext = 4.0 * sc.body_width_m + 20.0;
+    root.draw(&Polygon::new(
+        vec![map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))],
+        RGBColor(214, 196, 160).filled(),
+    ))
+    .map_err(scene::err)?;
+    let body = vec![
+        map((-half, sc.band_m)),
+        map((half, sc.band_m)),
+        map((half, sc.body_height_m)),
+        map((-half, sc.body_height_m)),
+    ];
+    root.draw(&Polygon::new(body, RGBColor(250, 200, 60).mix(0.8).filled()))
+        .map_err(scene::err)?;
+    let max_n = sc.tracks.iter().map(|t| t.normal_kn.abs()).fold(0.0, f64::max);
+    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    for t in &sc.tracks {
+        let (y0, y1) = (t.y_m - 0.5 * t.width_m, t.y_m + 0.5 * t.width_m);
+        let lifted = t.normal_kn <= 0.0;
+        let lift = if lifted { 0.15 } else { 0.0 };
+        let track = vec![
+            map((y0, lift)),
+            map((y1, lift)),
+            map((y1, sc.band_m + lift)),
+            map((y0, sc.band_m + lift)),
+        ];
+        let colour = if t.governs {
+            RGBColor(30, 30, 36)
+        } else {
+            RGBColor(95, 95, 105)
+        };
+        root.draw(&Polygon::new(track, colour.filled())).map_err(scene::err)?;
+        // B (thin, the whole width) and B′ (thick, centred on the load) just below the seabed.
+        let line = |a: f64, b: f64, z: f64, c: RGBColor, wpx: f64| {
+            root.draw(&PathElement::new(
+                vec![map((a, z)), map((b, z))],
+                ShapeStyle {
+                    color: c.to_rgba(),
+                    filled: false,
+                    stroke_width: px(wpx),
+                },
+            ))
+            .map_err(scene::err)
+        };
+        line(y0, y1, -0.18, RGBColor(90, 90, 90), 1.0)?;
+        if t.effective_width_m > 0.0 {
+            let c = t.y_m + t.ecc_across_m;
+            line(
+                c - 0.5 * t.effective_width_m,
+                c + 0.5 * t.effective_width_m,
+                -0.35,
+                RGBColor(225, 110, 40),
+                5.0,
+            )?;
+        }
+        let below = map((t.y_m, -0.45));
+        label(
+            root,
+            &format!("B′ {:.2} / B {:.2} m", t.effective_width_m, t.width_m),
+            below,
+            10.5 * k,
+            RGBColor(120, 50, 10),
+            HPos::Center,
+            VPos::Top,
+        )?;
+        // The normal force on the track, pressing down on it.
+        let len = arrow_length(t.normal_kn, max_n, reach);
+        let tip = (t.y_m + t.ecc_across_m, sc.band_m + lift + 0.05);
+        let tail = (tip.0, tip.1 + len);
+        if !lifted {
+            draw_arrow(root, map(tail), map(tip), RGBColor(20, 20, 20), px(2.5), 9.0 * k, false)?;
+        }
+        let text = if lifted {
+            format!("{}: lifts off", t.side)
+        } else {
+            format!(
+                "{} N {:.0} kN{}",
+                t.side,
+                t.normal_kn,
+                if t.governs { " — governs" } else { "" }
+            )
+        };
+        let at = map((t.y_m, tail.1 + 0.05));
+        label(
+            root,
+            &text,
+            at,
+            11.0 * k,
+            if t.governs {
+                RGBColor(180, 30, 20)
+            } else {
+                RGBColor(30, 30, 30)
+            },
+            HPos::Center,
+            VPos::Bottom,
+        )?;
+    }
+    label(
+        root,
+        &sc.caption,
+        ((8.0 * k) as i32, (5.0 * k) as i32),
+        12.0 * k,
+        RGBColor(20, 30, 40),
+        HPos::Left,
+        VPos::Top,
+    )?;
+    root.present().map_err(scene::err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::presets;
+
+    #[test]
+    fn front_view_carries_the_track_loads_and_effective_widths() {
+        let mut s = presets::cohesive();
+        s.environment.roll_deg = 10.0;
+        s.environment.current_speed_ms = 1.0;
+        s.environment.current_angle_deg = 90.0;
+        let r = crate::check(&s, 0.0, 30.0).unwrap();
+        let sc = FrontScene::new(&s, &r);
+        assert_eq!(sc.tracks.len(), 2);
+        let total: f64 = sc.tracks.iter().map(|t| t.normal_kn).sum();
+        assert!((total - r.breakdown.loads.normal_kn).abs() < 1e-6 * total);
+        // Roll > 0 loads the starboard (lower) track more (eq. 4.13).
+        assert!(sc.tracks[1].normal_kn > sc.tracks[0].normal_kn);
+        for (t, rep) in sc.tracks.iter().zip(&r.breakdown.tracks) {
+            // B′ as the bearing check uses it (eq. 4.18; the shorter side of the area).
+            let expect = rep.effective_width_m.min(rep.effective_length_m);
+            assert!((t.effective_width_m.min(rep.effective_length_m) - expect).abs() < 1e-9);
+            assert!(t.effective_width_m < t.width_m);
+        }
+        assert_eq!(sc.tracks.iter().filter(|t| t.governs).count(), 1);
+        let mut out = String::new();
+        {
+            let root = SVGBackend::with_string(&mut out, (400, 260)).into_drawing_area();
+            draw(&root, &sc, 1.0).unwrap();
+        }
+        assert!(out.contains("governs") && out.contains("B′"));
+    }
+}

@@ -1,0 +1,192 @@
+//! What the side and front views share: a force arrow, and the mapping of a to-scale scene
+//! (metres) onto backend pixels with one scale for both axes.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+/// A force drawn as an arrow: where it acts, its direction and its value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Arrow {
+    /// What the force is ("weight", "current", …).
+    pub name: &'static str,
+    /// Point of application, in the scene's own frame [m].
+    pub at: (f64, f64),
+    /// Unit direction in the same frame.
+    pub dir: (f64, f64),
+    /// Magnitude [kN].
+    pub kn: f64,
+    /// The text beside the arrow, with the value in kN.
+    pub label: String,
+    /// Drawn dashed (a component of another arrow).
+    pub dashed: bool,
+}
+
+impl Arrow {
+    /// An arrow of `kn` at `at` along `dir` (normalised here; a zero direction points up).
+    pub fn new(name: &'static str, at: (f64, f64), dir: (f64, f64), kn: f64, label: String) -> Arrow {
+        let n = dir.0.hypot(dir.1);
+        let dir = if n > 0.0 && n.is_finite() {
+            (dir.0 / n, dir.1 / n)
+        } else {
+            (0.0, 1.0)
+        };
+        Arrow {
+            name,
+            at,
+            dir,
+            kn,
+            label,
+            dashed: false,
+        }
+    }
+}
+
+/// Arrow length on the drawing [m] for a force: it grows with the square root of the force,
+/// so that a 10 kN current and a 1000 kN weight are both readable (the value is written
+/// beside every arrow). `reach` is the length of the largest force `max_kn`.
+pub fn arrow_length(kn: f64, max_kn: f64, reach: f64) -> f64 {
+    if !(max_kn > 0.0) || !kn.is_finite() {
+        return 0.3 * reach;
+    }
+    reach * (0.25 + 0.75 * (kn.abs() / max_kn).clamp(0.0, 1.0).sqrt())
+}
+
+/// Metres → pixels, one scale on both axes, y up.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mapper {
+    pub scale: f64,
+    pub x0: f64,
+    pub y0: f64,
+    pub ox: f64,
+    pub oy: f64,
+}
+
+impl Mapper {
+    /// Fit the box [xmin, xmax] × [ymin, ymax] into `w` × `h` pixels, leaving `pad` pixels.
+    pub fn fit(bounds: (f64, f64, f64, f64), w: f64, h: f64, pad: f64) -> Mapper {
+        let (xmin, xmax, ymin, ymax) = bounds;
+        let bw = (xmax - xmin).max(1e-6);
+        let bh = (ymax - ymin).max(1e-6);
+        let scale = ((w - 2.0 * pad) / bw).min((h - 2.0 * pad) / bh).max(1e-6);
+        // Centre the box.
+        let ox = 0.5 * (w - scale * bw);
+        let oy = 0.5 * (h - scale * bh);
+        Mapper {
+            scale,
+            x0: xmin,
+            y0: ymax,
+            ox,
+            oy,
+        }
+    }
+
+    pub fn px(&self, p: (f64, f64)) -> (i32, i32) {
+        let x = self.ox + (p.0 - self.x0) * self.scale;
+        let y = self.oy + (self.y0 - p.1) * self.scale;
+        (x.round() as i32, y.round() as i32)
+    }
+}
+
+/// The bounding box of points: (xmin, xmax, ymin, ymax).
+pub fn bounds(points: impl IntoIterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
+    let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for (x, y) in points {
+        if x.is_finite() && y.is_finite() {
+            b = (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y));
+        }
+    }
+    if b.0 > b.1 {
+        (-1.0, 1.0, -1.0, 1.0)
+    } else {
+        b
+    }
+}
+
+pub fn err<E: std::fmt::Debug>(e: E) -> String {
+    format!("drawing failed: {e:?}")
+}
+
+/// Draw an arrow from `from` to `to` (pixels) with a filled head of `head` pixels.
+pub fn draw_arrow<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    from: (i32, i32),
+    to: (i32, i32),
+    color: RGBColor,
+    width: u32,
+    head: f64,
+    dashed: bool,
+) -> Result<(), String> {
+    let (dx, dy) = (f64::from(to.0 - from.0), f64::from(to.1 - from.1));
+    let n = dx.hypot(dy);
+    if n < 1.0 {
+        return Ok(());
+    }
+    let (ux, uy) = (dx / n, dy / n);
+    let base = (f64::from(to.0) - ux * head, f64::from(to.1) - uy * head);
+    let style = ShapeStyle {
+        color: color.to_rgba(),
+        filled: false,
+        stroke_width: width,
+    };
+    let shaft_end = (base.0.round() as i32, base.1.round() as i32);
+    if dashed {
+        let steps = (n / (4.0 * head.max(1.0) / 3.0)).ceil().max(1.0) as i32;
+        for i in (0..steps).step_by(2) {
+            let a = f64::from(i) / f64::from(steps);
+            let b = (f64::from(i) + 1.0) / f64::from(steps);
+            let p = |t: f64| {
+                (
+                    (f64::from(from.0) + t * (base.0 - f64::from(from.0))).round() as i32,
+                    (f64::from(from.1) + t * (base.1 - f64::from(from.1))).round() as i32,
+                )
+            };
+            root.draw(&PathElement::new(vec![p(a), p(b.min(1.0))], style))
+                .map_err(err)?;
+        }
+    } else {
+        root.draw(&PathElement::new(vec![from, shaft_end], style))
+            .map_err(err)?;
+    }
+    let half = 0.45 * head;
+    let l = ((base.0 - uy * half).round() as i32, (base.1 + ux * half).round() as i32);
+    let r = ((base.0 + uy * half).round() as i32, (base.1 - ux * half).round() as i32);
+    root.draw(&Polygon::new(vec![to, l, r], color.filled())).map_err(err)?;
+    Ok(())
+}
+
+/// Text at a pixel, anchored by `h`/`v`.
+pub fn label<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    text: &str,
+    at: (i32, i32),
+    size: f64,
+    color: RGBColor,
+    h: HPos,
+    v: VPos,
+) -> Result<(), String> {
+    let font = ("sans-serif", size).into_font().color(&color).pos(Pos::new(h, v));
+    root.draw_text(text, &font, at).map_err(err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mapper_keeps_one_scale_and_flips_y() {
+        let m = Mapper::fit((0.0, 10.0, 0.0, 2.0), 500.0, 500.0, 0.0);
+        assert!((m.scale - 50.0).abs() < 1e-12);
+        assert_eq!(m.px((0.0, 2.0)).0, 0);
+        let (_, top) = m.px((0.0, 2.0));
+        let (_, bottom) = m.px((0.0, 0.0));
+        assert_eq!(bottom - top, 100);
+    }
+
+    #[test]
+    fn arrow_length_grows_with_the_root_of_the_force() {
+        assert!((arrow_length(100.0, 100.0, 2.0) - 2.0).abs() < 1e-12);
+        assert!((arrow_length(25.0, 100.0, 2.0) - 2.0 * (0.25 + 0.75 * 0.5)).abs() < 1e-12);
+        assert!(arrow_length(f64::NAN, 100.0, 2.0) > 0.0);
+    }
+}
