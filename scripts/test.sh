@@ -2,7 +2,8 @@
 # Every test of the project, on a fresh machine: installs what it needs first (Rust components,
 # the wasm target, trunk, wasm-bindgen-cli, Chromium and its driver, the e2e test's npm
 # package), then formatting, lints (warnings are errors), the native tests, the component tests
-# in headless Chromium, the release build, and the end-to-end test against it.
+# in headless Chromium, the release build, and the end-to-end test against it. It leaves the
+# tree clean: measurements go to target/; `bash scripts/performance.sh` refreshes the docs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh
@@ -27,6 +28,6 @@ CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
 
 build_app
 
-log "end-to-end test in headless Chromium against the release build on 127.0.0.1"
+log "end-to-end test in headless Chromium against the release build on 127.0.0.1 (writes target/e2e/)"
 (cd tests/e2e && npm ci --no-audit --no-fund --silent)
 node tests/e2e/e2e.mjs dist

@@ -53,6 +53,10 @@ ensure_browser() {
         log "installing Debian's chromium and chromium-driver"
         apt_install chromium chromium-driver
     fi
+    if ! command -v pdftotext >/dev/null 2>&1; then
+        log "installing Debian's poppler-utils (pdftotext, for the printed report's check)"
+        apt_install poppler-utils
+    fi
     if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
         log "installing Node.js and npm"
         apt_install nodejs npm

@@ -419,7 +419,7 @@ fn draw_legend<DB: DrawingBackend>(
     let title_h = (if (w as f64) < 520.0 * k { 20.0 } else { 26.0 }) * k;
     strip
         .draw_text(
-            &title,
+            title,
             &title_font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
             ((w / 2) as i32, (6.0 * k) as i32),
         )

@@ -177,3 +177,57 @@ async fn the_soil_switch_changes_the_axis() {
     assert!(fig.contains("RD needed"), "{fig}");
     host.remove();
 }
+
+#[wasm_bindgen_test]
+async fn the_preset_picker_shows_the_case_or_custom() {
+    let (host, _h) = mount();
+    pause(200).await;
+    let select: web_sys::HtmlSelectElement = q(&host, "#preset").unchecked_into();
+    assert_eq!(select.value(), "cbt2400-cohesive");
+    set_input(&host, "#in-roll_deg", "3");
+    pause(200).await;
+    assert_eq!(select.value(), "custom");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn the_side_and_front_views_follow_the_explained_point() {
+    let (host, _h) = mount();
+    pause(300).await;
+    let verdict = q(&host, "#machine-verdict").text_content().unwrap_or_default();
+    assert!(verdict.contains("pitch 0.0°"), "{verdict}");
+    let side: web_sys::HtmlCanvasElement = q(&host, "#side-view").unchecked_into();
+    let before = side.to_data_url().expect("data url");
+    set_input(&host, "#pt-pitch", "12");
+    let button: web_sys::HtmlElement = q(&host, ".point-form button").unchecked_into();
+    button.click();
+    pause(300).await;
+    let verdict = q(&host, "#machine-verdict").text_content().unwrap_or_default();
+    assert!(verdict.contains("pitch 12.0°"), "{verdict}");
+    assert_ne!(side.to_data_url().expect("data url"), before, "the side view tilts");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+async fn the_validation_summary_is_built_in() {
+    let (host, _h) = mount();
+    pause(50).await;
+    let text = q(&host, "#trust-summary").text_content().unwrap_or_default();
+    assert!(text.contains("within the aim"), "{text}");
+    assert!(!text.contains("docs/validation.md is"), "{text}");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
+fn the_summary_keeps_what_precedes_the_first_table_and_each_verdict() {
+    use trencher_mobility::app::trust::{parse, summary, Block};
+    let md = "# T\n\nIntro **bold** [link](x).\n\n## Summary\n\n* clay: 4 of 10\n\n## Clay\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n4 of 10 figures within the aim.\n\n## Why\n\nLong text.\n";
+    let s = summary(&parse(md));
+    assert_eq!(s[0], Block::Heading(1, "T".into()));
+    assert_eq!(s[1], Block::Paragraph("Intro bold link.".into()));
+    assert!(s.contains(&Block::Heading(2, "Summary".into())));
+    assert!(s.contains(&Block::Heading(2, "Clay".into())));
+    assert!(s.contains(&Block::Paragraph("4 of 10 figures within the aim.".into())));
+    assert!(!s.iter().any(|b| matches!(b, Block::Table(..))));
+    assert!(!s.contains(&Block::Paragraph("Long text.".into())));
+}

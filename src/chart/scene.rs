@@ -20,6 +20,8 @@ pub struct Arrow {
     pub label: String,
     /// Drawn dashed (a component of another arrow).
     pub dashed: bool,
+    /// A push: the arrow ends at the point of application instead of starting there.
+    pub push: bool,
 }
 
 impl Arrow {
@@ -38,7 +40,14 @@ impl Arrow {
             kn,
             label,
             dashed: false,
+            push: false,
         }
+    }
+
+    /// The same arrow drawn as a push (ending at its point of application).
+    pub fn pushing(mut self) -> Arrow {
+        self.push = true;
+        self
     }
 }
 
@@ -46,7 +55,7 @@ impl Arrow {
 /// so that a 10 kN current and a 1000 kN weight are both readable (the value is written
 /// beside every arrow). `reach` is the length of the largest force `max_kn`.
 pub fn arrow_length(kn: f64, max_kn: f64, reach: f64) -> f64 {
-    if !(max_kn > 0.0) || !kn.is_finite() {
+    if max_kn.is_nan() || max_kn <= 0.0 || !kn.is_finite() {
         return 0.3 * reach;
     }
     reach * (0.25 + 0.75 * (kn.abs() / max_kn).clamp(0.0, 1.0).sqrt())

@@ -186,13 +186,19 @@ impl SideScene {
         }
         // Current drag at half the body height (eq. 4.3/4.4; + pushes backwards).
         if l.current_x_kn.abs() > 0.05 {
-            arrows.push(Arrow::new(
-                "current",
-                (0.0, 0.5 * s.trencher.body_height_m),
-                (-l.current_x_kn.signum(), 0.0),
-                l.current_x_kn.abs(),
-                format!("current {:.1} kN", l.current_x_kn.abs()),
-            ));
+            arrows.push(
+                Arrow::new(
+                    "current",
+                    (
+                        l.current_x_kn.signum() * 0.5 * s.trencher.body_length_m,
+                        0.5 * s.trencher.body_height_m,
+                    ),
+                    (-l.current_x_kn.signum(), 0.0),
+                    l.current_x_kn.abs(),
+                    format!("current {:.1} kN", l.current_x_kn.abs()),
+                )
+                .pushing(),
+            );
         }
         // The tool at the sword's position and depth (eq. 4.1/4.2).
         let sword = if s.tool.active {
@@ -235,23 +241,26 @@ impl SideScene {
         let req = r.breakdown.required_force_kn;
         arrows.push(Arrow::new(
             "traction",
-            (-0.25 * l_track, 0.0),
+            (-0.45 * l_track, -0.08 * l_track),
             (1.0, 0.0),
             traction,
             format!("traction {:.0} kN", traction),
         ));
         if resist > 0.05 {
-            arrows.push(Arrow::new(
-                "resistances",
-                (0.5 * l_track, 0.5 * band_m),
-                (-1.0, 0.0),
-                resist,
-                format!("resistances {:.1} kN", resist),
-            ));
+            arrows.push(
+                Arrow::new(
+                    "resistances",
+                    (0.5 * l_track, 0.5 * band_m),
+                    (-1.0, 0.0),
+                    resist,
+                    format!("resistances {:.1} kN", resist),
+                )
+                .pushing(),
+            );
         }
         arrows.push(Arrow::new(
             "required",
-            (-0.25 * l_track, band_m),
+            (-0.3 * l_track, body_h + 0.15 * l_track),
             (if req >= 0.0 { 1.0 } else { -1.0 }, 0.0),
             req.abs(),
             if req >= 0.0 {
@@ -292,10 +301,10 @@ impl SideScene {
         (p.0 * a.cos() - p.1 * a.sin(), p.0 * a.sin() + p.1 * a.cos())
     }
 
-    /// Drawn depth of the pressure outline [m per kPa]: the peak reaches 22 % of the track.
+    /// Drawn depth of the pressure outline [m per kPa]: the peak reaches 30 % of the track.
     pub fn pressure_scale(&self) -> f64 {
         if self.pressure.peak_kpa > 0.0 {
-            0.22 * self.track_length_m / self.pressure.peak_kpa
+            0.3 * self.track_length_m / self.pressure.peak_kpa
         } else {
             0.0
         }
@@ -303,14 +312,19 @@ impl SideScene {
 
     fn arrow_reach(&self) -> (f64, f64) {
         let max = self.arrows.iter().map(|a| a.kn.abs()).fold(0.0, f64::max);
-        (max, 0.32 * self.track_length_m)
+        (max, 0.45 * self.track_length_m)
     }
 
-    /// Arrow end in the track frame.
-    pub fn arrow_end(&self, a: &Arrow) -> (f64, f64) {
+    /// Arrow tail and tip in the track frame: from the point of application, or to it for
+    /// a push.
+    pub fn arrow_ends(&self, a: &Arrow) -> ((f64, f64), (f64, f64)) {
         let (max, reach) = self.arrow_reach();
         let len = arrow_length(a.kn, max, reach);
-        (a.at.0 + a.dir.0 * len, a.at.1 + a.dir.1 * len)
+        if a.push {
+            ((a.at.0 - a.dir.0 * len, a.at.1 - a.dir.1 * len), a.at)
+        } else {
+            (a.at, (a.at.0 + a.dir.0 * len, a.at.1 + a.dir.1 * len))
+        }
     }
 }
 
@@ -386,8 +400,9 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
         pts.push((sw[1].0, sw[1].1 - 0.2));
     }
     for a in &sc.arrows {
-        pts.push(a.at);
-        pts.push(sc.arrow_end(a));
+        let (from, to) = sc.arrow_ends(a);
+        pts.push(from);
+        pts.push(to);
     }
     let world: Vec<(f64, f64)> = pts.iter().map(|p| sc.to_world(*p)).collect();
     let caption_h = 40.0 * k;
@@ -475,13 +490,23 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
         ))
         .map_err(scene::err)?;
     }
+    let nose = map((0.5 * l, -0.12 * l));
+    label(
+        root,
+        "front →",
+        nose,
+        10.0 * k,
+        RGBColor(90, 70, 40),
+        HPos::Left,
+        VPos::Top,
+    )?;
     // Centre of gravity.
     let c = map(sc.cog);
     root.draw(&Circle::new(c, (4.0 * k) as i32, BLACK.filled()))
         .map_err(scene::err)?;
     for a in &sc.arrows {
-        let from = map(a.at);
-        let to = map(sc.arrow_end(a));
+        let (from, to) = sc.arrow_ends(a);
+        let (from, to) = (map(from), map(to));
         let col = arrow_colour(a.name);
         draw_arrow(
             root,
@@ -492,7 +517,12 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
             9.0 * k,
             a.dashed,
         )?;
-        let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+        // The label at the free end: the tip, or the tail of a push.
+        let (end, dx, dy) = if a.push {
+            (from, from.0 - to.0, from.1 - to.1)
+        } else {
+            (to, to.0 - from.0, to.1 - from.1)
+        };
         let hpos = if dx > 2 {
             HPos::Left
         } else if dx < -2 {
@@ -507,8 +537,14 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
         } else {
             VPos::Center
         };
+        // The weight and its normal component run close together: labels on either side.
+        let (hpos, vpos, dx) = match a.name {
+            "weight" => (HPos::Right, VPos::Center, -1),
+            "weight normal" => (HPos::Left, VPos::Center, 1),
+            _ => (hpos, vpos, dx),
+        };
         let off = (4.0 * k) as i32;
-        let at = (to.0 + dx.signum() * off, to.1 + dy.signum() * off);
+        let at = (end.0 + dx.signum() * off, end.1 + dy.signum() * off);
         label(root, &a.label, at, 11.0 * k, col, hpos, vpos)?;
     }
     // Caption and the mode legend.

@@ -1,10 +1,17 @@
 // End-to-end test of the release build (dist/), served on 127.0.0.1, in headless Chromium:
-// loads the page, moves each slider of the issue, checks that the canvas and the figures
-// change, checks the URL round trip, a bad upload, a bad link and an invalid entry, finds no
-// console error, and measures input-to-drawn time over 60 slider updates. Writes the timings,
-// the wasm size and the first-chart time to docs/performance.md.
+// loads the page, checks the first screen at 1280×800 (chart, headline sliders, figures) and
+// the sticky chart at 390×844, moves each slider and checks that the chart, the figures and
+// the side and front views change, runs the pitch sweep, prints the report to PDF (page count,
+// every input in its text), checks the URL round trip, a bad upload, a bad link and an invalid
+// entry, finds no console error, and times slider updates on the base case and on an
+// asymmetric case: the app's own input-to-drawn time beside Chrome's main-thread busy time
+// (CDP Performance.getMetrics TaskDuration). Speed is written down, never asserted.
 //
-// Usage: node tests/e2e/e2e.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default)
+// Writes everything it measures under target/e2e/ (timings.json, browser-section.md,
+// report.pdf, screenshot.png). With --docs (scripts/performance.sh) it also writes the
+// browser section of docs/performance.md and docs/screenshot.png.
+//
+// Usage: node tests/e2e/e2e.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
 import { chromium } from 'playwright-core';
 import http from 'node:http';
@@ -12,11 +19,17 @@ import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import crypto from 'node:crypto';
+import os from 'node:os';
+import { execFileSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '..', '..');
-const dist = path.resolve(process.argv[2] || path.join(root, 'dist'));
+const args = process.argv.slice(2);
+const writeDocs = args.includes('--docs');
+const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
+const outDir = path.join(root, 'target', 'e2e');
+fs.mkdirSync(outDir, { recursive: true });
 const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 
 let passed = 0;
@@ -55,8 +68,8 @@ const browser = await chromium.launch({
 });
 
 const consoleErrors = [];
-async function open(url) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, acceptDownloads: true });
+async function open(url, viewport = { width: 1280, height: 800 }) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1, acceptDownloads: true });
   const page = await context.newPage();
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(String(e)));
@@ -65,8 +78,16 @@ async function open(url) {
   return page;
 }
 
-const canvasHash = (page) => page.evaluate(() => document.getElementById('envelope').toDataURL())
+const hashOf = (page, id) => page.evaluate((i) => document.getElementById(i).toDataURL(), id)
   .then((d) => crypto.createHash('sha256').update(d).digest('hex'));
+const canvasHash = (page) => hashOf(page, 'envelope');
+const box = (page, sel) => page.evaluate((q) => {
+  const r = document.querySelector(q).getBoundingClientRect();
+  return { left: r.left, top: r.top, right: r.right, bottom: r.bottom, width: r.width, height: r.height };
+}, sel);
+const inside = (b, w, h) => b.width > 0 && b.height > 0 && b.left >= 0 && b.top >= 0 && b.right <= w && b.bottom <= h;
+const verdict = (page) => page.textContent('#machine-verdict');
+const nextFrame = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 const figures = (page) => page.evaluate(() => document.getElementById('figures').innerText);
 const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).length);
 async function settle(page, before) {
@@ -82,6 +103,29 @@ try {
   check('first chart drawn', firstChart > 0, `${firstChart}`);
   check('opens on the cohesive base case', (await page.textContent('.case-title')).includes('cohesive'));
 
+  // --- The chart first (1280×800) ---
+  {
+    const chart = await box(page, '#envelope');
+    check('the chart is inside the first viewport', inside(chart, 1280, 800), JSON.stringify(chart));
+    check('the chart is at least half the viewport wide', chart.width >= 640, `${chart.width}`);
+    for (const key of ['current_speed_ms', 'roll_deg', 'sensitivity', 'grouser_height_m']) {
+      const b = await box(page, `#sl-${key}`);
+      check(`headline slider ${key} is inside the first viewport`, inside(b, 1280, 800), JSON.stringify(b));
+    }
+    const fig = await box(page, '#figures');
+    check('the figures are inside the first viewport', inside(fig, 1280, 800), JSON.stringify(fig));
+    const others = await page.evaluate(() => [...document.querySelectorAll('.group, .figures, .machine, .breakdown-panel, .trust, .teach')]
+      .map((e) => { const r = e.getBoundingClientRect(); return [e.className, Math.min(r.bottom, 800) > Math.max(r.top, 0) ? r.width * (Math.min(r.bottom, 800) - Math.max(r.top, 0)) : 0]; }));
+    const area = chart.width * chart.height;
+    const bigger = others.filter(([, a]) => a >= area);
+    check('the chart is the largest element on the first screen', bigger.length === 0, JSON.stringify(bigger));
+    check('the preset picker shows the case on screen', (await page.inputValue('#preset')) === 'cbt2400-cohesive');
+    const trust = (await page.textContent('#trust-summary')) || '';
+    check('the validation summary is in the app', trust.includes('within the aim') && trust.includes('cohesive'), trust.slice(0, 200));
+    const side = (await page.textContent('#machine-verdict')) || '';
+    check('the side view explains the default point', side.includes('pitch 0.0°'), side);
+  }
+
   // --- Each slider of the issue moves the chart and the figures ---
   const moves = [
     ['current_speed_ms', 'ArrowRight', 20],
@@ -94,8 +138,11 @@ try {
     ['grouser_length_m', 'ArrowLeft', 4],
     ['grouser_height_m', 'ArrowRight', 6],
   ];
+  await page.click('#more-sliders > summary');
   for (const [key, arrow, n] of moves) {
     const h0 = await canvasHash(page);
+    const s0 = await hashOf(page, 'side-view');
+    const v0 = await hashOf(page, 'front-view');
     const f0 = await figures(page);
     const t0 = await frames(page);
     await page.focus(`#sl-${key}`);
@@ -105,6 +152,13 @@ try {
     const f1 = await figures(page);
     check(`slider ${key} redraws the canvas`, h1 !== h0);
     check(`slider ${key} changes the figures`, f1 !== f0);
+    if (key === 'roll_deg') {
+      check('the roll slider changes the side view', (await hashOf(page, 'side-view')) !== s0);
+      check('the roll slider changes the front view', (await hashOf(page, 'front-view')) !== v0);
+    }
+    if (key === 'current_speed_ms') {
+      check('an edited case shows "custom" in the preset picker', (await page.inputValue('#preset')) === 'custom');
+    }
   }
 
   // --- Switches ---
@@ -119,7 +173,8 @@ try {
     await settle(page, t1);
   }
 
-  // --- URL round trip ---
+  // --- URL round trip (the URL is written once the inputs rest) ---
+  await page.waitForFunction(() => location.hash.includes('roll_deg=5'), null, { timeout: 5000 }).catch(() => {});
   const url = page.url();
   const hashBefore = await canvasHash(page);
   const figBefore = await figures(page);
@@ -177,54 +232,189 @@ try {
     await page.fill('#pt-pitch', '0');
     await page.fill('#pt-strength', '40');
     await page.click('.point-form button');
-    await page.waitForSelector('#verdict', { timeout: 5000 }).catch(() => {});
+    await page.waitForFunction(() => (document.getElementById('verdict')?.textContent || '').includes('strength 40.0'), null, { timeout: 5000 }).catch(() => {});
     const v = (await page.textContent('#verdict').catch(() => '')) || '';
     check('explaining a point shows the verdict and margins', v.includes('pitch 0.0°') && v.includes('horizontal margin'), v);
     const rows = await page.$$eval('table.breakdown tbody tr', (r) => r.length);
     check('the breakdown lists per-track rows', rows >= 10, `${rows}`);
   }
 
-  // --- Speed: 150 slider updates, each waited for ---
-  const t0 = await frames(page);
-  await page.focus('#sl-roll_deg');
-  for (let i = 0; i < 150; i += 1) {
-    const n = await frames(page);
-    await page.keyboard.press(i % 20 < 10 ? 'ArrowRight' : 'ArrowLeft');
-    await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
+  // --- Pitch sweep: two seconds of Play, the verdict changes; Pause stops it ---
+  {
+    await page.fill('#pt-pitch', '0');
+    await page.fill('#pt-strength', '30');
+    await page.click('.point-form button');
+    await nextFrame(page);
+    const s0 = await hashOf(page, 'side-view');
+    await page.click('#sweep');
+    const seen = new Set();
+    const pitches = new Set();
+    const until = Date.now() + 2000;
+    while (Date.now() < until) {
+      const v = (await verdict(page)) || '';
+      seen.add(v.split(':').pop().trim());
+      pitches.add(v.split(',')[0]);
+      await page.waitForTimeout(50);
+    }
+    check('the sweep moves the point along the pitch axis', pitches.size > 10, [...pitches].slice(0, 5).join(' | '));
+    check('the sweep changes the verdict where it crosses a limit', seen.size >= 2, [...seen].join(' | '));
+    check('the side view tilts during the sweep', (await hashOf(page, 'side-view')) !== s0);
+    await page.click('#sweep');
+    await page.waitForTimeout(100);
+    const a1 = await verdict(page);
+    await page.waitForTimeout(300);
+    check('Pause stops the sweep', (await verdict(page)) === a1 && (await page.getAttribute('#sweep', 'aria-pressed')) === 'false');
+    // The keyboard: arrows on the side view step the pitch, space plays.
+    await page.focus('#side-view');
+    const k0 = await verdict(page);
+    await page.keyboard.press('ArrowRight');
+    await nextFrame(page);
+    check('an arrow key on the side view moves the pitch', (await verdict(page)) !== k0);
+    await page.keyboard.press(' ');
+    await page.waitForTimeout(300);
+    check('space on the side view plays the sweep', (await page.getAttribute('#sweep', 'aria-pressed')) === 'true');
+    await page.keyboard.press(' ');
   }
-  const timings = (await page.evaluate(() => window.__mobilityTimings)).slice(t0).filter((t) => t.total !== null);
-  check('at least 50 timed slider updates', timings.length >= 50, `${timings.length}`);
+
+  // --- The printed report: at most two A4 pages, every input in its text ---
+  {
+    await page.fill('#pt-pitch', '2');
+    await page.fill('#pt-strength', '35');
+    await page.click('.point-form button');
+    await nextFrame(page);
+    const pdfPath = path.join(outDir, 'report.pdf');
+    await page.emulateMedia({ media: 'print' });
+    await page.pdf({ path: pdfPath, format: 'A4', printBackground: true });
+    await page.emulateMedia({ media: 'screen' });
+    const text = execFileSync('pdftotext', ['-layout', pdfPath, '-'], { encoding: 'utf8' });
+    const pages = text.split('\f').filter((p) => p.trim().length > 0).length;
+    check('the report prints on at most two A4 pages', pages >= 1 && pages <= 2, `${pages} pages`);
+    const flat = text.replace(/\s+/g, ' ');
+    const name = await page.textContent('.case-title');
+    check('the report has its title, date and the scenario name',
+      flat.includes('Trencher mobility report') && flat.includes(new Date().toISOString().slice(0, 4)) && flat.includes(name.trim()), name);
+    const inputs = await page.$$eval('#print-inputs tr', (rows) => rows.map((r) => [r.cells ? r.querySelector('th').textContent : '', r.querySelector('td').textContent]));
+    const lines = text.split('\n').map((l) => l.replace(/\s+/g, ' ').trim());
+    const missing = inputs.filter(([label, value]) => !lines.some((l) => l.includes(label.trim()) && l.includes(` ${value.trim()}`)));
+    check(`every input (${inputs.length}) appears in the report with its value`, inputs.length >= 30 && missing.length === 0,
+      missing.slice(0, 5).map((m) => m.join('=')).join(', '));
+    check('the report has the figures and the explained point', flat.includes('Max. pitch') && flat.includes('pitch 2.0°'));
+    check('the report has the trust note', flat.includes('How far to trust it') && flat.includes('within the aim'));
+    check('the report has no sliders or buttons', !flat.includes('Pin as baseline') && !flat.includes('Play pitch sweep') && !flat.includes('More what-ifs'));
+  }
+
+  // --- Speed: slider updates, each waited for; the app's timing beside Chrome's ---
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
+  const taskDuration = async () => {
+    const { metrics } = await cdp.send('Performance.getMetrics');
+    return (metrics.find((m) => m.name === 'TaskDuration') || { value: 0 }).value * 1000;
+  };
+  async function timeUpdates(key, steps) {
+    const out = [];
+    await page.focus(`#sl-${key}`);
+    for (const arrow of steps) {
+      const n = await frames(page);
+      const busy0 = await taskDuration();
+      await page.keyboard.press(arrow);
+      await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
+      await nextFrame(page);
+      const busy1 = await taskDuration();
+      const t = await page.evaluate((k) => window.__mobilityTimings[k], n);
+      if (t && t.total !== null) out.push({ ...t, busy: busy1 - busy0 });
+    }
+    return out;
+  }
+  // Base case: the current speed dragged over its range and back (0 … 3 m/s by 0.05).
+  await page.goto(base);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+  const upDown = (n) => [...Array(n).fill('ArrowRight'), ...Array(n).fill('ArrowLeft')];
+  const baseTimings = await timeUpdates('current_speed_ms', upDown(60));
+  // Asymmetric case: roll 10°, current 1 m/s from the side; the roll slider moved about 10°.
+  for (const [id, v] of [['#in-roll_deg', '10'], ['#in-current_speed_ms', '1'], ['#in-current_angle_deg', '90']]) {
+    await page.fill(id, v);
+  }
+  await nextFrame(page);
+  const asymTimings = await timeUpdates('roll_deg', [...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10)]);
+  check('at least 100 timed updates per case', baseTimings.length >= 100 && asymTimings.length >= 100, `${baseTimings.length}, ${asymTimings.length}`);
   await page.context().close();
+
+  // --- Phone (390×844): the chart stays in view while the sliders scroll beneath it ---
+  {
+    const phone = await open(base, { width: 390, height: 844 });
+    await phone.locator('#sl-roll_deg').scrollIntoViewIfNeeded();
+    await nextFrame(phone);
+    const scrolled = await phone.evaluate(() => window.scrollY);
+    const chart = await box(phone, '#envelope');
+    const roll = await box(phone, '#sl-roll_deg');
+    check('on a phone the page scrolls to the roll slider', scrolled > 0 && inside(roll, 390, 844), `${scrolled} ${JSON.stringify(roll)}`);
+    check('on a phone the chart stays in view', inside(chart, 390, 844) && chart.height >= 150, JSON.stringify(chart));
+    check('on a phone the roll slider is not under the chart', roll.top >= chart.bottom, `${roll.top} < ${chart.bottom}`);
+    const h0 = await canvasHash(phone);
+    const t0 = await frames(phone);
+    await phone.focus('#sl-roll_deg');
+    for (let i = 0; i < 6; i += 1) await phone.keyboard.press('ArrowRight');
+    await settle(phone, t0);
+    check('on a phone a drag there redraws the chart in view', (await canvasHash(phone)) !== h0);
+    await phone.context().close();
+  }
+
+  // --- The screenshot for the README: chart, figures and the side view ---
+  {
+    const shot = await open(base, { width: 1280, height: 1120 });
+    await shot.fill('#in-current_speed_ms', '0.5');
+    await shot.fill('#pt-pitch', '4');
+    await shot.fill('#pt-strength', '35');
+    await shot.click('.point-form button');
+    await nextFrame(shot);
+    await shot.waitForTimeout(300);
+    await shot.screenshot({ path: path.join(outDir, 'screenshot.png') });
+    await shot.context().close();
+  }
 
   check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
 
-  // --- Write docs/performance.md's browser section ---
-  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.ceil(p * s.length) - 1)]; };
-  const stat = (k) => ({ median: q(timings.map((t) => t[k]), 0.5), p95: q(timings.map((t) => t[k]), 0.95) });
-  const total = stat('total'); const compute = stat('compute'); const draw = stat('draw');
+  // --- The browser figures: target/e2e/, and docs/performance.md with --docs ---
+  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+  const stat = (ts, k) => ({ median: q(ts.map((t) => t[k]), 0.5), p95: q(ts.map((t) => t[k]), 0.95) });
   const wasm = fs.readdirSync(dist).find((f) => f.endsWith('.wasm'));
   const raw = fs.statSync(path.join(dist, wasm)).size;
   const gz = zlib.gzipSync(fs.readFileSync(path.join(dist, wasm)), { level: 9 }).length;
   const version = browser.version();
   const kb = (b) => `${(b / 1024).toFixed(0)} KiB`;
-  const ms = (x) => `${x.toFixed(2)} ms`;
+  const ms = (x) => `${x.toFixed(1)} ms`;
+  const cpu = os.cpus();
+  const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}, ${(os.totalmem() / 2 ** 30).toFixed(0)} GiB, ${os.type()} ${os.release()}`;
+  const cases = [['Base case (cohesive), current speed 0 … 3 m/s and back', baseTimings], ['Asymmetric: roll 10° ± 5°, current 1 m/s from the side (90°)', asymTimings]];
+  const rowsFor = ([title, ts]) => {
+    const r = (label, k, goal = '') => { const x = stat(ts, k); return `| ${label} | ${ms(x.median)} | ${ms(x.p95)} | ${goal} |`; };
+    const busy = stat(ts, 'busy');
+    return `**${title}** (${ts.length} updates, ${ts.filter((t) => t.staticDrawn).length} of them redrew the chart's static layer)
+
+| Per slider update | Median | 95th percentile | Goal |
+|---|---:|---:|---|
+${r('Main-thread busy (Chrome TaskDuration)', 'busy', `95th percentile < 16 ms: ${busy.p95 < 16 ? 'met' : '**not met**'}`)}
+${r('Input to drawn (the app)', 'total')}
+${r('Compute (envelope and point)', 'compute')}
+${r('Draw: envelope chart (dynamic layer)', 'draw')}
+${r('Draw: side and front views', 'views')}
+`;
+  };
   const section = `<!-- browser:start -->
 ## Browser: slider to drawn chart
 
-Measured by the end-to-end test (\`node tests/e2e/e2e.mjs\`, run by \`bash scripts/test.sh\`) on
-the release build in headless Chromium ${version} (1280×800, device pixel ratio 1), ${new Date().toISOString().slice(0, 10)}:
-${timings.length} roll-slider updates by keyboard, each waited for. "Input to drawn" runs from the
-input event's time stamp to the end of drawing: in the same task when the app is idle,
-otherwise at the next animation frame with the latest input (stale states are dropped). The
-machine is a 2-core virtual machine: the 95th percentile moves from run to run with its load
-(11–20 ms seen on the same build), the median much less.
+Measured by the end-to-end test (\`node tests/e2e/e2e.mjs dist --docs\`, run by
+\`bash scripts/performance.sh\`) on the release build in headless Chromium ${version}
+(1280×800, device pixel ratio 1), ${new Date().toISOString().slice(0, 10)}, on ${machine}.
+Each update is one keyboard step of a slider, waited for. "Main-thread busy" is Chrome's own
+task accounting (CDP \`Performance.getMetrics\` TaskDuration, the difference across the
+update and the next animation frame): compute, draw, DOM, style, layout and paint. "Input to
+drawn" runs from the input event's time stamp to the end of drawing, in the app. The chart's
+static layer (axes, grid, labels, legend) is drawn once per size or soil change; each update
+redraws only the curves, the shading and the marker, and the side and front views. The
+machine's other load moves the 95th percentile from run to run; the median much less.
 
-| | Median | 95th percentile | Goal |
-|---|---:|---:|---|
-| Input to drawn | ${ms(total.median)} | ${ms(total.p95)} | 95th percentile < 16 ms: ${total.p95 < 16 ? 'met' : '**not met**'} |
-| Compute (envelope) | ${ms(compute.median)} | ${ms(compute.p95)} | |
-| Draw (canvas) | ${ms(draw.median)} | ${ms(draw.p95)} | |
-
+${cases.map(rowsFor).join('\n')}
 | Release wasm | Size | Goal |
 |---|---:|---|
 | Raw | ${kb(raw)} (${raw} bytes) | |
@@ -233,13 +423,22 @@ machine is a 2-core virtual machine: the 95th percentile moves from run to run w
 First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${firstChart < 1500 ? 'met' : '**not met**'}).
 <!-- browser:end -->
 `;
-  const perfFile = path.join(root, 'docs', 'performance.md');
-  let doc = fs.readFileSync(perfFile, 'utf8');
-  doc = doc.includes('<!-- browser:start -->')
-    ? doc.replace(/<!-- browser:start -->[\s\S]*<!-- browser:end -->\n?/, section)
-    : `${doc.trimEnd()}\n\n${section}`;
-  fs.writeFileSync(perfFile, doc);
-  console.log(`input→drawn median ${ms(total.median)}, p95 ${ms(total.p95)}; compute p95 ${ms(compute.p95)}; draw p95 ${ms(draw.p95)}; wasm ${kb(raw)} raw, ${kb(gz)} gzip; first chart ${ms(firstChart)}`);
+  fs.writeFileSync(path.join(outDir, 'timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: version, machine, base: baseTimings, asymmetric: asymTimings, wasm: { raw, gzip: gz }, firstChart }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'browser-section.md'), section);
+  if (writeDocs) {
+    const perfFile = path.join(root, 'docs', 'performance.md');
+    let doc = fs.readFileSync(perfFile, 'utf8');
+    doc = doc.includes('<!-- browser:start -->')
+      ? doc.replace(/<!-- browser:start -->[\s\S]*<!-- browser:end -->\n?/, section)
+      : `${doc.trimEnd()}\n\n${section}`;
+    fs.writeFileSync(perfFile, doc);
+    fs.copyFileSync(path.join(outDir, 'screenshot.png'), path.join(root, 'docs', 'screenshot.png'));
+  }
+  for (const [title, ts] of cases) {
+    const b = stat(ts, 'busy'); const t = stat(ts, 'total'); const v = stat(ts, 'views');
+    console.log(`${title}: busy median ${ms(b.median)}, p95 ${ms(b.p95)}; input→drawn median ${ms(t.median)}, p95 ${ms(t.p95)}; views p95 ${ms(v.p95)}`);
+  }
+  console.log(`wasm ${kb(raw)} raw, ${kb(gz)} gzip; first chart ${ms(firstChart)}; written to ${path.relative(root, outDir)}/${writeDocs ? ' and docs/' : ''}`);
   // Speed is measured and written down, never asserted (a loaded machine must not fail the
   // suite); the size is deterministic and is checked.
   check('gzip wasm under 400 KB', gz < 400 * 1000, kb(gz));

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Refresh docs/performance.md (and docs/screenshot.png): the explicit command the tests never
+# run. It runs the criterion benches (`cargo bench --bench envelope`) and writes their medians
+# and the ratios within each benchmark group (alternatives timed side by side in one run) into
+# the native section; then builds the release app and runs the end-to-end test with --docs,
+# which writes the browser section (main-thread busy time and input-to-drawn time per slider
+# update, base and asymmetric case) and the README screenshot.
+#
+# Usage: bash scripts/performance.sh [--native-only | --browser-only]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/tools.sh
+
+what="${1:-all}"
+doc=docs/performance.md
+
+if [ "$what" != "--browser-only" ]; then
+    log "criterion benches (cargo bench --bench envelope)"
+    cargo bench --locked --bench envelope
+    log "writing the native section of $doc"
+    python3 - "$doc" <<'PY'
+import glob, json, os, platform, subprocess, sys, datetime
+doc = sys.argv[1]
+rows = {}
+for bench in glob.glob("target/criterion/**/new/benchmark.json", recursive=True):
+    d = os.path.dirname(bench)
+    try:
+        b = json.load(open(bench))
+        e = json.load(open(os.path.join(d, "estimates.json")))
+    except (OSError, ValueError):
+        continue
+    med = e["median"]
+    group = b.get("group_id") or b.get("full_id", "?")
+    name = b.get("function_id") or ""
+    if b.get("value_str"):
+        name = f"{name}/{b['value_str']}" if name else b["value_str"]
+    rows.setdefault(group, []).append((name, med["point_estimate"], med["confidence_interval"]["lower_bound"], med["confidence_interval"]["upper_bound"], os.path.getmtime(bench)))
+def ms(ns):
+    return f"{ns / 1e6:.3f} ms" if ns < 1e9 else f"{ns / 1e9:.2f} s"
+cpu = "unknown CPU"
+try:
+    for line in open("/proc/cpuinfo"):
+        if line.startswith("model name"):
+            cpu = line.split(":", 1)[1].strip()
+            break
+except OSError:
+    pass
+rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
+out = ["<!-- native:start -->", "## Native: criterion", "",
+       f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` (criterion's median and its",
+       f"95 % interval, `target/criterion/*/new/estimates.json`) on {os.cpu_count()} × {cpu}, {rustc}, release",
+       f"profile, {datetime.date.today().isoformat()}. Within a group the alternatives ran side by side in the same run: the",
+       "ratio to the group's fastest holds from machine to machine; the milliseconds do not.", ""]
+for group in sorted(rows):
+    items = sorted(rows[group], key=lambda r: r[1])
+    fastest = items[0][1]
+    out.append(f"| `{group}` | Median | 95 % interval of the median | × fastest |")
+    out.append("|---|---:|---|---:|")
+    for name, m, lo, hi, _ in items:
+        out.append(f"| {name or group} | {ms(m)} | {ms(lo)} – {ms(hi)} | {m / fastest:.2f}× |")
+    out.append("")
+out.append("<!-- native:end -->")
+section = "\n".join(out) + "\n"
+text = open(doc).read()
+if "<!-- native:start -->" in text:
+    a = text.index("<!-- native:start -->")
+    b = text.index("<!-- native:end -->") + len("<!-- native:end -->\n")
+    text = text[:a] + section + text[b:]
+else:
+    text = text.rstrip() + "\n\n" + section
+open(doc, "w").write(text)
+print(section)
+PY
+fi
+
+if [ "$what" != "--native-only" ]; then
+    ensure_wasm_toolchain
+    ensure_browser
+    build_app
+    log "end-to-end test with --docs (browser section of $doc, docs/screenshot.png)"
+    (cd tests/e2e && npm ci --no-audit --no-fund --silent)
+    node tests/e2e/e2e.mjs dist --docs
+fi
+log "done: git diff $doc docs/screenshot.png"
