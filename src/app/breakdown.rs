@@ -190,16 +190,20 @@ pub fn Breakdown(state: AppState) -> impl IntoView {
             <h2>"Explain a point"</h2>
             <PointForm state=state/>
             {body()}
-            <canvas
-                node_ref=state.element_canvas
-                class="elements"
-                class:hidden=move || state.selected.with(|s| s.is_none())
-                role="img"
-                aria-label="Traction and penetration depth per element along the governing track"
-            ></canvas>
-            <p class="modes" class:hidden=move || state.selected.with(|s| s.is_none())>
-                "Bars: traction per element, coloured by shear mode as in the side view: dark blue block (mode 1), light blue wedge (mode 3), green on top (mode 4), brown flat belt, grey no contact. Yellow line: how far the grouser is in, from the penetration depth of eq. 4.20 up to the grouser height."
-            </p>
+            // Drawn only while open: a closed panel costs nothing per slider step.
+            <details class="elements-panel" class:hidden=move || state.selected.with(|s| s.is_none())
+                on:toggle=move |_| state.schedule(false)>
+                <summary>"Per element along the governing track: traction and penetration"</summary>
+                <canvas
+                    node_ref=state.element_canvas
+                    class="elements"
+                    role="img"
+                    aria-label="Traction and penetration depth per element along the governing track"
+                ></canvas>
+                <p class="modes">
+                    "Bars: traction per element, coloured by shear mode as in the side view: dark blue block (mode 1), light blue wedge (mode 3), green on top (mode 4), brown flat belt, grey no contact. Yellow line: how far the grouser is in, from the penetration depth of eq. 4.20 up to the grouser height."
+                </p>
+            </details>
         </section>
     }
 }

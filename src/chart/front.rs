@@ -42,7 +42,12 @@ impl FrontScene {
     pub fn new(s: &Scenario, r: &PointReport) -> FrontScene {
         let d = s.tracks.track_spacing_m;
         let b = s.tracks.track_width_m;
-        let gov = super::side::shown_track(r);
+        // The track that decides the point; none when both carry exactly the same.
+        let tied = match r.breakdown.tracks.as_slice() {
+            [a, b] => a.normal_kn == b.normal_kn && a.ecc_across_m == b.ecc_across_m,
+            _ => false,
+        };
+        let gov = if tied { None } else { super::side::shown_track(r) };
         let tracks: Vec<FrontTrack> = r
             .breakdown
             .tracks
@@ -62,11 +67,16 @@ impl FrontScene {
                 governs: gov == Some(i),
             })
             .collect();
-        let caption = format!(
-            "From behind, roll {:.1}°: {} governs",
-            s.environment.roll_deg,
-            gov.and_then(|i| tracks.get(i)).map(|t| t.side).unwrap_or("—")
-        );
+        let caption = match gov.and_then(|i| tracks.get(i)) {
+            Some(t) => format!(
+                "From behind, roll {:.1}°: the {} track governs",
+                s.environment.roll_deg, t.side
+            ),
+            None => format!(
+                "From behind, roll {:.1}°: both tracks carry the same",
+                s.environment.roll_deg
+            ),
+        };
         FrontScene {
             roll_deg: s.environment.roll_deg,
             body_width_m: s.trencher.body_width_m.max(d + b),
@@ -168,7 +178,7 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, 
         let below = map((t.y_m, -0.45));
         label(
             root,
-            &format!("B′ {:.2} / B {:.2} m", t.effective_width_m, t.width_m),
+            &format!("{}: B′ {:.2} / B {:.2} m", t.side, t.effective_width_m, t.width_m),
             below,
             10.5 * k,
             RGBColor(120, 50, 10),

@@ -241,6 +241,9 @@ try {
 
   // --- Pitch sweep: two seconds of Play, the verdict changes; Pause stops it ---
   {
+    // On the base case again (the upload above left a granular case).
+    await page.goto(base);
+    await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
     await page.fill('#pt-pitch', '0');
     await page.fill('#pt-strength', '30');
     await page.click('.point-form button');
@@ -331,6 +334,7 @@ try {
   const upDown = (n) => [...Array(n).fill('ArrowRight'), ...Array(n).fill('ArrowLeft')];
   const baseTimings = await timeUpdates('current_speed_ms', upDown(60));
   // Asymmetric case: roll 10°, current 1 m/s from the side; the roll slider moved about 10°.
+  await page.click('#more-sliders > summary');
   for (const [id, v] of [['#in-roll_deg', '10'], ['#in-current_speed_ms', '1'], ['#in-current_angle_deg', '90']]) {
     await page.fill(id, v);
   }
@@ -342,7 +346,8 @@ try {
   // --- Phone (390×844): the chart stays in view while the sliders scroll beneath it ---
   {
     const phone = await open(base, { width: 390, height: 844 });
-    await phone.locator('#sl-roll_deg').scrollIntoViewIfNeeded();
+    // Scroll so that the roll slider is at the top of what the page can show (beneath the chart).
+    await phone.evaluate(() => document.getElementById('sl-roll_deg').closest('.slider').scrollIntoView({ block: 'start' }));
     await nextFrame(phone);
     const scrolled = await phone.evaluate(() => window.scrollY);
     const chart = await box(phone, '#envelope');
