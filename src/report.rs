@@ -196,7 +196,6 @@ pub fn presets_text() -> String {
     out
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -213,7 +213,7 @@ async fn the_validation_summary_is_built_in() {
     let (host, _h) = mount();
     pause(50).await;
     let text = q(&host, "#trust-summary").text_content().unwrap_or_default();
-    assert!(text.contains("within the aim"), "{text}");
+    assert!(text.contains("within the aim") && text.contains("ohesive"), "{text}");
     assert!(!text.contains("docs/validation.md is"), "{text}");
     host.remove();
 }
@@ -221,13 +221,20 @@ async fn the_validation_summary_is_built_in() {
 #[wasm_bindgen_test]
 fn the_summary_keeps_what_precedes_the_first_table_and_each_verdict() {
     use trencher_mobility::app::trust::{parse, summary, Block};
-    let md = "# T\n\nIntro **bold** [link](x).\n\n## Summary\n\n* clay: 4 of 10\n\n## Clay\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n4 of 10 figures within the aim.\n\n## Why\n\nLong text.\n";
+    let md = "# T\n\nIntro **bold** [link](x).\n\n## Summary\n\n| Soil | Within |\n|---|---:|\n| Clay | **4 of 10** |\n\n## Clay\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n4 of 10 figures within the aim.\n\n## Why\n\nLong text.\n";
     let s = summary(&parse(md));
     assert_eq!(s[0], Block::Heading(1, "T".into()));
     assert_eq!(s[1], Block::Paragraph("Intro bold link.".into()));
-    assert!(s.contains(&Block::Heading(2, "Summary".into())));
-    assert!(s.contains(&Block::Heading(2, "Clay".into())));
-    assert!(s.contains(&Block::Paragraph("4 of 10 figures within the aim.".into())));
-    assert!(!s.iter().any(|b| matches!(b, Block::Table(..))));
-    assert!(!s.contains(&Block::Paragraph("Long text.".into())));
+    assert_eq!(s[2], Block::Heading(2, "Summary".into()));
+    assert_eq!(
+        s[3],
+        Block::Table(
+            vec!["Soil".into(), "Within".into()],
+            vec![vec!["Clay".into(), "4 of 10".into()]]
+        )
+    );
+    // Later sections: only their verdict, not their tables or long text.
+    assert_eq!(s[4], Block::Heading(2, "Clay".into()));
+    assert_eq!(s[5], Block::Paragraph("4 of 10 figures within the aim.".into()));
+    assert_eq!(s.len(), 6);
 }

@@ -1,7 +1,7 @@
 //! "How far to trust it": the validation summary of `mobility validate` (docs/validation.md),
 //! built into the app at compile time and shown in the app itself. The document is read as
 //! plain Markdown (headings, paragraphs, lists, tables), so it may change freely: the summary
-//! is what comes before the first table of the document, plus each section's one-line
+//! is the document's opening up to its second section, plus each later section's one-line
 //! verdict ("… within the aim"); the whole document follows one click away.
 
 use leptos::prelude::*;
@@ -104,20 +104,20 @@ pub fn parse(md: &str) -> Vec<Block> {
     blocks
 }
 
-/// The summary: every block before the document's first table (its title and any summary the
-/// document opens with), then, per section with a table, its heading and the paragraphs that
-/// state how many figures are within the aim.
+/// The summary: the document's opening, up to its second level-2 heading (its title,
+/// introduction and first section: a summary per soil, or the first case's figures), then,
+/// from each later section, its heading and the short paragraphs that state how many figures
+/// are within the aim.
 pub fn summary(blocks: &[Block]) -> Vec<Block> {
-    let first_table = blocks
+    let mut sections = blocks
         .iter()
-        .position(|b| matches!(b, Block::Table(..)))
-        .unwrap_or(blocks.len());
-    // The heading that owns the first table is the start of the detail.
-    let cut = blocks[..first_table]
-        .iter()
-        .rposition(|b| matches!(b, Block::Heading(..)))
-        .filter(|&i| i > 0)
-        .unwrap_or(first_table);
+        .enumerate()
+        .filter(|(_, b)| matches!(b, Block::Heading(2, _)))
+        .map(|(i, _)| i);
+    let cut = match (sections.next(), sections.next()) {
+        (Some(_), Some(second)) => second,
+        _ => blocks.len(),
+    };
     let mut out: Vec<Block> = blocks[..cut].to_vec();
     let mut heading: Option<&Block> = None;
     for b in &blocks[cut..] {

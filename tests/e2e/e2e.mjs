@@ -121,7 +121,7 @@ try {
     check('the chart is the largest element on the first screen', bigger.length === 0, JSON.stringify(bigger));
     check('the preset picker shows the case on screen', (await page.inputValue('#preset')) === 'cbt2400-cohesive');
     const trust = (await page.textContent('#trust-summary')) || '';
-    check('the validation summary is in the app', trust.includes('within the aim') && trust.includes('cohesive'), trust.slice(0, 200));
+    check('the validation summary is in the app', trust.includes('within the aim') && trust.toLowerCase().includes('cohesive'), trust.slice(0, 200));
     const side = (await page.textContent('#machine-verdict')) || '';
     check('the side view explains the default point', side.includes('pitch 0.0°'), side);
   }
