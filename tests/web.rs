@@ -219,7 +219,7 @@ async fn the_validation_summary_is_built_in() {
 }
 
 #[wasm_bindgen_test]
-fn the_summary_keeps_what_precedes_the_first_table_and_each_verdict() {
+fn the_summary_keeps_the_opening_section_and_each_later_verdict() {
     use trencher_mobility::app::trust::{parse, summary, Block};
     let md = "# T\n\nIntro **bold** [link](x).\n\n## Summary\n\n| Soil | Within |\n|---|---:|\n| Clay | **4 of 10** |\n\n## Clay\n\n| a | b |\n|---|---|\n| 1 | 2 |\n\n4 of 10 figures within the aim.\n\n## Why\n\nLong text.\n";
     let s = summary(&parse(md));
