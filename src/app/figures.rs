@@ -15,6 +15,10 @@ pub fn Figures(state: AppState) -> impl IntoView {
         now.map(|now| figure_rows(&now, base.as_deref())).unwrap_or_default()
     });
     let pinned = move || state.baseline.with(|b| b.is_some());
+    // The thesis's own figures when the scenario is one of its cases (thesis_cases).
+    let thesis = crate::app::thesis_cases::column(state);
+    let is_thesis = move || thesis.with(|t| t.is_some());
+    let thesis_cell = move |i: usize| move || thesis.with(|t| t.as_ref().and_then(|t| t.get(i).cloned().flatten()));
     let count = Memo::new(move |_| rows.with(|r| r.len()));
     let text = move |i: usize, f: fn(&FigureRow) -> Option<String>| {
         move || rows.with(|r| r.get(i).and_then(f).unwrap_or_default())
@@ -32,6 +36,7 @@ pub fn Figures(state: AppState) -> impl IntoView {
                         <th scope="col">"Figure (Tables 7.2, 7.14)"</th>
                         <Show when=pinned><th scope="col">"Baseline"</th></Show>
                         <th scope="col">"Now"</th>
+                        <Show when=is_thesis><th scope="col" id="thesis-col">"Thesis"</th></Show>
                         <Show when=pinned><th scope="col">"Difference"</th></Show>
                     </tr>
                 </thead>
@@ -41,6 +46,12 @@ pub fn Figures(state: AppState) -> impl IntoView {
                             <th scope="row">{text(i, |r| Some(r.label.clone()))}</th>
                             <Show when=pinned><td class="num">{text(i, |r| r.baseline.clone())}</td></Show>
                             <td class="num now">{text(i, |r| Some(r.now.clone()))}</td>
+                            <Show when=is_thesis>
+                                <td class="num thesis" class:outside-aim=move || thesis_cell(i)().is_some_and(|c| !c.within_aim)
+                                    title="The thesis's value (chapter 7); marked where the model is outside the aim">
+                                    {move || thesis_cell(i)().map(|c| c.text).unwrap_or_default()}
+                                </td>
+                            </Show>
                             <Show when=pinned><td class="num diff">{text(i, |r| r.difference.clone())}</td></Show>
                         </tr>
                     }).collect_view()}

@@ -8,10 +8,13 @@ mod controls;
 mod figures;
 mod io;
 mod machine;
+mod machine_note;
 mod print;
+pub mod route_view;
 mod share_bar;
 mod state;
 mod teach;
+mod thesis_cases;
 pub mod trust;
 
 pub use state::AppState;
@@ -78,9 +81,12 @@ pub fn App() -> impl IntoView {
         <main class="layout">
             <section class="controls no-print" aria-label="Inputs">
                 <controls::Switches state=state/>
+                <thesis_cases::ThesisPicker state=state/>
+                <machine_note::MachineNote state=state/>
                 <controls::Sliders state=state/>
                 <controls::FieldPanel state=state/>
                 <share_bar::ShareBar state=state/>
+                <route_view::RouteLinkNote/>
             </section>
             <section class="results" aria-label="Results">
                 <h2 class="case-title">{title}</h2>
@@ -88,6 +94,7 @@ pub fn App() -> impl IntoView {
                 <figures::Figures state=state/>
                 <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
+                <route_view::RouteView state=state/>
                 <trust::Trust/>
                 <print::InputsTable state=state/>
                 <teach::Teach/>

@@ -33,6 +33,9 @@ pub struct AppState {
     /// The explained point (pitch [°], strength [kPa or %]): it stays as the sliders move and
     /// is explained again with every scenario change.
     pub point: RwSignal<Option<(f64, f64)>>,
+    /// A route station's own inputs (soil, roll, current, sensitivity), applied to the explained
+    /// point while it is that station's (route_view).
+    pub point_inputs: RwSignal<Option<crate::app::route_view::StationInputs>>,
     /// The explained point's breakdown, recomputed at each frame's work from `point`.
     pub selected: RwSignal<Option<Arc<PointReport>>>,
     /// The pitch sweep is running.
@@ -91,6 +94,7 @@ impl AppState {
             notice: RwSignal::new(notice),
             hover: RwSignal::new(None),
             point: RwSignal::new(Some(DEFAULT_POINT)),
+            point_inputs: RwSignal::new(None),
             selected: RwSignal::new(None),
             playing: RwSignal::new(false),
             geometry: RwSignal::new(None),
@@ -172,7 +176,13 @@ impl AppState {
             }
         }
         // The explained point, again for this scenario (an invalid scenario keeps the last).
-        if let Some((p, x)) = self.point.get_untracked() {
+        let point = self.point.get_untracked();
+        let station = self.point_inputs.get_untracked().filter(|i| Some(i.point()) == point);
+        let s = match station {
+            Some(i) => i.apply(&s),
+            None => s,
+        };
+        if let Some((p, x)) = point {
             if let Ok(r) = crate::check(&s, p, x.clamp(0.0, s.strength_max())) {
                 self.selected.set(Some(Arc::new(r)));
             }

@@ -1,0 +1,722 @@
+//! The Route view (thesis §8.3, "Operational use"): a route CSV uploaded (file picker or
+//! drag-and-drop) or the synthetic example, run through the same route model as
+//! `mobility route` ([`crate::route`]), drawn as the strip chart along KP
+//! ([`crate::route::chart::draw`]) on a canvas. Hover reads a station; click explains it with
+//! the breakdown, with the station's own soil, roll, current and sensitivity; every input
+//! change reassesses the route; the results go out as CSV and the chart as PNG.
+//!
+//! Speed: one assessment of the example route (917 stations) takes about 20 ms natively and
+//! more in the browser, more than a frame. So the assessment runs in slices of
+//! [`SLICE_BUDGET_MS`] per animation frame (the envelope keeps its own frame), with the latest
+//! scenario: a change during a running assessment waits for it to end and then starts one
+//! with the newest inputs, so states in between are dropped, never queued. Each finished
+//! assessment's timing goes on `window.__mobilityRouteTimings`.
+
+use crate::app::chart_view::fit;
+use crate::app::{io, AppState};
+use crate::route::chart::{self as strip, station_at, StripExtras, StripGeometry};
+use crate::route::stations::StationPoint;
+use crate::route::{self, summary, verdicts, Assessment, Direction, Route, RouteOptions, Station, Verdict};
+use crate::scenario::{Scenario, SoilKind};
+use js_sys::{Array, Object, Reflect};
+use leptos::prelude::*;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use std::cell::{Cell, RefCell};
+use std::sync::Arc;
+use wasm_bindgen::{JsCast, JsValue};
+
+/// The synthetic example route shipped with the app.
+pub const EXAMPLE_ROUTE: &str = include_str!("../../assets/example-route.csv");
+
+/// Time given to the route assessment per animation frame [ms].
+pub const SLICE_BUDGET_MS: f64 = 6.0;
+
+/// Stations evaluated per call of the route model within a slice.
+const CHUNK: usize = 96;
+
+/// The inputs of an explained route station that are its own (a `None` takes the scenario's,
+/// as the route model does): applied to the scenario on screen at every frame, so the
+/// breakdown follows the sliders and keeps the station's own values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StationInputs {
+    pub pitch_deg: f64,
+    pub strength: f64,
+    pub soil: SoilKind,
+    pub sensitivity: Option<f64>,
+    pub roll_deg: Option<f64>,
+    pub current_speed_ms: Option<f64>,
+    pub current_angle_deg: Option<f64>,
+}
+
+impl StationInputs {
+    fn of(p: &StationPoint) -> StationInputs {
+        StationInputs {
+            pitch_deg: p.pitch_deg,
+            strength: p.strength,
+            soil: p.soil,
+            sensitivity: p.sensitivity,
+            roll_deg: p.roll_deg,
+            current_speed_ms: p.current_speed_ms,
+            current_angle_deg: p.current_angle_deg,
+        }
+    }
+
+    /// The explained point these inputs belong to (pitch [°], strength).
+    pub fn point(&self) -> (f64, f64) {
+        (self.pitch_deg, self.strength)
+    }
+
+    /// The scenario with the station's own values.
+    pub fn apply(&self, base: &Scenario) -> Scenario {
+        let mut s = base.clone();
+        s.soil.kind = self.soil;
+        if let Some(v) = self.sensitivity {
+            s.soil.sensitivity = v;
+        }
+        if let Some(v) = self.roll_deg {
+            s.environment.roll_deg = v;
+        }
+        if let Some(v) = self.current_speed_ms {
+            s.environment.current_speed_ms = v;
+        }
+        if let Some(v) = self.current_angle_deg {
+            s.environment.current_angle_deg = v;
+        }
+        s
+    }
+}
+
+/// A route read from a file.
+#[derive(Clone, Debug)]
+pub struct LoadedRoute {
+    pub name: String,
+    pub route: Route,
+}
+
+/// One finished assessment with the stations it was made from.
+#[derive(Clone, Debug)]
+pub struct Assessed {
+    pub assessment: Assessment,
+    pub points: Vec<StationPoint>,
+}
+
+/// The Route view's signals (arena handles: `Copy`).
+#[derive(Clone, Copy)]
+pub struct RouteState {
+    pub route: RwSignal<Option<Arc<LoadedRoute>>>,
+    pub direction: RwSignal<Direction>,
+    pub assessed: RwSignal<Option<Arc<Assessed>>>,
+    /// Why the last file was refused (the previous route stays on screen).
+    pub file_error: RwSignal<Option<String>>,
+    /// Why the route could not be assessed with the current inputs.
+    pub assess_error: RwSignal<Option<String>>,
+    pub hover: RwSignal<Option<usize>>,
+    pub geometry: RwSignal<Option<StripGeometry>>,
+    /// An assessment is running.
+    pub busy: RwSignal<bool>,
+    /// Strip charts drawn so far (tests wait on it).
+    pub draws: RwSignal<u64>,
+    pub canvas: NodeRef<leptos::html::Canvas>,
+}
+
+/// A running assessment, sliced over frames.
+struct Job {
+    generation: u64,
+    scenario: Scenario,
+    direction: Direction,
+    points: Vec<StationPoint>,
+    done: Vec<Station>,
+    started_ms: f64,
+    busy_ms: f64,
+    frames: u32,
+}
+
+/// What one slice did.
+enum Step {
+    NoJob,
+    Continue,
+    Done(Box<Job>),
+}
+
+thread_local! {
+    /// Bumped at every change the route depends on.
+    static WANTED: Cell<u64> = const { Cell::new(0) };
+    static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
+    /// Time stamp of the oldest change not yet drawn [ms].
+    static CHANGED_AT: Cell<Option<f64>> = const { Cell::new(None) };
+}
+
+fn want(rs: RouteState, state: AppState) {
+    WANTED.with(|w| w.set(w.get() + 1));
+    CHANGED_AT.with(|c| {
+        if c.get().is_none() {
+            c.set(Some(io::now_ms()));
+        }
+    });
+    let idle = JOB.with(|j| j.borrow().is_none());
+    if idle {
+        start(rs, state);
+    }
+}
+
+/// Start an assessment with the current inputs (nothing without a route or with an invalid
+/// scenario: the last assessment stays, and the problems box says what is wrong).
+fn start(rs: RouteState, state: AppState) {
+    let idle = || {
+        CHANGED_AT.with(|c| c.set(None));
+        let _ = rs.busy.try_set(false);
+    };
+    let (Some(loaded), Some(scenario), Some(direction)) = (
+        rs.route.try_get_untracked().flatten(),
+        state.scenario.try_get_untracked(),
+        rs.direction.try_get_untracked(),
+    ) else {
+        idle();
+        return;
+    };
+    if scenario.validate().is_err() {
+        idle();
+        return;
+    }
+    let options = RouteOptions {
+        direction,
+        step_m: None,
+    };
+    let t0 = io::now_ms();
+    let points = match loaded.route.stations(scenario.tracks.track_length_m, &options) {
+        Ok(p) => p,
+        Err(e) => {
+            rs.assess_error.set(Some(format!("The route cannot be assessed: {e}")));
+            idle();
+            return;
+        }
+    };
+    let job = Job {
+        generation: WANTED.with(|w| w.get()),
+        scenario,
+        direction,
+        done: Vec::with_capacity(points.len()),
+        points,
+        started_ms: t0,
+        busy_ms: io::now_ms() - t0,
+        frames: 0,
+    };
+    JOB.with(|j| *j.borrow_mut() = Some(job));
+    rs.busy.set(true);
+    request_animation_frame(move || slice(rs, state));
+}
+
+/// One frame's share of the assessment.
+fn slice(rs: RouteState, state: AppState) {
+    // The view may be gone (tests unmount the app): then drop the job.
+    if rs.busy.try_get_untracked().is_none() {
+        JOB.with(|j| *j.borrow_mut() = None);
+        return;
+    }
+    let t0 = io::now_ms();
+    let mut failed: Option<String> = None;
+    let step = JOB.with(|j| {
+        let mut guard = j.borrow_mut();
+        let Some(job) = guard.as_mut() else {
+            return Step::NoJob;
+        };
+        job.frames += 1;
+        while job.done.len() < job.points.len() && io::now_ms() - t0 < SLICE_BUDGET_MS {
+            let from = job.done.len();
+            let to = (from + CHUNK).min(job.points.len());
+            // `from < to <= len`: the range is in bounds.
+            match verdicts::evaluate(&job.scenario, &job.points[from..to]) {
+                Ok(mut st) => job.done.append(&mut st),
+                Err(e) => {
+                    failed = Some(format!("The route cannot be assessed with these inputs: {e}"));
+                    break;
+                }
+            }
+        }
+        job.busy_ms += io::now_ms() - t0;
+        if failed.is_some() || job.done.len() >= job.points.len() {
+            guard.take().map_or(Step::NoJob, |j| Step::Done(Box::new(j)))
+        } else {
+            Step::Continue
+        }
+    });
+    let finished = match step {
+        Step::NoJob => return,
+        Step::Continue => None,
+        Step::Done(job) => Some(job),
+    };
+    if let Some(msg) = failed {
+        // The previous assessment stays on screen with the reason beside it.
+        rs.assess_error.set(Some(msg));
+        let current = finished.is_none_or(|job| WANTED.with(|w| w.get()) == job.generation);
+        if current {
+            CHANGED_AT.with(|c| c.set(None));
+            rs.busy.set(false);
+        } else {
+            start(rs, state);
+        }
+        return;
+    }
+    match finished {
+        None => request_animation_frame(move || slice(rs, state)),
+        Some(job) => {
+            let t1 = io::now_ms();
+            let summary = summary::summarise(&job.done);
+            let assessment = Assessment {
+                scenario: job.scenario.name.clone(),
+                direction: job.direction,
+                step_m: None,
+                stations: job.done,
+                summary,
+            };
+            let n = assessment.stations.len();
+            rs.assessed.set(Some(Arc::new(Assessed {
+                assessment,
+                points: job.points,
+            })));
+            rs.assess_error.set(None);
+            let t2 = io::now_ms();
+            draw(rs);
+            let t3 = io::now_ms();
+            let current = WANTED.with(|w| w.get()) == job.generation;
+            record_timing(&[
+                ("stations", n as f64),
+                ("frames", f64::from(job.frames)),
+                ("assessMs", job.busy_ms + (t2 - t1)),
+                ("drawMs", t3 - t2),
+                ("wallMs", t3 - job.started_ms),
+                (
+                    "changeToDrawnMs",
+                    CHANGED_AT.with(|c| c.take()).map_or(f64::NAN, |t| t3 - t),
+                ),
+            ]);
+            if current {
+                rs.busy.set(false);
+            } else {
+                // Inputs changed meanwhile: once more with the latest.
+                start(rs, state);
+            }
+        }
+    }
+}
+
+/// Append one assessment's timing to `window.__mobilityRouteTimings`.
+fn record_timing(fields: &[(&str, f64)]) {
+    let Some(w) = web_sys::window() else { return };
+    let key = JsValue::from_str("__mobilityRouteTimings");
+    let list = match Reflect::get(&w, &key).ok().and_then(|v| v.dyn_into::<Array>().ok()) {
+        Some(a) => a,
+        None => {
+            let a = Array::new();
+            let _ = Reflect::set(&w, &key, &a);
+            a
+        }
+    };
+    if list.length() > 2000 {
+        list.shift();
+    }
+    let o = Object::new();
+    for (k, v) in fields {
+        let _ = Reflect::set(&o, &JsValue::from_str(k), &JsValue::from_f64(*v));
+    }
+    list.push(&o);
+}
+
+/// Draw the strip chart of the last assessment (with the hovered station marked).
+pub fn draw(rs: RouteState) {
+    let (Some(canvas), Some(Some(a))) = (rs.canvas.get_untracked(), rs.assessed.try_get_untracked()) else {
+        return;
+    };
+    if canvas.client_width() == 0 {
+        return;
+    }
+    let dpr = io::device_pixel_ratio();
+    fit(&canvas, dpr);
+    let el: &web_sys::HtmlCanvasElement = &canvas;
+    let extras = StripExtras {
+        scale: dpr,
+        marker: rs.hover.get_untracked(),
+    };
+    if let Some(backend) = CanvasBackend::with_canvas_object(el.clone()) {
+        let root = backend.into_drawing_area();
+        match strip::draw(&root, &a.assessment, &extras) {
+            Ok(g) => {
+                if rs.geometry.get_untracked() != Some(g) {
+                    rs.geometry.set(Some(g));
+                }
+                rs.draws.update(|d| *d += 1);
+            }
+            Err(e) => rs
+                .assess_error
+                .set(Some(format!("The route chart could not be drawn: {e}"))),
+        }
+    }
+}
+
+/// Read a route file's bytes: the new route, or the message naming line, column and what was
+/// expected (the caller keeps the previous route).
+pub fn load_bytes(rs: RouteState, name: &str, bytes: &[u8]) {
+    match route::read(bytes) {
+        Ok(r) => {
+            rs.file_error.set(None);
+            rs.hover.set(None);
+            rs.route.set(Some(Arc::new(LoadedRoute {
+                name: name.to_string(),
+                route: r,
+            })));
+        }
+        Err(e) => rs.file_error.set(Some(format!(
+            "Route file “{name}” refused: {e}. {}",
+            if rs.route.with_untracked(|r| r.is_some()) {
+                "The previous route stays on screen."
+            } else {
+                "No route is loaded."
+            }
+        ))),
+    }
+}
+
+/// Take an uploaded or dropped file (size-checked before it is read).
+fn load_file(rs: RouteState, file: web_sys::File) {
+    let name = file.name();
+    if file.size() > route::MAX_ROUTE_BYTES as f64 {
+        rs.file_error.set(Some(format!(
+            "Route file “{name}” refused: it is {:.1} MB; at most {} MB are accepted. {}",
+            file.size() / 1e6,
+            route::MAX_ROUTE_BYTES / 1_000_000,
+            if rs.route.with_untracked(|r| r.is_some()) {
+                "The previous route stays on screen."
+            } else {
+                "No route is loaded."
+            }
+        )));
+        return;
+    }
+    leptos::task::spawn_local(async move {
+        match io::read_file(file).await {
+            Ok(bytes) => load_bytes(rs, &name, &bytes),
+            Err(e) => rs
+                .file_error
+                .set(Some(format!("Route file “{name}” could not be read: {e}."))),
+        }
+    });
+}
+
+fn verdict_words(v: Verdict) -> &'static str {
+    match v {
+        Verdict::Mobile => "mobile",
+        Verdict::Sinking => "sinking",
+        Verdict::DiggingIn => "digging in",
+        Verdict::SlippingOnSurface => "slipping on the surface",
+        Verdict::Tipping => "tipping",
+    }
+}
+
+/// What the pointer reads at a station.
+pub fn station_text(s: &Station) -> String {
+    let (name, unit) = (s.soil.strength_name(), s.soil.strength_unit());
+    let range = match (s.strength_low, s.strength_high) {
+        (None, None) => String::new(),
+        (l, h) => format!(
+            " (CPT range {:.0}–{:.0})",
+            l.unwrap_or(s.strength),
+            h.unwrap_or(s.strength)
+        ),
+    };
+    let needed = match s.needed {
+        Some([a, b]) => format!("needed {a:.0}–{b:.0} {unit}"),
+        None => "not mobile at any strength at this pitch".into(),
+    };
+    format!(
+        "KP {:.3} km · pitch {:+.1}° · roll {:.1}° · {} {name} {:.0} {unit}{range}: {} · margins vertical {:.0} kN, horizontal {:.0} kN · {needed}",
+        s.kp_km,
+        s.pitch_deg,
+        s.roll_deg,
+        match s.soil {
+            SoilKind::Cohesive => "clay",
+            SoilKind::Granular => "sand",
+        },
+        s.strength,
+        verdict_words(s.verdict),
+        s.vertical_margin_kn,
+        s.horizontal_margin_kn,
+    )
+}
+
+fn station_under(rs: RouteState, ev: &web_sys::MouseEvent) -> Option<usize> {
+    let dpr = io::device_pixel_ratio();
+    let kp = rs
+        .geometry
+        .get_untracked()?
+        .to_kp(f64::from(ev.offset_x()) * dpr, f64::from(ev.offset_y()) * dpr)?;
+    rs.assessed
+        .with_untracked(|a| a.as_ref().and_then(|a| station_at(&a.assessment.stations, kp)))
+}
+
+/// Explain a station with the breakdown: its soil on screen (the machine stays), its pitch and
+/// strength as the explained point, its own roll, current and sensitivity.
+fn explain_station(rs: RouteState, state: AppState, i: usize) {
+    let Some(p) = rs
+        .assessed
+        .with_untracked(|a| a.as_ref().and_then(|a| a.points.get(i).cloned()))
+    else {
+        return;
+    };
+    let inputs = StationInputs::of(&p);
+    if state.scenario.with_untracked(|s| s.soil.kind != p.soil) {
+        state.scenario.update(|s| s.soil.kind = p.soil);
+    }
+    state.point_inputs.set(Some(inputs));
+    state.point.set(Some(inputs.point()));
+}
+
+/// The note where the link is shared: the route file is not in it.
+#[component]
+pub fn RouteLinkNote() -> impl IntoView {
+    view! {
+        <p class="route-link-note" id="route-link-note">
+            "The link holds the case, not the route file: whoever opens it uploads the route again."
+        </p>
+    }
+}
+
+fn summary_view(a: &Assessment) -> impl IntoView {
+    let s = &a.summary;
+    let shares = s
+        .nominal
+        .by_verdict
+        .iter()
+        .filter(|v| v.stations > 0)
+        .map(|v| {
+            format!(
+                "{} {:.2} km ({:.1} %)",
+                verdict_words(v.verdict),
+                v.length_km,
+                v.share_pct
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(" · ");
+    let stretches = s
+        .nominal
+        .stretches
+        .iter()
+        .map(|t| {
+            view! {
+                <li>
+                    {format!(
+                        "KP {:.3}–{:.3} km: {}, worst margin {:.0} kN at KP {:.3}",
+                        t.start_kp_km,
+                        t.end_kp_km,
+                        verdict_words(t.mode),
+                        t.worst_margin_kn,
+                        t.worst_kp_km
+                    )}
+                </li>
+            }
+        })
+        .collect_view();
+    let ends = match (&s.low, &s.high) {
+        (Some(l), Some(h)) => Some(format!(
+            "Over the CPT ranges: {} stretches at risk at the low ends, {} at the high ends; the range changes the verdict at {} stations.",
+            l.stretches.len(),
+            h.stretches.len(),
+            s.range_changes_verdict
+        )),
+        _ => None,
+    };
+    let none = s.nominal.stretches.is_empty();
+    view! {
+        <p class="route-shares">{format!("{:.2} km, {} stations, driven {}: ", s.length_km, s.stations, a.direction.as_str())}{shares}</p>
+        <h4>{format!("Stretches at risk ({})", s.nominal.stretches.len())}</h4>
+        {none.then(|| view! { <p>"None: mobile all along at the interpreted strengths."</p> })}
+        <ul class="route-stretches" id="route-stretches">{stretches}</ul>
+        {ends.map(|e| view! { <p class="route-ends">{e}</p> })}
+    }
+}
+
+/// The Route view.
+#[component]
+pub fn RouteView(state: AppState) -> impl IntoView {
+    let rs = RouteState {
+        route: RwSignal::new(None),
+        direction: RwSignal::new(Direction::Forward),
+        assessed: RwSignal::new(None),
+        file_error: RwSignal::new(None),
+        assess_error: RwSignal::new(None),
+        hover: RwSignal::new(None),
+        geometry: RwSignal::new(None),
+        busy: RwSignal::new(false),
+        draws: RwSignal::new(0),
+        canvas: NodeRef::new(),
+    };
+    // Every change the route depends on reassesses it.
+    Effect::new(move |_| {
+        state.scenario.track();
+        rs.route.track();
+        rs.direction.track();
+        want(rs, state);
+    });
+    Effect::new(move |_| {
+        rs.hover.track();
+        draw(rs);
+    });
+    let resize = window_event_listener(leptos::ev::resize, move |_| draw(rs));
+    on_cleanup(move || resize.remove());
+
+    let on_pick = move |ev: web_sys::Event| {
+        let Some(input) = ev.target().and_then(|t| t.dyn_into::<web_sys::HtmlInputElement>().ok()) else {
+            return;
+        };
+        let file = input.files().and_then(|f| f.get(0));
+        input.set_value("");
+        if let Some(f) = file {
+            load_file(rs, f);
+        }
+    };
+    let dragging = RwSignal::new(false);
+    let on_drop = move |ev: web_sys::DragEvent| {
+        ev.prevent_default();
+        dragging.set(false);
+        if let Some(f) = ev.data_transfer().and_then(|d| d.files()).and_then(|f| f.get(0)) {
+            load_file(rs, f);
+        }
+    };
+    let on_move = move |ev: web_sys::MouseEvent| {
+        let i = station_under(rs, &ev);
+        if rs.hover.get_untracked() != i {
+            rs.hover.set(i);
+        }
+    };
+    let on_click = move |ev: web_sys::MouseEvent| {
+        if let Some(i) = station_under(rs, &ev) {
+            explain_station(rs, state, i);
+        }
+    };
+    let report = move |r: Result<(), String>| {
+        if let Err(e) = r {
+            state.notice.set(Some(format!("The download failed: {e}")));
+        }
+    };
+    let download_csv = move |_| {
+        if let Some(a) = rs.assessed.get_untracked() {
+            report(
+                route::output::csv(&a.assessment).and_then(|t| io::download_text("route-results.csv", "text/csv", &t)),
+            );
+        }
+    };
+    let download_png = move |_| {
+        if let Some(c) = rs.canvas.get_untracked() {
+            let c: &web_sys::HtmlCanvasElement = &c;
+            report(io::download_canvas_png("route.png", std::slice::from_ref(c)));
+        }
+    };
+    let has_route = move || rs.assessed.with(|a| a.is_some());
+    let hover_text = move || {
+        let i = rs.hover.get();
+        rs.assessed.with(|a| {
+            a.as_ref()
+                .and_then(|a| i.and_then(|i| a.assessment.stations.get(i)))
+                .map(station_text)
+                .unwrap_or_else(|| {
+                    "Point at the strip chart to read a station; click to explain it in the breakdown.".into()
+                })
+        })
+    };
+    let from_file = move || {
+        rs.route.with(|r| {
+            let r = r.as_ref()?;
+            let p = &r.route.points;
+            let mut cols = Vec::new();
+            if p.iter().any(|x| x.cross_slope_deg.is_some()) {
+                cols.push("roll (cross_slope_deg)");
+            }
+            if p.iter().any(|x| x.current_speed_ms.is_some()) {
+                cols.push("current speed");
+            }
+            if p.iter().any(|x| x.current_angle_deg.is_some()) {
+                cols.push("current angle");
+            }
+            if p.iter().any(|x| x.sensitivity.is_some()) {
+                cols.push("sensitivity");
+            }
+            (!cols.is_empty()).then(|| {
+                format!(
+                    "From the file: {}. Their sliders do not change this route; every other input does.",
+                    cols.join(", ")
+                )
+            })
+        })
+    };
+    view! {
+        <section
+            class="route-view"
+            class:dragging=move || dragging.get()
+            id="route-view"
+            aria-label="Route risk"
+            on:dragover=move |ev: web_sys::DragEvent| { ev.prevent_default(); dragging.set(true); }
+            on:dragleave=move |_| dragging.set(false)
+            on:drop=on_drop
+        >
+            <div class="route-head">
+                <h2>"Route risk (§8.3)"</h2>
+                <input id="route-file" class="visually-hidden" type="file" accept=".csv,text/csv" on:change=on_pick/>
+                <label class="button" for="route-file">"Upload route (CSV)"</label>
+                <button id="route-example" on:click=move |_| load_bytes(rs, "example-route.csv (synthetic)", EXAMPLE_ROUTE.as_bytes())>"Example route"</button>
+                <div class="radio" role="radiogroup" aria-label="Direction of travel">
+                    <label>
+                        <input type="radio" name="route-direction" id="route-forward"
+                            prop:checked=move || rs.direction.get() == Direction::Forward
+                            on:change=move |_| rs.direction.set(Direction::Forward)/>
+                        "Forward (KP up)"
+                    </label>
+                    <label>
+                        <input type="radio" name="route-direction" id="route-reverse"
+                            prop:checked=move || rs.direction.get() == Direction::Reverse
+                            on:change=move |_| rs.direction.set(Direction::Reverse)/>
+                        "Reverse (KP down)"
+                    </label>
+                </div>
+                <button id="route-csv" disabled=move || !has_route() on:click=download_csv>"Results (CSV)"</button>
+                <button id="route-png" disabled=move || !has_route() on:click=download_png>"Chart (PNG)"</button>
+            </div>
+            <p class="route-help">
+                "A CSV with "<code>"kp_km"</code>", "<code>"depth_m"</code>", "<code>"soil"</code>" (cohesive | granular) and "<code>"strength"</code>
+                " (Su kPa or RD %), optionally "<code>"strength_low"</code>", "<code>"strength_high"</code>", "<code>"sensitivity"</code>", "
+                <code>"cross_slope_deg"</code>", "<code>"current_speed_ms"</code>", "<code>"current_angle_deg"</code>", "<code>"note"</code>
+                ". Drop it here or upload it. The machine, the tool and every other input come from the case on screen."
+            </p>
+            <Show when=move || rs.file_error.with(|e| e.is_some())>
+                <div class="route-error" id="route-error" role="alert">
+                    <span>{move || rs.file_error.get().unwrap_or_default()}</span>
+                    <button aria-label="Dismiss" on:click=move |_| rs.file_error.set(None)>"×"</button>
+                </div>
+            </Show>
+            <Show when=move || rs.assess_error.with(|e| e.is_some())>
+                <div class="route-error" id="route-assess-error" role="alert">{move || rs.assess_error.get().unwrap_or_default()}</div>
+            </Show>
+            <p class="route-name" id="route-name">
+                {move || rs.route.with(|r| r.as_ref().map(|r| format!("Route: {} ({:.2} km, {} rows)", r.name, r.route.length_km(), r.route.points.len())).unwrap_or_else(|| "No route loaded.".into()))}
+                <span class="route-busy" class:on=move || rs.busy.get()>" · assessing…"</span>
+            </p>
+            {move || from_file().map(|t| view! { <p class="route-from-file" id="route-from-file">{t}</p> })}
+            <figure class="route-chart" class:empty=move || !has_route()>
+                <canvas
+                    node_ref=rs.canvas
+                    id="route-chart"
+                    role="img"
+                    aria-label="Route strip chart along KP: seabed, pitch, strength against the needed window, risk ribbon"
+                    data-draws=move || rs.draws.get().to_string()
+                    on:mousemove=on_move
+                    on:mouseleave=move |_| rs.hover.set(None)
+                    on:click=on_click
+                ></canvas>
+                <figcaption class="hover" id="route-hover" aria-live="polite">{hover_text}</figcaption>
+            </figure>
+            <div class="route-summary" id="route-summary">
+                {move || rs.assessed.get().map(|a| summary_view(&a.assessment))}
+            </div>
+        </section>
+    }
+}
