@@ -81,10 +81,10 @@ pub fn App() -> impl IntoView {
         <main class="layout">
             <section class="controls no-print" aria-label="Inputs">
                 <controls::Switches state=state/>
-                <thesis_cases::ThesisPicker state=state/>
-                <machine_note::MachineNote state=state/>
                 <controls::Sliders state=state/>
                 <controls::FieldPanel state=state/>
+                <thesis_cases::ThesisPicker state=state/>
+                <machine_note::MachineNote state=state/>
                 <share_bar::ShareBar state=state/>
                 <route_view::RouteLinkNote/>
             </section>

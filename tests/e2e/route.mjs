@@ -1,0 +1,283 @@
+// End-to-end test of the Route view and the thesis cases (issues 7 and 6) against the release
+// build (dist/), served on 127.0.0.1, in headless Chromium: loads the example route and an
+// uploaded one, moves a slider and sees the route redraw, hovers and clicks a station (the
+// breakdown follows), switches the direction, uploads each bad file of issue 7 (written into
+// a temporary directory, never into the repository) and sees its message while the previous
+// route stays, accepts a BOM and CRLF file, picks a thesis case and sees the "Thesis" column,
+// and reads the machine note. Times route reassessments (the app's own record,
+// window.__mobilityRouteTimings) on the example route and on a 10,000-station route: written
+// under target/e2e/route-timings.json, never asserted.
+//
+// Usage: node tests/e2e/route.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default)
+
+import { chromium } from 'playwright-core';
+import http from 'node:http';
+import fs from 'node:fs';
+import path from 'node:path';
+import crypto from 'node:crypto';
+import os from 'node:os';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+const args = process.argv.slice(2);
+const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
+const outDir = path.join(root, 'target', 'e2e');
+fs.mkdirSync(outDir, { recursive: true });
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'route-e2e-'));
+const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
+
+let passed = 0;
+let failed = 0;
+const failures = [];
+function check(name, ok, detail = '') {
+  if (ok) {
+    passed += 1;
+    console.log(`ok   ${name}`);
+  } else {
+    failed += 1;
+    failures.push(name);
+    console.log(`FAIL ${name} ${detail}`);
+  }
+}
+
+// --- A static server on 127.0.0.1 only. ---
+const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
+const server = http.createServer((req, res) => {
+  const url = new URL(req.url, 'http://127.0.0.1');
+  let file = path.join(dist, decodeURIComponent(url.pathname));
+  if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
+  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
+  if (!fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
+  res.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
+  fs.createReadStream(file).pipe(res);
+});
+await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const base = `http://127.0.0.1:${server.address().port}/`;
+
+const browser = await chromium.launch({
+  executablePath: browserPath,
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+    '--disable-sync', '--no-first-run', '--disable-quic'], // playwright gives each launch a fresh profile directory
+});
+
+const consoleErrors = [];
+const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, acceptDownloads: true });
+const page = await context.newPage();
+page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+page.on('pageerror', (e) => consoleErrors.push(String(e)));
+
+const routeHash = () => page.evaluate(() => document.getElementById('route-chart').toDataURL())
+  .then((d) => crypto.createHash('sha256').update(d).digest('hex'));
+const draws = () => page.evaluate(() => Number(document.getElementById('route-chart').dataset.draws || 0));
+const timings = () => page.evaluate(() => (window.__mobilityRouteTimings || []).length);
+async function routeSettled(before) {
+  // Wait until an assessment after `before` was drawn and none is running.
+  await page.waitForFunction((n) => (window.__mobilityRouteTimings || []).length > n
+    && !document.querySelector('.route-busy.on'), before, { timeout: 30000 }).catch(() => {});
+}
+const text = (sel) => page.evaluate((q) => document.querySelector(q)?.innerText ?? '', sel);
+async function upload(name, content) {
+  const file = path.join(tmp, name);
+  fs.writeFileSync(file, content);
+  await page.setInputFiles('#route-file', file);
+}
+function pct(xs, p) {
+  const s = [...xs].sort((a, b) => a - b);
+  return s.length ? s[Math.min(s.length - 1, Math.floor((p / 100) * s.length))] : NaN;
+}
+
+const header = 'kp_km,depth_m,soil,strength\n';
+const badFiles = [
+  ['missing-column.csv', 'kp_km,depth_m,soil\n0,40,cohesive\n0.1,41,cohesive\n', ['strength']],
+  ['unknown-soil.csv', `${header}0,40,cohesive,30\n0.1,41,peat,30\n`, ['line 3', 'soil', 'peat']],
+  ['not-a-number.csv', `${header}0,40,cohesive,30\n0.1,41,cohesive,firm\n`, ['line 3', 'strength']],
+  ['nan.csv', `${header}0,40,cohesive,30\n0.1,NaN,cohesive,30\n`, ['line 3', 'depth_m']],
+  ['infinity.csv', `${header}0,40,cohesive,30\n0.1,41,cohesive,inf\n`, ['line 3', 'strength']],
+  ['kp-not-increasing.csv', `${header}0,40,cohesive,30\n0.2,41,cohesive,30\n0.1,41,cohesive,30\n`, ['line 4', 'kp_km']],
+  ['rd-over-100.csv', `${header}0,40,granular,30\n0.1,41,granular,120\n`, ['line 3', 'strength']],
+  ['negative-su.csv', `${header}0,40,cohesive,30\n0.1,41,cohesive,-5\n`, ['line 3', 'strength']],
+  ['empty.csv', '', ['empty']],
+  ['header-only.csv', header, ['header']],
+];
+
+try {
+  await page.goto(base);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+
+  // --- The note where the link is shared ---
+  check('the share bar says the route file is not in the link',
+    (await text('#route-link-note')).includes('not the route file'));
+
+  // --- Example route ---
+  let t0 = await timings();
+  await page.click('#route-example');
+  await routeSettled(t0);
+  check('the example route is drawn', (await draws()) > 0);
+  const stretches = await text('#route-stretches');
+  check('the example route lists stretches at risk', /KP \d+\.\d+–\d+\.\d+ km/.test(stretches), stretches.slice(0, 200));
+  check('the example route is labelled synthetic', (await text('#route-name')).includes('synthetic'));
+  const box = await page.evaluate(() => { const r = document.getElementById('route-chart').getBoundingClientRect(); return { w: r.width, h: r.height }; });
+  check('the strip chart has a size', box.w > 300 && box.h > 200, JSON.stringify(box));
+
+  // --- A slider moves, the route redraws ---
+  {
+    const h0 = await routeHash();
+    const s0 = await text('#route-summary');
+    t0 = await timings();
+    await page.focus('#sl-grouser_height_m');
+    for (let i = 0; i < 6; i += 1) await page.keyboard.press('ArrowLeft');
+    await routeSettled(t0);
+    check('moving the grouser slider redraws the route', (await routeHash()) !== h0);
+    check('moving the grouser slider changes the route summary', (await text('#route-summary')) !== s0);
+  }
+
+  // --- Direction ---
+  {
+    const s0 = await text('#route-summary');
+    t0 = await timings();
+    await page.check('#route-reverse');
+    await routeSettled(t0);
+    const s1 = await text('#route-summary');
+    check('the reverse direction reassesses the route', s1 !== s0 && s1.includes('driven reverse'));
+    t0 = await timings();
+    await page.check('#route-forward');
+    await routeSettled(t0);
+  }
+
+  // --- Hover and click a station ---
+  {
+    const r = await page.evaluate(() => { const b = document.getElementById('route-chart').getBoundingClientRect(); return { x: b.left, y: b.top, w: b.width, h: b.height }; });
+    await page.mouse.move(r.x + r.w * 0.5, r.y + r.h * 0.6);
+    await page.waitForTimeout(100);
+    const hover = await text('#route-hover');
+    check('hovering the strip chart reads a station', /KP \d+\.\d+ km · pitch/.test(hover), hover);
+    const v0 = await text('#verdict');
+    await page.mouse.click(r.x + r.w * 0.5, r.y + r.h * 0.6);
+    await page.waitForTimeout(300);
+    const v1 = await text('#verdict');
+    check('clicking a station explains it in the breakdown', v1 !== v0 && v1.length > 0, `${v0} → ${v1}`);
+    const pitch = Number((hover.match(/pitch ([+\-−]?\d+\.\d)°/) || [])[1]);
+    check('the breakdown explains the station read', Number.isFinite(pitch), hover);
+  }
+
+  // --- Bad files: each refused with its message, the previous route stays ---
+  {
+    const before = await text('#route-summary');
+    const name0 = await text('#route-name');
+    for (const [name, content, words] of badFiles) {
+      await upload(name, content);
+      await page.waitForSelector('#route-error', { timeout: 5000 }).catch(() => {});
+      await page.waitForTimeout(100);
+      const msg = await text('#route-error');
+      check(`${name} is refused with its message`, msg.includes('refused') && words.every((w) => msg.includes(w)), msg);
+      check(`${name} keeps the previous route`, (await text('#route-summary')) === before && (await text('#route-name')) === name0);
+      await page.click('#route-error button');
+    }
+    // Over 20 MB.
+    const big = path.join(tmp, 'too-big.csv');
+    const fd = fs.openSync(big, 'w');
+    fs.writeSync(fd, header);
+    const row = '0.0,40,cohesive,30\n';
+    const chunk = row.repeat(50000);
+    let size = header.length;
+    while (size <= 20_000_000) { fs.writeSync(fd, chunk); size += chunk.length; }
+    fs.closeSync(fd);
+    await page.setInputFiles('#route-file', big);
+    await page.waitForSelector('#route-error', { timeout: 5000 }).catch(() => {});
+    const msg = await text('#route-error');
+    check('a file over 20 MB is refused with its message', msg.includes('refused') && msg.includes('20 MB'), msg);
+    check('a file over 20 MB keeps the previous route', (await text('#route-summary')) === before);
+    await page.click('#route-error button');
+  }
+
+  // --- BOM and CRLF are accepted ---
+  {
+    t0 = await timings();
+    await upload('bom-crlf.csv', '\ufeffkp_km,depth_m,soil,strength\r\n0,40,granular,40\r\n0.5,41,granular,45\r\n1.0,40,granular,50\r\n');
+    await routeSettled(t0);
+    check('a BOM and CRLF route is taken', (await text('#route-name')).includes('bom-crlf.csv') && !(await page.$('#route-error')));
+  }
+
+  // --- A 10,000-station route: reassessment time on slider steps (measured, not asserted) ---
+  const timing = {};
+  async function timeSteps(label, key, n) {
+    const start = await timings();
+    await page.focus(`#sl-${key}`);
+    for (let i = 0; i < n; i += 1) {
+      const t = await timings();
+      await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
+      await routeSettled(t);
+    }
+    const list = (await page.evaluate(() => window.__mobilityRouteTimings || [])).slice(start);
+    const f = (k) => list.map((x) => x[k]).filter(Number.isFinite);
+    timing[label] = {
+      stations: list[0]?.stations, runs: list.length,
+      assessMsMedian: pct(f('assessMs'), 50), assessMsP95: pct(f('assessMs'), 95),
+      framesMedian: pct(f('frames'), 50), drawMsMedian: pct(f('drawMs'), 50),
+      changeToDrawnMsMedian: pct(f('changeToDrawnMs'), 50), changeToDrawnMsP95: pct(f('changeToDrawnMs'), 95),
+    };
+    console.log(`     ${label}: ${JSON.stringify(timing[label])}`);
+  }
+  t0 = await timings();
+  await page.click('#route-example');
+  await routeSettled(t0);
+  await timeSteps('example route (917 stations)', 'slip_ratio', 20);
+  {
+    let csv = 'kp_km,depth_m,soil,strength,strength_low,strength_high\n';
+    for (let i = 0; i < 10000; i += 1) {
+      const kp = (i * 0.002).toFixed(4);
+      const depth = (40 + 3 * Math.sin(i / 40) + 0.5 * Math.sin(i / 7)).toFixed(3);
+      const soil = Math.floor(i / 2500) % 2 ? 'granular' : 'cohesive';
+      const x = soil === 'granular' ? 30 + 25 * Math.sin(i / 300) : 35 + 20 * Math.sin(i / 200);
+      csv += `${kp},${depth},${soil},${x.toFixed(1)},${(x * 0.8).toFixed(1)},${(x * 1.2).toFixed(1)}\n`;
+    }
+    t0 = await timings();
+    await upload('ten-thousand.csv', csv);
+    await routeSettled(t0);
+    check('a 10,000-station route is drawn', (await text('#route-name')).includes('10000 rows'));
+    await timeSteps('10,000 stations', 'slip_ratio', 10);
+  }
+  fs.writeFileSync(path.join(outDir, 'route-timings.json'), JSON.stringify({ chromium: browser.version(), timing }, null, 2));
+
+  // --- Thesis cases ---
+  {
+    const cases = JSON.parse(fs.readFileSync(path.join(root, 'assets', 'thesis-cases.json'), 'utf8')).cases;
+    const roll = cases.find((c) => c.table === '7.3' && c.case === 'roll 5');
+    check('no Thesis column on an edited case', !(await page.$('#thesis-col')));
+    await page.selectOption('#thesis-case', 'cohesive-roll-5');
+    await page.waitForSelector('#thesis-col', { timeout: 5000 }).catch(() => {});
+    check('picking a thesis case shows the Thesis column', !!(await page.$('#thesis-col')));
+    const cells = await page.evaluate(() => [...document.querySelectorAll('#figures td.thesis')].map((e) => e.innerText));
+    const total = roll.thesis.total_area_ratio_pct;
+    check('the Thesis column has the thesis\'s total area ratio', cells[2] === total.toFixed(1), `${cells[2]} vs ${total}`);
+    check('the picked case is on screen', (await text('#thesis-on-screen')).includes('roll 5'));
+    await page.focus('#sl-slip_ratio');
+    await page.keyboard.press('ArrowRight');
+    await page.waitForTimeout(300);
+    check('an edit takes the Thesis column away', !(await page.$('#thesis-col')));
+  }
+
+  // --- Which machine ---
+  {
+    await page.selectOption('#preset', 'cbt2400-granular');
+    await page.waitForTimeout(200);
+    const m = await text('#machine-on-screen');
+    check('the app says which machine is on screen', m.includes('sand chapter') || m.includes('same estimates'), m);
+    await page.check('#soil-cohesive');
+    await page.waitForTimeout(200);
+    const m2 = await text('#machine-on-screen');
+    check('switching the soil keeps the preset\'s machine and says so', m2.includes('sand chapter') ? m2.includes('keeps') : m2.includes('same estimates'), m2);
+  }
+
+  check('no console error', consoleErrors.length === 0, consoleErrors.join(' | '));
+} catch (e) {
+  check('the test ran to the end', false, String(e?.stack || e));
+} finally {
+  await browser.close();
+  server.close();
+  fs.rmSync(tmp, { recursive: true, force: true });
+}
+console.log(`\n${passed} passed, ${failed} failed${failures.length ? `: ${failures.join('; ')}` : ''}`);
+process.exit(failed ? 1 : 0);

@@ -1,0 +1,230 @@
+//! Component tests of the Route view, the thesis cases picker and the machine note in
+//! headless Chromium (wasm-bindgen-test): the app mounted into a page, driven through its DOM.
+//! Run with `cargo test --target wasm32-unknown-unknown --test web_route`.
+#![cfg(target_arch = "wasm32")]
+
+use leptos::prelude::*;
+use trencher_mobility::app::App;
+use trencher_mobility::thesis;
+use wasm_bindgen::JsCast;
+use wasm_bindgen_test::*;
+use web_sys::{Document, Element, HtmlInputElement, HtmlSelectElement};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn document() -> Document {
+    web_sys::window().and_then(|w| w.document()).expect("a document")
+}
+
+async fn pause(ms: i32) {
+    let p = js_sys::Promise::new(&mut |resolve, _| {
+        let _ = web_sys::window()
+            .expect("window")
+            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
+    });
+    let _ = wasm_bindgen_futures::JsFuture::from(p).await;
+}
+
+fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
+    let w = web_sys::window().expect("window");
+    let path = w.location().pathname().unwrap_or_default();
+    w.history()
+        .expect("history")
+        .replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path))
+        .expect("url");
+    let host = document().create_element("div").expect("div");
+    document().body().expect("body").append_child(&host).expect("append");
+    let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);
+    (host, handle)
+}
+
+fn q(host: &Element, sel: &str) -> Element {
+    host.query_selector(sel)
+        .ok()
+        .flatten()
+        .unwrap_or_else(|| panic!("no element {sel}"))
+}
+
+fn text(host: &Element, sel: &str) -> String {
+    host.query_selector(sel)
+        .ok()
+        .flatten()
+        .and_then(|e| e.text_content())
+        .unwrap_or_default()
+}
+
+fn fire(el: &Element, kind: &str) {
+    let init = web_sys::EventInit::new();
+    init.set_bubbles(true);
+    let ev = web_sys::Event::new_with_event_init_dict(kind, &init).expect("event");
+    el.dispatch_event(&ev).expect("dispatch");
+}
+
+fn draws(host: &Element) -> u64 {
+    q(host, "#route-chart")
+        .get_attribute("data-draws")
+        .and_then(|d| d.parse().ok())
+        .unwrap_or(0)
+}
+
+/// Wait until the route view has drawn more than `n` times and is not assessing.
+async fn drawn_after(host: &Element, n: u64) -> bool {
+    for _ in 0..300 {
+        pause(20).await;
+        let busy = host.query_selector(".route-busy.on").ok().flatten().is_some();
+        if draws(host) > n && !busy {
+            return true;
+        }
+    }
+    false
+}
+
+/// Upload `content` as a file named `name` through the route's file input.
+fn upload(host: &Element, name: &str, content: &str) {
+    let parts = js_sys::Array::of1(&wasm_bindgen::JsValue::from_str(content));
+    let file = web_sys::File::new_with_str_sequence(&parts, name).expect("file");
+    let dt = web_sys::DataTransfer::new().expect("data transfer");
+    dt.items().add_with_file(&file).expect("add file");
+    let input: HtmlInputElement = q(host, "#route-file").unchecked_into();
+    input.set_files(dt.files().as_ref());
+    fire(&input, "change");
+}
+
+async fn load_example(host: &Element) {
+    let n = draws(host);
+    let b: web_sys::HtmlElement = q(host, "#route-example").unchecked_into();
+    b.click();
+    assert!(drawn_after(host, n).await, "the example route was not drawn");
+}
+
+#[wasm_bindgen_test]
+async fn the_example_route_is_drawn_with_its_stretches_and_the_link_note() {
+    let (host, _h) = mount();
+    pause(50).await;
+    assert!(text(&host, "#route-link-note").contains("not the route file"));
+    load_example(&host).await;
+    let name = text(&host, "#route-name");
+    assert!(name.contains("synthetic"), "{name}");
+    let st = text(&host, "#route-stretches");
+    assert!(st.contains("KP "), "{st}");
+    // The summary names each verdict's share of the route.
+    let summary = text(&host, "#route-summary");
+    assert!(summary.contains("driven forward"), "{summary}");
+    assert!(text(&host, "#route-from-file").contains("roll"));
+}
+
+#[wasm_bindgen_test]
+async fn a_slider_and_the_direction_reassess_the_route() {
+    let (host, _h) = mount();
+    pause(50).await;
+    load_example(&host).await;
+    let s0 = text(&host, "#route-summary");
+    let n = draws(&host);
+    let slider: HtmlInputElement = q(&host, "#sl-grouser_height_m").unchecked_into();
+    slider.set_value("0.05");
+    fire(&slider, "input");
+    assert!(drawn_after(&host, n).await);
+    let s1 = text(&host, "#route-summary");
+    assert_ne!(s0, s1, "the grouser height changes the route's verdicts");
+    let n = draws(&host);
+    let reverse: HtmlInputElement = q(&host, "#route-reverse").unchecked_into();
+    reverse.set_checked(true);
+    fire(&reverse, "change");
+    assert!(drawn_after(&host, n).await);
+    assert!(text(&host, "#route-summary").contains("driven reverse"));
+}
+
+#[wasm_bindgen_test]
+async fn a_bad_file_is_refused_with_line_and_column_and_the_route_stays() {
+    let (host, _h) = mount();
+    pause(50).await;
+    load_example(&host).await;
+    let before = text(&host, "#route-summary");
+    for (name, content, words) in [
+        (
+            "soil.csv",
+            "kp_km,depth_m,soil,strength\n0,40,cohesive,30\n0.1,41,peat,30\n",
+            &["line 3", "soil"][..],
+        ),
+        (
+            "kp.csv",
+            "kp_km,depth_m,soil,strength\n0.2,40,cohesive,30\n0.1,41,cohesive,30\n",
+            &["line 3", "kp_km"][..],
+        ),
+        ("missing.csv", "kp_km,depth_m,soil\n0,40,cohesive\n", &["strength"][..]),
+        ("empty.csv", "", &["refused"][..]),
+    ] {
+        upload(&host, name, content);
+        let mut msg = String::new();
+        for _ in 0..100 {
+            pause(20).await;
+            msg = text(&host, "#route-error");
+            if !msg.is_empty() {
+                break;
+            }
+        }
+        assert!(msg.contains("refused") && msg.contains(name), "{name}: {msg}");
+        for w in words {
+            assert!(msg.contains(w), "{name}: {msg} lacks {w}");
+        }
+        assert!(msg.contains("previous route stays"), "{msg}");
+        assert_eq!(text(&host, "#route-summary"), before, "{name}");
+        let dismiss: web_sys::HtmlElement = q(&host, "#route-error button").unchecked_into();
+        dismiss.click();
+        pause(20).await;
+    }
+    // A good file replaces the route (BOM and CRLF accepted).
+    let n = draws(&host);
+    upload(
+        &host,
+        "ok.csv",
+        "\u{feff}kp_km,depth_m,soil,strength\r\n0,40,granular,40\r\n0.5,41,granular,45\r\n",
+    );
+    assert!(drawn_after(&host, n).await);
+    assert!(text(&host, "#route-name").contains("ok.csv"));
+}
+
+#[wasm_bindgen_test]
+async fn a_thesis_case_shows_the_thesis_column_with_its_figures() {
+    let (host, _h) = mount();
+    pause(50).await;
+    // The cohesive base case is on screen: it is Table 7.2's base case.
+    let base = thesis::find("cohesive-base-case").expect("the base case");
+    pause(100).await;
+    assert!(host.query_selector("#thesis-col").ok().flatten().is_some());
+    let c = thesis::find("granular-roll-10").expect("a case");
+    let select: HtmlSelectElement = q(&host, "#thesis-case").unchecked_into();
+    select.set_value(&c.id());
+    fire(&select, "change");
+    pause(200).await;
+    assert!(host.query_selector("#thesis-col").ok().flatten().is_some());
+    assert!(text(&host, "#thesis-on-screen").contains(&c.title()));
+    let cells = host.query_selector_all("#figures td.thesis").expect("cells");
+    let cell = |i: u32| cells.get(i).and_then(|n| n.text_content()).unwrap_or_default();
+    assert_eq!(cells.length(), 10);
+    if let Some(v) = c.thesis.total_area_ratio_pct {
+        assert_eq!(cell(2), format!("{v:.1}"));
+    }
+    if let Some(v) = c.thesis.max_pitch_deg {
+        assert_eq!(cell(0), format!("{v:.1}"));
+    }
+    assert_ne!(base.id(), c.id());
+    // An edit takes the column away.
+    let slider: HtmlInputElement = q(&host, "#sl-slip_ratio").unchecked_into();
+    slider.set_value("0.3");
+    fire(&slider, "input");
+    pause(200).await;
+    assert!(host.query_selector("#thesis-col").ok().flatten().is_none());
+}
+
+#[wasm_bindgen_test]
+async fn the_machine_on_screen_is_named_and_the_differences_listed() {
+    let (host, _h) = mount();
+    pause(50).await;
+    let m = text(&host, "#machine-on-screen");
+    assert!(m.starts_with("Machine on screen:"), "{m}");
+    let rows = q(&host, "#preset-differences")
+        .query_selector_all("tbody tr")
+        .expect("rows");
+    assert_eq!(rows.length() as usize, trencher_mobility::presets::differences().len());
+}
