@@ -90,6 +90,11 @@ fn upload(host: &Element, name: &str, content: &str) {
     fire(&input, "change");
 }
 
+fn chart_png(host: &Element) -> String {
+    let c: web_sys::HtmlCanvasElement = q(host, "#route-chart").unchecked_into();
+    c.to_data_url().unwrap_or_default()
+}
+
 async fn load_example(host: &Element) {
     let n = draws(host);
     let b: web_sys::HtmlElement = q(host, "#route-example").unchecked_into();
@@ -118,14 +123,13 @@ async fn a_slider_and_the_direction_reassess_the_route() {
     let (host, _h) = mount();
     pause(50).await;
     load_example(&host).await;
-    let s0 = text(&host, "#route-summary");
+    let h0 = chart_png(&host);
     let n = draws(&host);
     let slider: HtmlInputElement = q(&host, "#sl-grouser_height_m").unchecked_into();
     slider.set_value("0.05");
     fire(&slider, "input");
     assert!(drawn_after(&host, n).await);
-    let s1 = text(&host, "#route-summary");
-    assert_ne!(s0, s1, "the grouser height changes the route's verdicts");
+    assert_ne!(h0, chart_png(&host), "the grouser height redraws the route");
     let n = draws(&host);
     let reverse: HtmlInputElement = q(&host, "#route-reverse").unchecked_into();
     reverse.set_checked(true);

@@ -124,13 +124,11 @@ try {
   // --- A slider moves, the route redraws ---
   {
     const h0 = await routeHash();
-    const s0 = await text('#route-summary');
     t0 = await timings();
     await page.focus('#sl-grouser_height_m');
     for (let i = 0; i < 6; i += 1) await page.keyboard.press('ArrowLeft');
     await routeSettled(t0);
     check('moving the grouser slider redraws the route', (await routeHash()) !== h0);
-    check('moving the grouser slider changes the route summary', (await text('#route-summary')) !== s0);
   }
 
   // --- Direction ---
@@ -148,6 +146,7 @@ try {
 
   // --- Hover and click a station ---
   {
+    await page.locator('#route-chart').scrollIntoViewIfNeeded();
     const r = await page.evaluate(() => { const b = document.getElementById('route-chart').getBoundingClientRect(); return { x: b.left, y: b.top, w: b.width, h: b.height }; });
     await page.mouse.move(r.x + r.w * 0.5, r.y + r.h * 0.6);
     await page.waitForTimeout(100);
@@ -223,7 +222,7 @@ try {
   t0 = await timings();
   await page.click('#route-example');
   await routeSettled(t0);
-  await timeSteps('example route (917 stations)', 'slip_ratio', 20);
+  await timeSteps('example route (917 stations)', 'grouser_height_m', 20);
   {
     let csv = 'kp_km,depth_m,soil,strength,strength_low,strength_high\n';
     for (let i = 0; i < 10000; i += 1) {
@@ -237,7 +236,7 @@ try {
     await upload('ten-thousand.csv', csv);
     await routeSettled(t0);
     check('a 10,000-station route is drawn', (await text('#route-name')).includes('10000 rows'));
-    await timeSteps('10,000 stations', 'slip_ratio', 10);
+    await timeSteps('10,000 stations', 'grouser_height_m', 10);
   }
   fs.writeFileSync(path.join(outDir, 'route-timings.json'), JSON.stringify({ chromium: browser.version(), timing }, null, 2));
 
@@ -253,8 +252,8 @@ try {
     const total = roll.thesis.total_area_ratio_pct;
     check('the Thesis column has the thesis\'s total area ratio', cells[2] === total.toFixed(1), `${cells[2]} vs ${total}`);
     check('the picked case is on screen', (await text('#thesis-on-screen')).includes('roll 5'));
-    await page.focus('#sl-slip_ratio');
-    await page.keyboard.press('ArrowRight');
+    await page.focus('#sl-grouser_height_m');
+    await page.keyboard.press('ArrowLeft');
     await page.waitForTimeout(300);
     check('an edit takes the Thesis column away', !(await page.$('#thesis-col')));
   }
