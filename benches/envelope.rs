@@ -1,9 +1,23 @@
-//! One full envelope per preset at the MODEL-NOTES §7 accuracy (boundaries within 0.1 kPa / 0.1 %).
-//! Run with `cargo bench --bench envelope`; medians go into docs/performance.md.
+//! Envelope timings (criterion). Run with `cargo bench --bench envelope`.
+//!
+//! * `envelope/<preset>`: one full envelope per preset at the MODEL-NOTES §7 accuracy
+//!   (boundaries within 0.02 kPa / 0.02 %), as the app computes it (traced).
+//! * `methods/<preset>/…`: side by side in one run, on each preset,
+//!   - `dense_check_peer`: every point of 0.1 kPa / 0.1 % × 1° evaluated with
+//!     `trencher_mobility::check`, the way a script would map the envelope;
+//!   - `grid_scan`: the reference envelope (both checks at every 1 kPa / 1 % grid point);
+//!   - `traced`: the envelope (`envelope_with`, boundaries traced from pitch to pitch).
+//!
+//! After the run the medians and their ratios are written to
+//! `target/criterion/methods-summary.txt` (read from criterion's `estimates.json`).
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
+use std::fmt::Write as _;
 use std::hint::black_box;
-use trencher_mobility::presets;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+use trencher_mobility::model::envelope::envelope_grid_scan;
+use trencher_mobility::{presets, EnvelopeOptions, Scenario};
 
 fn envelopes(c: &mut Criterion) {
     for p in presets::all() {
@@ -14,5 +28,99 @@ fn envelopes(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, envelopes);
-criterion_main!(benches);
+/// The dense-grid peer: `check` at every 0.1 step of strength and every 1° of pitch; returns
+/// the number of mobile points (so that nothing is optimised away).
+fn dense_check_peer(s: &Scenario) -> usize {
+    let max = s.strength_max();
+    let n = (max / 0.1).round() as usize;
+    let mut mobile = 0;
+    for pitch in -40..=40 {
+        for k in 0..=n {
+            let x = max * k as f64 / n as f64;
+            if let Ok(r) = trencher_mobility::check(s, pitch as f64, x) {
+                mobile += usize::from(r.mobile);
+            }
+        }
+    }
+    mobile
+}
+
+fn methods(c: &mut Criterion) {
+    let o = EnvelopeOptions::default();
+    for p in presets::all() {
+        let s = p.scenario();
+        let mut g = c.benchmark_group(format!("methods/{}", p.id));
+        // The dense peer takes about a second per run: few samples, short warm-up.
+        g.sample_size(10).warm_up_time(Duration::from_millis(500));
+        g.measurement_time(Duration::from_secs(2));
+        g.bench_function("dense_check_peer", |b| b.iter(|| dense_check_peer(black_box(&s))));
+        g.measurement_time(Duration::from_secs(3));
+        g.sample_size(30);
+        g.bench_function("grid_scan", |b| b.iter(|| envelope_grid_scan(black_box(&s), &o)));
+        g.bench_function("traced", |b| {
+            b.iter(|| trencher_mobility::envelope_with(black_box(&s), &o))
+        });
+        g.finish();
+    }
+}
+
+/// criterion's directory (CARGO_TARGET_DIR or the workspace's target/).
+fn criterion_dir() -> PathBuf {
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
+    target.join("criterion")
+}
+
+/// The median [ns] criterion stored for one benchmark, if it ran.
+fn median_ns(dir: &Path, group: &str, name: &str) -> Option<f64> {
+    let file = dir
+        .join(group.replace('/', "_"))
+        .join(name)
+        .join("new")
+        .join("estimates.json");
+    let text = std::fs::read_to_string(file).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    v.get("median")?.get("point_estimate")?.as_f64()
+}
+
+/// Medians and ratios of the `methods` group, as a small table.
+fn write_summary() {
+    let dir = criterion_dir();
+    let mut out = String::from(
+        "Envelope methods, medians of one criterion run (cargo bench --bench envelope)\n\n\
+         preset             dense check peer   grid scan    traced     grid/traced  dense/traced\n",
+    );
+    let mut any = false;
+    for p in presets::all() {
+        let group = format!("methods/{}", p.id);
+        let m = |n| median_ns(&dir, &group, n);
+        if let (Some(d), Some(g), Some(t)) = (m("dense_check_peer"), m("grid_scan"), m("traced")) {
+            any = true;
+            let _ = writeln!(
+                out,
+                "{:<18} {:>12.1} ms {:>9.3} ms {:>7.3} ms {:>10.2}× {:>11.0}×",
+                p.id,
+                d / 1e6,
+                g / 1e6,
+                t / 1e6,
+                g / t,
+                d / t
+            );
+        }
+    }
+    if any {
+        let path = dir.join("methods-summary.txt");
+        if std::fs::write(&path, &out).is_ok() {
+            println!("\n{out}\n(written to {})", path.display());
+        }
+    }
+}
+
+criterion_group!(benches, envelopes, methods);
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    write_summary();
+}

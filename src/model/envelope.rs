@@ -1,15 +1,25 @@
 //! Iteration and the mobility envelope (thesis §6.6, §7.1, MODEL-NOTES §7): per pitch the
 //! strengths where both checks hold, the three limit curves, and the thesis's figures.
 //!
-//! Per pitch the strength axis is scanned on a grid and every sign change of a margin is
+//! Per pitch the strength axis is sampled on a grid and every sign change of a margin is
 //! refined by bisection to [`EnvelopeOptions::tolerance`], so boundaries are within 0.1 kPa or
-//! 0.1 % of the model's own (a root refinement, not the grid).
+//! 0.1 % of the model's own (a root refinement, not the grid). Two ways to get the grid's
+//! flags give the same envelope:
+//!
+//! * [`envelope_grid_scan`] evaluates both checks at every grid point of every pitch (the
+//!   reference);
+//! * [`envelope`] / [`envelope_with`] trace each boundary from the previous pitch and fill in
+//!   the grid only where a boundary can lie, behind a coarse safety scan ([`traced`]).
 
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
+use intervals::{bisect, changes, intersect, refine, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
+
+mod intervals;
+pub mod traced;
 
 /// How finely to compute.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,68 +86,6 @@ pub struct Envelope {
     pub needed: BTreeMap<String, Option<[f64; 2]>>,
 }
 
-/// Sorted, disjoint closed intervals.
-type Intervals = Vec<[f64; 2]>;
-
-/// Bisect the boundary between `lo` (state `ok_lo`) and `hi` (the other state) of `ok`;
-/// `lo` may lie above `hi`.
-fn bisect(mut lo: f64, mut hi: f64, ok_lo: bool, tol: f64, ok: &mut impl FnMut(f64) -> bool) -> f64 {
-    while (hi - lo).abs() > tol {
-        let mid = 0.5 * (lo + hi);
-        if ok(mid) == ok_lo {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
-}
-
-/// Intervals of the grid where `flags` hold, with each edge refined by bisection.
-fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) -> bool) -> Intervals {
-    let mut out = Vec::new();
-    let mut start: Option<f64> = None;
-    for k in 0..grid.len() {
-        let here = flags[k];
-        if k == 0 {
-            if here {
-                start = Some(grid[0]);
-            }
-            continue;
-        }
-        if here != flags[k - 1] {
-            let edge = bisect(grid[k - 1], grid[k], flags[k - 1], tol, &mut ok);
-            if here {
-                start = Some(edge);
-            } else if let Some(s0) = start.take() {
-                out.push([s0, edge]);
-            }
-        }
-    }
-    if let (Some(s0), Some(&last)) = (start, grid.last()) {
-        out.push([s0, last]);
-    }
-    out
-}
-
-fn intersect(a: &Intervals, b: &Intervals) -> Intervals {
-    let mut out = Vec::new();
-    let (mut i, mut j) = (0, 0);
-    while i < a.len() && j < b.len() {
-        let lo = a[i][0].max(b[j][0]);
-        let hi = a[i][1].min(b[j][1]);
-        if hi > lo {
-            out.push([lo, hi]);
-        }
-        if a[i][1] < b[j][1] {
-            i += 1;
-        } else {
-            j += 1;
-        }
-    }
-    out
-}
-
 /// The envelope at one pitch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PitchSlice {
@@ -162,19 +110,98 @@ impl StrengthGrid {
     }
 }
 
-/// Scan one pitch.
+/// How the grid flags of a pitch are found; both give the same envelope (within the
+/// tolerance, see tests/envelope_equality.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Both checks at every grid point: the reference.
+    GridScan,
+    /// The boundaries traced from the neighbouring pitch, behind a coarse safety scan
+    /// ([`traced`]); the vertical check with the bearing-only [`PitchCase::vertical_margin`].
+    Traced,
+}
+
+/// Where a pitch's checks change on the strength grid: grid indices `k` with the change
+/// between points `k − 1` and `k`. The traced method starts the next pitch from them.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct GridBoundaries {
+    pub vertical: Vec<usize>,
+    pub horizontal: Vec<usize>,
+    /// Per coarse cell, whether the traced slice evaluated every grid point of it (per check);
+    /// empty for the grid scan.
+    pub filled_vertical: Vec<bool>,
+    pub filled_horizontal: Vec<bool>,
+}
+
+impl GridBoundaries {
+    fn union(&self, other: &GridBoundaries) -> GridBoundaries {
+        let join = |a: &[usize], b: &[usize]| {
+            let mut v: Vec<usize> = a.iter().chain(b).copied().collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        GridBoundaries {
+            vertical: join(&self.vertical, &other.vertical),
+            horizontal: join(&self.horizontal, &other.horizontal),
+            filled_vertical: Vec::new(),
+            filled_horizontal: Vec::new(),
+        }
+    }
+
+    /// Whether this pitch evaluated every grid point in the cells where `other` has its
+    /// boundaries (then tracing them here again finds nothing new).
+    fn covers(&self, other: &GridBoundaries) -> bool {
+        let known = |filled: &[bool], k: &usize| filled.get(traced::cell_of(*k)).copied().unwrap_or(false);
+        other.vertical.iter().all(|k| known(&self.filled_vertical, k))
+            && other.horizontal.iter().all(|k| known(&self.filled_horizontal, k))
+    }
+}
+
+/// Scan one pitch on the full grid (the reference).
 pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> PitchSlice {
+    slice_with(s, pitch_deg, grid, tol, Method::GridScan, &GridBoundaries::default()).0
+}
+
+/// One pitch by `method`; `hints` are the neighbouring pitches' boundaries (used by
+/// [`Method::Traced`] only). Also returns this pitch's boundaries on the grid.
+pub fn slice_with(
+    s: &Scenario,
+    pitch_deg: f64,
+    grid: &StrengthGrid,
+    tol: f64,
+    method: Method,
+    hints: &GridBoundaries,
+) -> (PitchSlice, GridBoundaries) {
     let pc = PitchCase::new(s, pitch_deg);
     if pc.tipping {
-        return PitchSlice {
+        let empty = PitchSlice {
             vertical: vec![],
             horizontal: vec![],
             mobile: vec![],
         };
+        return (empty, GridBoundaries::default());
     }
-    let margins: Vec<_> = grid.soils.iter().map(|soil| pc.margins(soil)).collect();
-    let v: Vec<bool> = margins.iter().map(|m| m.vertical_kn >= 0.0).collect();
-    let h: Vec<bool> = margins.iter().map(|m| m.horizontal_kn >= 0.0).collect();
+    let (v, h, filled_vertical, filled_horizontal) = match method {
+        Method::GridScan => {
+            let (v, h) = grid
+                .soils
+                .iter()
+                .map(|soil| {
+                    let m = pc.margins(soil);
+                    (m.vertical_kn >= 0.0, m.horizontal_kn >= 0.0)
+                })
+                .unzip();
+            (v, h, Vec::new(), Vec::new())
+        }
+        Method::Traced => {
+            let n = grid.soils.len();
+            // `lazy_flags` asks only for k < n, so the indexing cannot fail.
+            let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
+            let h = traced::lazy_flags(n, &hints.horizontal, |k| pc.margins(&grid.soils[k]).horizontal_kn);
+            (v.flags, h.flags, v.filled, h.filled)
+        }
+    };
     let vertical = refine(&grid.strengths, &v, tol, |x| {
         pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
     });
@@ -182,11 +209,20 @@ pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> Pit
         pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
     });
     let mobile = intersect(&vertical, &horizontal);
-    PitchSlice {
-        vertical,
-        horizontal,
-        mobile,
-    }
+    let bounds = GridBoundaries {
+        vertical: changes(&v),
+        horizontal: changes(&h),
+        filled_vertical,
+        filled_horizontal,
+    };
+    (
+        PitchSlice {
+            vertical,
+            horizontal,
+            mobile,
+        },
+        bounds,
+    )
 }
 
 /// Whether any strength is mobile at `pitch_deg`: a mobile grid point answers at once, else
@@ -245,8 +281,19 @@ pub fn envelope(s: &Scenario) -> Result<Envelope, ValidationErrors> {
     envelope_with(s, &EnvelopeOptions::default())
 }
 
-/// The envelope with explicit options.
+/// The envelope with explicit options, traced ([`Method::Traced`]).
 pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, ValidationErrors> {
+    envelope_by(s, o, Method::Traced)
+}
+
+/// The envelope by the full grid scan ([`Method::GridScan`]): the reference the traced
+/// envelope is tested and timed against.
+pub fn envelope_grid_scan(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, ValidationErrors> {
+    envelope_by(s, o, Method::GridScan)
+}
+
+/// The envelope by `method` (validated first).
+pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<Envelope, ValidationErrors> {
     s.validate()?;
     let grid = StrengthGrid::new(s, o.strength_step);
     let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
@@ -255,7 +302,31 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
     let pitch: Vec<f64> = (0..=steps)
         .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
         .collect();
-    let slices: Vec<PitchSlice> = pitch.iter().map(|&p| slice(s, p, &grid, o.tolerance)).collect();
+    let tol = o.tolerance;
+    let none = GridBoundaries::default();
+    let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
+    for &p in &pitch {
+        let hints = bounds.last().unwrap_or(&none);
+        let (sl, b) = slice_with(s, p, &grid, tol, method, hints);
+        slices.push(sl);
+        bounds.push(b);
+    }
+    if method == Method::Traced {
+        // Back again: a boundary that appeared at a pitch is traced to the pitches before it,
+        // where it may be narrower than the safety scan sees. Only pitches whose next one has a
+        // boundary in a cell they did not fill in are redone.
+        for k in (0..pitch.len().saturating_sub(1)).rev() {
+            let (here, next) = (&bounds[k], &bounds[k + 1]);
+            if here.covers(next) {
+                continue;
+            }
+            let before = if k > 0 { &bounds[k - 1] } else { &none };
+            let hints = before.union(here).union(next);
+            let (sl, b) = slice_with(s, pitch[k], &grid, tol, method, &hints);
+            slices[k] = sl;
+            bounds[k] = b;
+        }
+    }
     let len: Vec<f64> = slices.iter().map(|sl| mobile_length(&sl.mobile)).collect();
     let range = s.strength_max();
 
@@ -284,15 +355,22 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
         .collect();
 
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
-    let any = |p: f64| any_mobile(s, p, &grid, o.tolerance);
+    // Between grid pitches k and j the traced slice starts from both of their boundaries.
+    let any = |p: f64, k: usize, j: usize| match method {
+        Method::GridScan => any_mobile(s, p, &grid, tol),
+        Method::Traced => {
+            let hints = bounds[k].union(&bounds[j]);
+            !slice_with(s, p, &grid, tol, method, &hints).0.mobile.is_empty()
+        }
+    };
     let pitch_tol = 0.05;
     let max_pitch = len.iter().rposition(|&l| l > 0.0).map(|k| match pitch.get(k + 1) {
-        Some(&next) => bisect(pitch[k], next, true, pitch_tol, &mut |p| any(p)),
+        Some(&next) => bisect(pitch[k], next, true, pitch_tol, &mut |p| any(p, k, k + 1)),
         None => pitch[k],
     });
     let min_pitch = len.iter().position(|&l| l > 0.0).map(|k| {
         if k > 0 {
-            bisect(pitch[k], pitch[k - 1], true, pitch_tol, &mut |p| any(p))
+            bisect(pitch[k], pitch[k - 1], true, pitch_tol, &mut |p| any(p, k - 1, k))
         } else {
             pitch[k]
         }
@@ -307,7 +385,14 @@ pub fn envelope_with(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope, Vali
         let sl = match pitch.iter().position(|&q| (q - p).abs() < 1e-9) {
             Some(k) => &slices[k],
             None => {
-                own = slice(s, p, &grid, o.tolerance);
+                // Off the grid: traced from the grid pitches either side.
+                let j = pitch.partition_point(|&q| q < p);
+                let hints = match (j.checked_sub(1).and_then(|i| bounds.get(i)), bounds.get(j)) {
+                    (Some(a), Some(b)) => a.union(b),
+                    (Some(a), None) | (None, Some(a)) => a.clone(),
+                    (None, None) => GridBoundaries::default(),
+                };
+                own = slice_with(s, p, &grid, tol, method, &hints).0;
                 &own
             }
         };
@@ -367,45 +452,4 @@ pub fn check(
     }
     let pc = PitchCase::new(s, pitch_deg);
     Ok(pc.explain(&SoilState::new(s, strength)))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn refine_finds_edges_within_tolerance() {
-        let grid: Vec<f64> = (0..=10).map(|k| k as f64).collect();
-        let f = |x: f64| (2.3..=7.6).contains(&x);
-        let flags: Vec<bool> = grid.iter().map(|&x| f(x)).collect();
-        let iv = refine(&grid, &flags, 0.01, f);
-        assert_eq!(iv.len(), 1);
-        assert!((iv[0][0] - 2.3).abs() < 0.01 && (iv[0][1] - 7.6).abs() < 0.01, "{iv:?}");
-    }
-
-    #[test]
-    fn refine_keeps_open_ends_and_several_intervals() {
-        let grid: Vec<f64> = (0..=10).map(|k| k as f64).collect();
-        let f = |x: f64| x < 1.5 || (4.2..6.5).contains(&x);
-        let flags: Vec<bool> = grid.iter().map(|&x| f(x)).collect();
-        let iv = refine(&grid, &flags, 0.01, f);
-        assert_eq!(iv.len(), 2, "{iv:?}");
-        assert_eq!(iv[0][0], 0.0);
-        assert!((iv[1][1] - 6.5).abs() < 0.01);
-    }
-
-    #[test]
-    fn intersect_intervals() {
-        let a = vec![[0.0, 5.0], [7.0, 10.0]];
-        let b = vec![[3.0, 8.0]];
-        assert_eq!(intersect(&a, &b), vec![[3.0, 5.0], [7.0, 8.0]]);
-    }
-
-    #[test]
-    fn trapezoid_area() {
-        let p = [-1.0, 0.0, 1.0];
-        let l = [0.0, 2.0, 0.0];
-        assert!((area_between(&p, &l, -1.0, 1.0) - 2.0).abs() < 1e-12);
-        assert!((area_between(&p, &l, 0.0, 1.0) - 1.0).abs() < 1e-12);
-    }
 }
