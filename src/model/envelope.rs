@@ -14,7 +14,7 @@
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
-use intervals::{bisect, changes, intersect, refine, Intervals};
+use intervals::{bisect, changes, holds, intersect, refine, refine_by_values, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -127,10 +127,9 @@ pub enum Method {
 pub struct GridBoundaries {
     pub vertical: Vec<usize>,
     pub horizontal: Vec<usize>,
-    /// Per coarse cell, whether the traced slice evaluated every grid point of it (per check);
-    /// empty for the grid scan.
-    pub filled_vertical: Vec<bool>,
-    pub filled_horizontal: Vec<bool>,
+    /// Per grid point, whether the traced slice evaluated the horizontal margin there; empty
+    /// for the grid scan (which evaluates all).
+    pub evaluated_horizontal: Vec<bool>,
 }
 
 impl GridBoundaries {
@@ -144,17 +143,19 @@ impl GridBoundaries {
         GridBoundaries {
             vertical: join(&self.vertical, &other.vertical),
             horizontal: join(&self.horizontal, &other.horizontal),
-            filled_vertical: Vec::new(),
-            filled_horizontal: Vec::new(),
+            evaluated_horizontal: Vec::new(),
         }
     }
 
-    /// Whether this pitch evaluated every grid point in the cells where `other` has its
-    /// boundaries (then tracing them here again finds nothing new).
+    /// Whether this pitch evaluated both grid points of every bracket where `other` has a
+    /// horizontal boundary (then tracing them here again finds nothing new; the traced
+    /// vertical check is evaluated at every grid point).
     fn covers(&self, other: &GridBoundaries) -> bool {
-        let known = |filled: &[bool], k: &usize| filled.get(traced::cell_of(*k)).copied().unwrap_or(false);
-        other.vertical.iter().all(|k| known(&self.filled_vertical, k))
-            && other.horizontal.iter().all(|k| known(&self.filled_horizontal, k))
+        let known = |k: usize| self.evaluated_horizontal.get(k).copied().unwrap_or(false);
+        other
+            .horizontal
+            .iter()
+            .all(|&k| k >= 1 && known(k - 1) && known(k))
     }
 }
 
@@ -182,9 +183,9 @@ pub fn slice_with(
         };
         return (empty, GridBoundaries::default());
     }
-    let (v, h, filled_vertical, filled_horizontal) = match method {
+    let (v, h, vertical, horizontal, evaluated_horizontal) = match method {
         Method::GridScan => {
-            let (v, h) = grid
+            let (v, h): (Vec<bool>, Vec<bool>) = grid
                 .soils
                 .iter()
                 .map(|soil| {
@@ -192,28 +193,37 @@ pub fn slice_with(
                     (m.vertical_kn >= 0.0, m.horizontal_kn >= 0.0)
                 })
                 .unzip();
-            (v, h, Vec::new(), Vec::new())
+            let vertical = refine(&grid.strengths, &v, tol, |x| {
+                pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
+            });
+            let horizontal = refine(&grid.strengths, &h, tol, |x| {
+                pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
+            });
+            (v, h, vertical, horizontal, Vec::new())
         }
         Method::Traced => {
+            // The vertical margin is bearing only: cheap enough for every grid point, so its
+            // flags are the grid scan's.
+            let vv: Vec<Option<f64>> = grid.soils.iter().map(|soil| Some(pc.vertical_margin(soil))).collect();
+            let v: Vec<bool> = vv.iter().map(|m| m.is_some_and(holds)).collect();
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
-            let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
             let h = traced::lazy_flags(n, &hints.horizontal, |k| pc.margins(&grid.soils[k]).horizontal_kn);
-            (v.flags, h.flags, v.filled, h.filled)
+            let vertical = refine_by_values(&grid.strengths, &v, &vv, tol, |x| {
+                pc.vertical_margin(&SoilState::new(s, x))
+            });
+            let horizontal = refine_by_values(&grid.strengths, &h.flags, &h.values, tol, |x| {
+                pc.margins(&SoilState::new(s, x)).horizontal_kn
+            });
+            let evaluated = h.values.iter().map(Option::is_some).collect();
+            (v, h.flags, vertical, horizontal, evaluated)
         }
     };
-    let vertical = refine(&grid.strengths, &v, tol, |x| {
-        pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
-    });
-    let horizontal = refine(&grid.strengths, &h, tol, |x| {
-        pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
-    });
     let mobile = intersect(&vertical, &horizontal);
     let bounds = GridBoundaries {
         vertical: changes(&v),
         horizontal: changes(&h),
-        filled_vertical,
-        filled_horizontal,
+        evaluated_horizontal,
     };
     (
         PitchSlice {

@@ -1,5 +1,6 @@
 //! Strength intervals on one pitch (thesis §6.6): the boundaries between grid points where a
-//! check changes, refined by bisection, and the intersection of the two checks' intervals.
+//! check changes, refined by bisection (from the check's sign) or by a bracketed false
+//! position (from the margin's value), and the intersection of the two checks' intervals.
 
 /// Sorted, disjoint closed intervals.
 pub type Intervals = Vec<[f64; 2]>;
@@ -28,6 +29,136 @@ pub fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) ->
         }
         if fl[1] != fl[0] {
             let edge = bisect(pair[0], pair[1], fl[0], tol, &mut ok);
+            if fl[1] {
+                start = Some(edge);
+            } else if let Some(s0) = start.take() {
+                out.push([s0, edge]);
+            }
+        }
+    }
+    if grid.len() == 1 && flags.first() == Some(&true) {
+        start = Some(grid[0]);
+    }
+    if let (Some(s0), Some(&last)) = (start, grid.last()) {
+        out.push([s0, last]);
+    }
+    out
+}
+
+/// A check holds where its margin is ≥ 0 (NaN fails, as in the grid scan).
+pub fn holds(m: f64) -> bool {
+    m >= 0.0
+}
+
+/// The boundary of `holds(margin(x))` between `lo` (margin `m_lo`) and `hi > lo` (margin
+/// `m_hi`, the other state), from the margins' values. Each round takes an estimate x and
+/// probes x − h and x + h (h = 0.45·tol), so that a good estimate closes the bracket to
+/// 0.9·tol in two evaluations (bisection from 1 grid step to 0.02 takes six). The estimate is
+/// the false position of the bracket's ends in the first round, then, where both probes fell
+/// on one side, the secant through the two probes (the local slope, a Newton step); after two
+/// rounds that did not halve the bracket (a kink or a jump of the sawtooth margin), the
+/// midpoint. Stops when the bracket is at most `tol` wide and returns its middle, which then
+/// lies within tol/2 of a sign change, as the bisection's does.
+pub fn solve(
+    mut lo: f64,
+    mut m_lo: f64,
+    mut hi: f64,
+    mut m_hi: f64,
+    tol: f64,
+    margin: &mut impl FnMut(f64) -> f64,
+) -> f64 {
+    let ok_lo = holds(m_lo);
+    let h = 0.45 * tol;
+    let mut slow = 0;
+    let mut local: Option<[(f64, f64); 2]> = None;
+    while hi - lo > tol {
+        let w = hi - lo;
+        let estimate = match local {
+            _ if slow >= 2 => f64::NAN,
+            Some([(x1, m1), (x2, m2)]) => x2 - m2 * (x2 - x1) / (m2 - m1),
+            None => lo - m_lo * w / (m_hi - m_lo),
+        };
+        let x = if estimate.is_finite() {
+            estimate
+        } else {
+            slow = 0;
+            0.5 * (lo + hi)
+        };
+        // An estimate within 0.8·tol of an end: one probe 0.9·tol from that end closes the
+        // bracket if the estimate is right to 0.1·tol.
+        if x <= lo + 0.8 * tol || x >= hi - 0.8 * tol {
+            let near_lo = x <= lo + 0.8 * tol;
+            let p = if near_lo { lo + 0.9 * tol } else { hi - 0.9 * tol };
+            let m = margin(p);
+            let end = if near_lo { (lo, m_lo) } else { (hi, m_hi) };
+            local = None;
+            if holds(m) == ok_lo {
+                (lo, m_lo) = (p, m);
+                if near_lo {
+                    local = Some([end, (p, m)]);
+                }
+            } else {
+                (hi, m_hi) = (p, m);
+                if !near_lo {
+                    local = Some([(p, m), end]);
+                }
+            }
+            if hi - lo > 0.5 * w {
+                slow += 1;
+            }
+            continue;
+        }
+        // hi − lo > tol > 2h, so the clamp's range is not empty.
+        let x = x.clamp(lo + h, hi - h);
+        let (p1, p2) = (x - h, x + h);
+        let m1 = margin(p1);
+        local = None;
+        if holds(m1) != ok_lo {
+            (hi, m_hi) = (p1, m1);
+        } else {
+            (lo, m_lo) = (p1, m1);
+            let m2 = margin(p2);
+            if holds(m2) != ok_lo {
+                (hi, m_hi) = (p2, m2);
+            } else {
+                (lo, m_lo) = (p2, m2);
+                local = Some([(p1, m1), (p2, m2)]);
+            }
+        }
+        if hi - lo > 0.5 * w {
+            slow += 1;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+/// Intervals where `flags` hold on a grid whose margins are known at both ends of every
+/// change (`values[k]`, as [`super::traced::lazy_flags`] leaves them), each edge refined by
+/// [`solve`] from those values.
+pub fn refine_by_values(
+    grid: &[f64],
+    flags: &[bool],
+    values: &[Option<f64>],
+    tol: f64,
+    mut margin: impl FnMut(f64) -> f64,
+) -> Intervals {
+    let mut out = Vec::new();
+    let mut start: Option<f64> = None;
+    for (k, (pair, fl)) in grid.windows(2).zip(flags.windows(2)).enumerate() {
+        if k == 0 && fl[0] {
+            start = Some(pair[0]);
+        }
+        if fl[1] != fl[0] {
+            let value = |i: usize| values.get(i).copied().flatten().unwrap_or(f64::NAN);
+            let (m0, m1) = (value(k), value(k + 1));
+            // A flag change between known values: NaN (not expected, as lazy_flags evaluates
+            // both ends of every change) falls back to the midpoint estimate inside `solve`.
+            let (m0, m1) = if m0.is_finite() && m1.is_finite() {
+                (m0, m1)
+            } else {
+                (if fl[0] { 1.0 } else { -1.0 }, if fl[1] { 1.0 } else { -1.0 })
+            };
+            let edge = solve(pair[0], m0, pair[1], m1, tol, &mut margin);
             if fl[1] {
                 start = Some(edge);
             } else if let Some(s0) = start.take() {
@@ -103,6 +234,43 @@ mod tests {
         let grid = [0.0, 1.0, 2.0];
         assert_eq!(refine(&grid, &[true; 3], 0.01, |_| true), vec![[0.0, 2.0]]);
         assert!(refine(&grid, &[false; 3], 0.01, |_| false).is_empty());
+    }
+
+    #[test]
+    fn solve_closes_a_smooth_root_in_few_evaluations() {
+        let m = |x: f64| (x - 3.3) * (1.0 + 0.2 * x);
+        let mut n = 0;
+        let mut f = |x: f64| {
+            n += 1;
+            m(x)
+        };
+        let r = solve(3.0, m(3.0), 4.0, m(4.0), 0.02, &mut f);
+        assert!((r - 3.3).abs() <= 0.01, "{r}");
+        assert!(n <= 3, "{n} evaluations");
+    }
+
+    #[test]
+    fn solve_finds_a_jump_within_tolerance() {
+        // A step (a shear-mode switch) at 0.737: the false position is far off, halving saves it.
+        let mut f = |x: f64| if x < 0.737 { -5.0 } else { 0.01 };
+        let r = solve(0.0, -5.0, 1.0, 0.01, 0.02, &mut f);
+        assert!((r - 0.737).abs() <= 0.01, "{r}");
+        let mut g = |x: f64| if x < 0.2 { 1.0 } else { -1.0 };
+        let r = solve(0.0, 1.0, 1.0, -1.0, 0.02, &mut g);
+        assert!((r - 0.2).abs() <= 0.01, "{r}");
+    }
+
+    #[test]
+    fn refine_by_values_equals_refine_on_a_smooth_margin() {
+        let grid: Vec<f64> = (0..=10).map(|k| k as f64).collect();
+        let m = |x: f64| (x - 2.3) * (7.6 - x);
+        let values: Vec<Option<f64>> = grid.iter().map(|&x| Some(m(x))).collect();
+        let flags: Vec<bool> = grid.iter().map(|&x| holds(m(x))).collect();
+        let a = refine_by_values(&grid, &flags, &values, 0.01, m);
+        let b = refine(&grid, &flags, 0.01, |x| holds(m(x)));
+        assert_eq!(a.len(), 1);
+        assert!((a[0][0] - b[0][0]).abs() <= 0.01 && (a[0][1] - b[0][1]).abs() <= 0.01, "{a:?} {b:?}");
+        assert!((a[0][0] - 2.3).abs() <= 0.005 && (a[0][1] - 7.6).abs() <= 0.005, "{a:?}");
     }
 
     #[test]
