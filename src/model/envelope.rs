@@ -14,7 +14,7 @@
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
-use intervals::{bisect, changes, holds, intersect, refine, refine_by_values, Intervals};
+use intervals::{bisect, changes, intersect, refine, refine_by_values, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -123,13 +123,14 @@ pub enum Method {
 
 /// Where a pitch's checks change on the strength grid: grid indices `k` with the change
 /// between points `k − 1` and `k`. The traced method starts the next pitch from them.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct GridBoundaries {
     pub vertical: Vec<usize>,
     pub horizontal: Vec<usize>,
-    /// Per grid point, whether the traced slice evaluated the horizontal margin there; empty
-    /// for the grid scan (which evaluates all).
-    pub evaluated_horizontal: Vec<bool>,
+    /// The traced slice's flags and the margins it evaluated, per grid point and check (empty
+    /// for the grid scan, and at a pitch where the trencher tips).
+    pub vertical_flags: traced::LazyFlags,
+    pub horizontal_flags: traced::LazyFlags,
 }
 
 impl GridBoundaries {
@@ -143,20 +144,40 @@ impl GridBoundaries {
         GridBoundaries {
             vertical: join(&self.vertical, &other.vertical),
             horizontal: join(&self.horizontal, &other.horizontal),
-            evaluated_horizontal: Vec::new(),
+            ..GridBoundaries::default()
         }
     }
+}
 
-    /// Whether this pitch evaluated both grid points of every bracket where `other` has a
-    /// horizontal boundary (then tracing them here again finds nothing new; the traced
-    /// vertical check is evaluated at every grid point).
-    fn covers(&self, other: &GridBoundaries) -> bool {
-        let known = |k: usize| self.evaluated_horizontal.get(k).copied().unwrap_or(false);
-        other
-            .horizontal
-            .iter()
-            .all(|&k| k >= 1 && known(k - 1) && known(k))
+/// Whether the traced slice with boundaries `here` already holds the boundaries `next` of a
+/// neighbouring pitch: each of them lies in a coarse cell where (or beside which) `here` has a
+/// boundary of its own, and the margins at both grid points of its bracket, evaluated now where
+/// they were not, have the flags `here` gave them. Then tracing them again at this pitch finds
+/// nothing new; otherwise the slice is redone with them as hints (a boundary that appeared at
+/// the next pitch is followed back, where it may be narrower than a coarse cell).
+fn holds_traced(pc: &PitchCase, grid: &StrengthGrid, here: &mut GridBoundaries, next: &GridBoundaries) -> bool {
+    if pc.tipping {
+        return true;
     }
+    let near = |own: &[usize], k: usize| {
+        let c = traced::cell_of(k);
+        own.iter().any(|&j| traced::cell_of(j).abs_diff(c) <= 1)
+    };
+    for &k in &next.vertical {
+        if !near(&here.vertical, k) || !here.vertical_flags.confirm(k, |i| pc.vertical_margin(&grid.soils[i])) {
+            return false;
+        }
+    }
+    for &k in &next.horizontal {
+        if !near(&here.horizontal, k)
+            || !here
+                .horizontal_flags
+                .confirm(k, |i| pc.margins(&grid.soils[i]).horizontal_kn)
+        {
+            return false;
+        }
+    }
+    true
 }
 
 /// Scan one pitch on the full grid (the reference).
@@ -174,7 +195,18 @@ pub fn slice_with(
     method: Method,
     hints: &GridBoundaries,
 ) -> (PitchSlice, GridBoundaries) {
-    let pc = PitchCase::new(s, pitch_deg);
+    slice_in(&PitchCase::new(s, pitch_deg), grid, tol, method, hints)
+}
+
+/// [`slice_with`] on a pitch case already built.
+fn slice_in(
+    pc: &PitchCase,
+    grid: &StrengthGrid,
+    tol: f64,
+    method: Method,
+    hints: &GridBoundaries,
+) -> (PitchSlice, GridBoundaries) {
+    let s = pc.scenario;
     if pc.tipping {
         let empty = PitchSlice {
             vertical: vec![],
@@ -183,7 +215,7 @@ pub fn slice_with(
         };
         return (empty, GridBoundaries::default());
     }
-    let (v, h, vertical, horizontal, evaluated_horizontal) = match method {
+    let (v, h, vertical, horizontal, lazy) = match method {
         Method::GridScan => {
             let (v, h): (Vec<bool>, Vec<bool>) = grid
                 .soils
@@ -199,31 +231,29 @@ pub fn slice_with(
             let horizontal = refine(&grid.strengths, &h, tol, |x| {
                 pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
             });
-            (v, h, vertical, horizontal, Vec::new())
+            (v, h, vertical, horizontal, None)
         }
         Method::Traced => {
-            // The vertical margin is bearing only: cheap enough for every grid point, so its
-            // flags are the grid scan's.
-            let vv: Vec<Option<f64>> = grid.soils.iter().map(|soil| Some(pc.vertical_margin(soil))).collect();
-            let v: Vec<bool> = vv.iter().map(|m| m.is_some_and(holds)).collect();
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
+            let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
             let h = traced::lazy_flags(n, &hints.horizontal, |k| pc.margins(&grid.soils[k]).horizontal_kn);
-            let vertical = refine_by_values(&grid.strengths, &v, &vv, tol, |x| {
+            let vertical = refine_by_values(&grid.strengths, &v.flags, &v.values, tol, |x| {
                 pc.vertical_margin(&SoilState::new(s, x))
             });
             let horizontal = refine_by_values(&grid.strengths, &h.flags, &h.values, tol, |x| {
                 pc.margins(&SoilState::new(s, x)).horizontal_kn
             });
-            let evaluated = h.values.iter().map(Option::is_some).collect();
-            (v, h.flags, vertical, horizontal, evaluated)
+            (v.flags.clone(), h.flags.clone(), vertical, horizontal, Some((v, h)))
         }
     };
     let mobile = intersect(&vertical, &horizontal);
+    let (vertical_flags, horizontal_flags) = lazy.unwrap_or_default();
     let bounds = GridBoundaries {
         vertical: changes(&v),
         horizontal: changes(&h),
-        evaluated_horizontal,
+        vertical_flags,
+        horizontal_flags,
     };
     (
         PitchSlice {
@@ -315,24 +345,28 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
     let tol = o.tolerance;
     let none = GridBoundaries::default();
     let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
-    for &p in &pitch {
+    let cases: Vec<PitchCase> = pitch.iter().map(|&p| PitchCase::new(s, p)).collect();
+    for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
-        let (sl, b) = slice_with(s, p, &grid, tol, method, hints);
+        let (sl, b) = slice_in(pc, &grid, tol, method, hints);
         slices.push(sl);
         bounds.push(b);
     }
     if method == Method::Traced {
         // Back again: a boundary that appeared at a pitch is traced to the pitches before it,
-        // where it may be narrower than the safety scan sees. Only pitches whose next one has a
-        // boundary in a cell they did not fill in are redone.
+        // where it may be narrower than the safety scan sees. A pitch is redone only where its
+        // slice does not already hold the next pitch's boundaries ([`holds_traced`]).
         for k in (0..pitch.len().saturating_sub(1)).rev() {
-            let (here, next) = (&bounds[k], &bounds[k + 1]);
-            if here.covers(next) {
+            let (head, tail) = bounds.split_at_mut(k + 1);
+            // k < pitch.len() − 1, so both halves are non-empty.
+            let (here, next) = (&mut head[k], &tail[0]);
+            // k < pitch.len() = cases.len().
+            if holds_traced(&cases[k], &grid, here, next) {
                 continue;
             }
             let before = if k > 0 { &bounds[k - 1] } else { &none };
-            let hints = before.union(here).union(next);
-            let (sl, b) = slice_with(s, pitch[k], &grid, tol, method, &hints);
+            let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
+            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints);
             slices[k] = sl;
             bounds[k] = b;
         }
@@ -463,3 +497,4 @@ pub fn check(
     let pc = PitchCase::new(s, pitch_deg);
     Ok(pc.explain(&SoilState::new(s, strength)))
 }
+

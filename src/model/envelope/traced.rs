@@ -8,11 +8,7 @@
 //!   if the check still changes there, that is the bracket (two evaluations); if not, and the
 //!   coarse cell around it shows no change at its ends either (the boundary's interval may have
 //!   narrowed to less than a cell, or a narrow gap closed), the whole cell is evaluated;
-//! * near zero for its local slope: a margin of one sign at both ends of a cell can only
-//!   change sign inside if |m_a| + |m_b| ≤ slope · width; the slope is the steepest measured
-//!   between neighbouring evaluated points in this cell and the two beside it, times
-//!   [`SLOPE_SAFETY`]; such a cell is evaluated throughout (a safety net, not a guarantee: the
-//!   sawtooth margin can jump);
+//! * where a knot's margin is not finite, its cells throughout;
 //! * where two neighbouring evaluated points differ, the grid points between them are
 //!   bisected (on grid indices) down to one grid step.
 //!
@@ -22,13 +18,13 @@
 //! interval where the check holds, or a gap where it fails) is missed only if it lies strictly
 //! between two evaluated points of the same state, at most [`COARSE`] grid steps apart: every
 //! feature at least [`COARSE`] grid steps wide is found, the narrower ones where they are traced
-//! or near zero ([`resolution`]). The grid scan itself finds features narrower than one grid
+//! from a neighbouring pitch ([`resolution`]). (A near-zero test on the measured local slope,
+//! tried before, is no guarantee on a sawtooth margin that jumps, and it cost more evaluations
+//! than the knots.) The grid scan itself finds features narrower than one grid
 //! step only where a grid point happens to fall in them.
 
 /// Grid points per coarse cell of the safety scan.
 pub const COARSE: usize = 8;
-/// Factor on the measured local slope in the near-zero test.
-pub const SLOPE_SAFETY: f64 = 1.0;
 
 /// The guaranteed resolution on a strength grid of step `grid_step`: every interval and gap at
 /// least this wide is found (see the module doc).
@@ -53,6 +49,25 @@ impl LazyFlags {
     /// Whether grid point k was evaluated.
     pub fn evaluated(&self, k: usize) -> bool {
         self.values.get(k).is_some_and(Option::is_some)
+    }
+
+    /// Evaluates both points of the grid bracket (k − 1, k) where they were not, keeping the
+    /// values; whether they have the flags given them. False for a bracket off the grid.
+    pub fn confirm(&mut self, k: usize, mut margin: impl FnMut(usize) -> f64) -> bool {
+        if k == 0 || k >= self.flags.len() {
+            return false;
+        }
+        for i in [k - 1, k] {
+            // i < flags.len() = values.len() (checked above).
+            if self.values[i].is_none() {
+                let m = margin(i);
+                self.values[i] = Some(m);
+                if (m >= 0.0) != self.flags[i] {
+                    return false;
+                }
+            }
+        }
+        true
     }
 }
 
@@ -88,6 +103,7 @@ pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> 
     }
     let cells = knots.len() - 1;
     let mut filled = vec![false; cells];
+    // A change, or a value that is not finite (then the cell is evaluated throughout).
     let differ = |a: f64, b: f64| !(a.is_finite() && b.is_finite()) || (a >= 0.0) != (b >= 0.0);
     for &k in hints {
         if !(1..len).contains(&k) {
@@ -106,55 +122,40 @@ pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> 
             filled[c] = true;
         }
     }
-    loop {
-        let mut added = false;
-        // Near zero for the local slope, or not finite: evaluate the whole cell.
-        for c in 0..cells {
-            if filled[c] {
-                continue;
+    // A margin that is not finite at a knot: evaluate its cells throughout.
+    for c in 0..cells {
+        let (a, b) = (knots[c], knots[c + 1]);
+        let finite = |k: usize| val[k].is_some_and(f64::is_finite);
+        if !filled[c] && !(finite(a) && finite(b)) {
+            for j in a + 1..b {
+                eval(j, &mut val);
             }
-            let (a, b) = (knots[c], knots[c + 1]);
-            let (ma, mb) = (val[a].unwrap_or(f64::NAN), val[b].unwrap_or(f64::NAN));
-            let need = if !(ma.is_finite() && mb.is_finite()) {
-                true
-            } else if (ma >= 0.0) != (mb >= 0.0) {
-                false
-            } else {
-                let lo = knots[c.saturating_sub(1)];
-                let hi = knots[(c + 2).min(cells)];
-                let slope = steepest(&val[lo..=hi]);
-                ma.abs() + mb.abs() <= SLOPE_SAFETY * slope * (b - a) as f64
-            };
-            if need {
-                for j in a + 1..b {
-                    eval(j, &mut val);
-                }
-                filled[c] = true;
-                added = true;
-            }
+            filled[c] = true;
         }
-        // Bisect on grid indices between neighbouring evaluated points that differ.
-        let mut prev: Option<(usize, f64)> = None;
-        let mut k = 0;
-        while k < len {
-            if let Some(m) = val[k] {
-                if let Some((j, p)) = prev {
-                    if k > j + 1 && differ(p, m) {
-                        eval((j + k) / 2, &mut val);
-                        added = true;
-                        // Go on from j: the new point splits (j, k).
-                        prev = None;
-                        k = j;
-                        continue;
+    }
+    // Bisect on grid indices between neighbouring evaluated points that differ, down to
+    // neighbouring grid points; each discarded part has ends of one state.
+    let mut prev: Option<usize> = None;
+    for k in 0..len {
+        if val[k].is_none() {
+            continue;
+        }
+        if let Some(j) = prev {
+            let (mut lo, mut hi) = (j, k);
+            let flag = |m: Option<f64>| m.is_some_and(|m| m >= 0.0);
+            let f_lo = flag(val[j]);
+            if f_lo != flag(val[k]) {
+                while hi > lo + 1 {
+                    let mid = (lo + hi) / 2;
+                    if flag(Some(eval(mid, &mut val))) != f_lo {
+                        hi = mid;
+                    } else {
+                        lo = mid;
                     }
                 }
-                prev = Some((k, m));
             }
-            k += 1;
         }
-        if !added {
-            break;
-        }
+        prev = Some(k);
     }
     finish(val)
 }
@@ -172,23 +173,6 @@ fn finish(val: Vec<Option<f64>>) -> LazyFlags {
     LazyFlags { flags, values: val }
 }
 
-/// The steepest change per grid step between neighbouring evaluated points; infinite where a
-/// value is not finite (then everything near it is filled in).
-fn steepest(val: &[Option<f64>]) -> f64 {
-    let mut prev: Option<(usize, f64)> = None;
-    let mut s = 0.0f64;
-    for (k, v) in val.iter().enumerate() {
-        if let Some(m) = *v {
-            if let Some((j, p)) = prev {
-                let d = ((m - p) / (k - j) as f64).abs();
-                s = if d.is_nan() { f64::INFINITY } else { s.max(d) };
-            }
-            prev = Some((k, m));
-        }
-    }
-    s
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,8 +183,8 @@ mod tests {
 
     #[test]
     fn a_smooth_margin_needs_few_evaluations() {
-        // A straight line through zero at 37.5: the cell holding the root is filled, plus the
-        // cells whose ends are within 2·slope·4 of zero.
+        // A straight line through zero at 37.5: the 15 knots, then three bisection points in
+        // the cell 32–40 that holds the root (36, 38, 37); no other cell is near zero.
         let f = |k: usize| k as f64 - 37.5;
         let mut n = 0;
         let flags = lazy_flags(111, &[], |k| {
@@ -208,18 +192,20 @@ mod tests {
             f(k)
         });
         assert_eq!(flags.flags, full(111, f));
-        assert!(n < 50, "{n} evaluations");
+        assert_eq!(n, 18);
     }
 
     #[test]
-    fn a_dip_near_zero_is_found_but_not_one_on_a_flat_margin() {
-        // Near zero where the margin falls steeply nearby: the cell is filled in.
-        let steep = |k: usize| if k == 42 { -1.0 } else { 50.5 - k as f64 };
-        assert_eq!(lazy_flags(111, &[], steep).flags, full(111, steep));
-        // The limit of any coarse scan: a one-point dip on a flat margin, with no boundary at
-        // the neighbouring pitch, lies between coarse points that show no slope, and is missed.
-        let flat = |k: usize| if k == 42 { -1.0 } else { 0.5 + 0.01 * k as f64 };
-        assert_ne!(lazy_flags(111, &[], flat).flags, full(111, flat));
+    fn features_a_cell_wide_are_found_narrower_ones_may_not_be() {
+        // A gap of COARSE grid points always holds a knot: found, with its exact edges.
+        let wide = |k: usize| if (40..40 + COARSE).contains(&k) { -1.0 } else { 1.0 };
+        assert_eq!(lazy_flags(111, &[], wide).flags, full(111, wide));
+        let wide = |k: usize| if (43..43 + COARSE).contains(&k) { -1.0 } else { 1.0 };
+        assert_eq!(lazy_flags(111, &[], wide).flags, full(111, wide));
+        // The limit of the coarse scan: a one-point dip between knots, with no boundary at the
+        // neighbouring pitch, is missed.
+        let dip = |k: usize| if k == 42 { -1.0 } else { 0.5 + 0.01 * k as f64 };
+        assert_ne!(lazy_flags(111, &[], dip).flags, full(111, dip));
     }
 
     #[test]
