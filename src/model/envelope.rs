@@ -8,8 +8,22 @@
 //!
 //! * [`envelope_grid_scan`] evaluates both checks at every grid point of every pitch (the
 //!   reference);
-//! * [`envelope`] / [`envelope_with`] trace each boundary from the previous pitch and fill in
-//!   the grid only where a boundary can lie, behind a coarse safety scan ([`traced`]).
+//! * [`envelope`] / [`envelope_with`] trace each boundary from the previous pitch and evaluate
+//!   the grid only where a boundary can lie, behind a coarse safety scan every
+//!   [`traced::COARSE`] grid points ([`traced`]), and refine each edge from the margins'
+//!   values (false position with closing probes, about 2–3 evaluations instead of 6).
+//!
+//! What "the same" means: neither is exact for features narrower than its resolution. The grid
+//! scan finds an interval or gap narrower than one grid step only where a grid point happens to
+//! fall in it (the traction margin is a sawtooth: elements switch shear mode, and pockets of
+//! 0.1–0.2 kPa occur); the traced method finds every feature at least W =
+//! [`traced::resolution`] (COARSE grid steps) wide, and narrower ones where they are traced
+//! from a neighbouring pitch. On every feature at least W wide the two agree: every edge with
+//! an interval and a gap (or the axis end) of at least W either side within the tolerance
+//! (both are within tol/2 of a sign change; within one grid step where the margins change sign
+//! more than once in that step), the limit curves, which limit governs, the extreme pitches and
+//! the area ratios within a bound computed from the narrow features
+//! (tests/envelope_equality.rs states each rule).
 
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
@@ -497,4 +511,3 @@ pub fn check(
     let pc = PitchCase::new(s, pitch_deg);
     Ok(pc.explain(&SoilState::new(s, strength)))
 }
-

@@ -269,8 +269,14 @@ mod tests {
         let a = refine_by_values(&grid, &flags, &values, 0.01, m);
         let b = refine(&grid, &flags, 0.01, |x| holds(m(x)));
         assert_eq!(a.len(), 1);
-        assert!((a[0][0] - b[0][0]).abs() <= 0.01 && (a[0][1] - b[0][1]).abs() <= 0.01, "{a:?} {b:?}");
-        assert!((a[0][0] - 2.3).abs() <= 0.005 && (a[0][1] - 7.6).abs() <= 0.005, "{a:?}");
+        assert!(
+            (a[0][0] - b[0][0]).abs() <= 0.01 && (a[0][1] - b[0][1]).abs() <= 0.01,
+            "{a:?} {b:?}"
+        );
+        assert!(
+            (a[0][0] - 2.3).abs() <= 0.005 && (a[0][1] - 7.6).abs() <= 0.005,
+            "{a:?}"
+        );
     }
 
     #[test]

@@ -126,7 +126,7 @@ pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> 
     for c in 0..cells {
         let (a, b) = (knots[c], knots[c + 1]);
         let finite = |k: usize| val[k].is_some_and(f64::is_finite);
-        if !filled[c] && !(finite(a) && finite(b)) {
+        if !(filled[c] || finite(a) && finite(b)) {
             for j in a + 1..b {
                 eval(j, &mut val);
             }
