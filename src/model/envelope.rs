@@ -418,7 +418,21 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
         Method::GridScan => any_mobile(s, p, &grid, tol),
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
-            !slice_with(s, p, &grid, tol, method, &hints).0.mobile.is_empty()
+            let pc = PitchCase::new(s, p);
+            // As the grid scan's `any_mobile`: a mobile grid point answers at once; here the
+            // points beside the neighbouring pitches' boundaries, where a vanishing region
+            // is traced. Indices off the grid are skipped by `get`.
+            let near = hints
+                .horizontal
+                .iter()
+                .chain(&hints.vertical)
+                .flat_map(|&i| [i.saturating_sub(1), i]);
+            let hit = !pc.tipping
+                && near.filter_map(|i| grid.soils.get(i)).any(|soil| {
+                    let m = pc.margins(soil);
+                    m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
+                });
+            hit || !slice_in(&pc, &grid, tol, method, &hints).0.mobile.is_empty()
         }
     };
     let pitch_tol = 0.05;

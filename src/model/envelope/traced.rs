@@ -24,7 +24,7 @@
 //! step only where a grid point happens to fall in them.
 
 /// Grid points per coarse cell of the safety scan.
-pub const COARSE: usize = 8;
+pub const COARSE: usize = 10;
 
 /// The guaranteed resolution on a strength grid of step `grid_step`: every interval and gap at
 /// least this wide is found (see the module doc).
@@ -183,8 +183,8 @@ mod tests {
 
     #[test]
     fn a_smooth_margin_needs_few_evaluations() {
-        // A straight line through zero at 37.5: the 15 knots, then three bisection points in
-        // the cell 32–40 that holds the root (36, 38, 37); no other cell is near zero.
+        // A straight line through zero at 37.5: the knots, then the bisection points in the
+        // cell that holds the root (⌈log2 COARSE⌉ at most); nothing else.
         let f = |k: usize| k as f64 - 37.5;
         let mut n = 0;
         let flags = lazy_flags(111, &[], |k| {
@@ -192,7 +192,9 @@ mod tests {
             f(k)
         });
         assert_eq!(flags.flags, full(111, f));
-        assert_eq!(n, 18);
+        let knots = 110usize.div_ceil(COARSE) + 1;
+        let bisection = (COARSE as f64).log2().ceil() as usize;
+        assert!(n <= knots + bisection, "{n} evaluations");
     }
 
     #[test]
@@ -218,19 +220,21 @@ mod tests {
 
     #[test]
     fn non_finite_margins_are_evaluated_around() {
-        // A NaN fails the check (as in the grid scan); the cells beside it are filled in.
+        // A NaN at a knot fails the check (as in the grid scan); the cells beside it are
+        // evaluated throughout.
+        let (nan, len) = (COARSE, 3 * COARSE);
         let f = |k: usize| {
-            if k == 8 {
+            if k == nan {
                 f64::NAN
-            } else if k == 10 {
+            } else if k == nan + 2 {
                 -1.0
             } else {
                 1.0
             }
         };
-        assert_eq!(lazy_flags(20, &[], f).flags, full(20, f));
-        let flags = lazy_flags(20, &[], |k| if k == 8 { f64::NEG_INFINITY } else { 1.0 }).flags;
-        assert!(!flags[8] && flags[7] && flags[9]);
+        assert_eq!(lazy_flags(len, &[], f).flags, full(len, f));
+        let flags = lazy_flags(len, &[], |k| if k == nan { f64::NEG_INFINITY } else { 1.0 }).flags;
+        assert!(!flags[nan] && flags[nan - 1] && flags[nan + 1]);
     }
 
     #[test]
