@@ -24,10 +24,11 @@ cargo test --locked --release
 log "component tests in headless Chromium (wasm-bindgen-test)"
 CHROMEDRIVER=/usr/bin/chromedriver \
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-    cargo test --locked --release --target wasm32-unknown-unknown --test web
+    cargo test --locked --release --target wasm32-unknown-unknown --test web --test web_route
 
 build_app
 
 log "end-to-end test in headless Chromium against the release build on 127.0.0.1 (writes target/e2e/)"
 (cd tests/e2e && npm ci --no-audit --no-fund --silent)
 node tests/e2e/e2e.mjs dist
+node tests/e2e/route.mjs dist

@@ -251,7 +251,20 @@ fn slice_in(
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
             let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
-            let h = traced::lazy_flags(n, &hints.horizontal, |k| pc.margins(&grid.soils[k]).horizontal_kn);
+            // Where an element's grouser enters or leaves the soil the traction jumps: probe the
+            // grid brackets of those strengths, so a pocket beside a jump is not missed.
+            let step = grid.strengths.get(1).copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
+            let mut probes: Vec<usize> = pc
+                .traction_knots()
+                .into_iter()
+                .map(|x| (x / step).ceil())
+                .filter(|k| k.is_finite() && *k >= 1.0 && *k < n as f64)
+                .map(|k| k as usize)
+                .collect();
+            probes.dedup();
+            let h = traced::lazy_flags_with_probes(n, &hints.horizontal, &probes, |k| {
+                pc.margins(&grid.soils[k]).horizontal_kn
+            });
             let vertical = refine_by_values(&grid.strengths, &v.flags, &v.values, tol, |x| {
                 pc.vertical_margin(&SoilState::new(s, x))
             });

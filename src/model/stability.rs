@@ -179,6 +179,47 @@ impl<'a> PitchCase<'a> {
         soil.kind == SoilKind::Cohesive && j >= self.residual_element
     }
 
+    /// The strengths that bound the ranges where the elements' shear modes change and the
+    /// traction jumps, sorted: per track, for its most and least loaded element,
+    /// in clay (φ = 0), where its grouser stops penetrating (eq. 4.20 with d = 0:
+    /// Su = p_grouser/(Nc·Sc)) and where it is just fully in (d = h_grouser:
+    /// Su = (p_grouser − γ'·h·Nq·Sq)/(Nc·Sc)). Empty for sand (φ grows with RD, no closed form)
+    /// and for a flat belt. The envelope probes these points so that a narrow mobile pocket
+    /// beside a jump is found.
+    pub fn traction_knots(&self) -> Vec<f64> {
+        let s = self.scenario;
+        if s.soil.kind != SoilKind::Cohesive || self.geometry.is_flat() || self.tipping {
+            return Vec::new();
+        }
+        // Nc·Sc and γ'·Nq·Sq do not depend on Su at φ = 0: read them off the state at Su = 1.
+        let unit = SoilState::new(s, 1.0);
+        let nc_sc = unit.strip_capacity0_kpa;
+        let per_m = unit.strip_capacity_per_m;
+        if nc_sc <= 0.0 {
+            return Vec::new();
+        }
+        let area = self.geometry.grouser_length_m * self.geometry.width_m;
+        let h = self.geometry.grouser_height_m;
+        // Per track, the first and the last element to leave the soil, and the first and the
+        // last to be fully in: the ends of the strength ranges over which the modes change.
+        let mut knots = Vec::with_capacity(8);
+        for t in &self.tracks {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for e in t.elements.iter().filter(|e| e.normal_kn > 0.0 && e.contact > 0.0) {
+                let p = e.normal_kn / area;
+                lo = lo.min(p);
+                hi = hi.max(p);
+            }
+            for p in [lo, hi] {
+                knots.extend([p / nc_sc, (p - per_m * h) / nc_sc]);
+            }
+        }
+        knots.retain(|x| x.is_finite() && *x > 0.0);
+        knots.sort_by(f64::total_cmp);
+        knots.dedup();
+        knots
+    }
+
     /// The two margins and the failure mode at one soil strength.
     pub fn margins(&self, soil: &SoilState) -> Margins {
         if self.tipping {
@@ -576,6 +617,25 @@ impl PitchCase<'_> {
 mod tests {
     use super::*;
     use crate::presets;
+
+    #[test]
+    fn traction_knots_are_where_the_grousers_leave_the_soil() {
+        // Level clay: at each knot Su = p/(Nc·Sc) the element's penetration depth is zero.
+        let s = presets::cohesive();
+        let pc = PitchCase::new(&s, 0.0);
+        let knots = pc.traction_knots();
+        assert!(!knots.is_empty());
+        let el = pc.tracks[0]
+            .elements
+            .iter()
+            .max_by(|a, b| a.normal_kn.total_cmp(&b.normal_kn))
+            .unwrap();
+        let p = el.normal_kn / (s.tracks.grouser_length_m * s.tracks.track_width_m);
+        let su = p / SoilState::new(&s, 1.0).strip_capacity0_kpa;
+        assert!(knots.iter().any(|k| (k - su).abs() < 1e-9));
+        assert!(SoilState::new(&s, su).penetration_depth_m(p).abs() < 1e-9);
+        assert!(PitchCase::new(&presets::granular(), 0.0).traction_knots().is_empty());
+    }
 
     #[test]
     fn residual_element_eq_2_10() {

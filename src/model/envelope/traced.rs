@@ -74,7 +74,20 @@ impl LazyFlags {
 /// The check's flags (margin ≥ 0) at every point of a grid of `len` points, evaluating
 /// `margin(k)` only where a boundary can lie (see the module doc). `hints` are the grid
 /// indices `k` of the neighbouring pitches' boundaries (between `k − 1` and `k`).
-pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> f64) -> LazyFlags {
+pub fn lazy_flags(len: usize, hints: &[usize], margin: impl FnMut(usize) -> f64) -> LazyFlags {
+    lazy_flags_with_probes(len, hints, &[], margin)
+}
+
+/// [`lazy_flags`], and also both points of every grid bracket (k − 1, k) in `probes`: where the
+/// model knows the margin jumps (an element's grouser leaving the soil, see
+/// `PitchCase::traction_knots`), so that a pocket beside the jump is found as the grid scan
+/// finds it, however narrow against the coarse scan.
+pub fn lazy_flags_with_probes(
+    len: usize,
+    hints: &[usize],
+    probes: &[usize],
+    mut margin: impl FnMut(usize) -> f64,
+) -> LazyFlags {
     let mut val: Vec<Option<f64>> = vec![None; len];
     if len < 2 {
         for (k, v) in val.iter_mut().enumerate() {
@@ -100,6 +113,12 @@ pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> 
     };
     for &k in &knots {
         eval(k, &mut val);
+    }
+    for &k in probes {
+        if (1..len).contains(&k) {
+            eval(k - 1, &mut val);
+            eval(k, &mut val);
+        }
     }
     let cells = knots.len() - 1;
     let mut filled = vec![false; cells];
@@ -235,6 +254,15 @@ mod tests {
         assert_eq!(lazy_flags(len, &[], f).flags, full(len, f));
         let flags = lazy_flags(len, &[], |k| if k == nan { f64::NEG_INFINITY } else { 1.0 }).flags;
         assert!(!flags[nan] && flags[nan - 1] && flags[nan + 1]);
+    }
+
+    #[test]
+    fn a_probe_finds_a_pocket_beside_a_jump() {
+        // A one-point pocket at 44 beside a jump at 45: the coarse scan misses it, a probe at the
+        // jump's bracket (44, 45) finds it with its edges.
+        let f = |k: usize| if k == 44 { 1.0 } else { -1.0 };
+        assert_ne!(lazy_flags(111, &[], f).flags, full(111, f));
+        assert_eq!(lazy_flags_with_probes(111, &[], &[45], f).flags, full(111, f));
     }
 
     #[test]
