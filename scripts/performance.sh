@@ -15,8 +15,9 @@ what="${1:-all}"
 doc=docs/performance.md
 
 if [ "$what" != "--browser-only" ]; then
-    log "criterion benches (cargo bench --bench envelope)"
+    log "criterion benches (cargo bench --bench envelope, --bench route)"
     cargo bench --locked --bench envelope
+    cargo bench --locked --bench route
     log "writing the native section of $doc"
     python3 - "$doc" <<'PY'
 import glob, json, os, platform, subprocess, sys, datetime
@@ -47,7 +48,7 @@ except OSError:
     pass
 rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
 out = ["<!-- native:start -->", "## Native: criterion", "",
-       f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` (criterion's median and its",
+       f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` and `--bench route` (criterion's median and its",
        f"95 % interval, `target/criterion/*/new/estimates.json`) on {os.cpu_count()} × {cpu}, {rustc}, release",
        f"profile, {datetime.date.today().isoformat()}. Within a group the alternatives ran side by side in the same run: the",
        "ratio to the group's fastest holds from machine to machine; the milliseconds do not.", ""]
@@ -80,5 +81,6 @@ if [ "$what" != "--native-only" ]; then
     log "end-to-end test with --docs (browser section of $doc, docs/screenshot.png)"
     (cd tests/e2e && npm ci --no-audit --no-fund --silent)
     node tests/e2e/e2e.mjs dist --docs
+    node tests/e2e/route.mjs dist --docs
 fi
-log "done: git diff $doc docs/screenshot.png"
+log "done: git diff $doc docs/screenshot.png docs/screenshot-route.png"

@@ -8,7 +8,8 @@
 // window.__mobilityRouteTimings) on the example route and on a 10,000-station route: written
 // under target/e2e/route-timings.json, never asserted.
 //
-// Usage: node tests/e2e/route.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default)
+// Usage: node tests/e2e/route.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default;
+// --docs, from scripts/performance.sh, also writes docs/screenshot-route.png)
 
 import { chromium } from 'playwright-core';
 import http from 'node:http';
@@ -120,6 +121,15 @@ try {
   check('the example route is labelled synthetic', (await text('#route-name')).includes('synthetic'));
   const box = await page.evaluate(() => { const r = document.getElementById('route-chart').getBoundingClientRect(); return { w: r.width, h: r.height }; });
   check('the strip chart has a size', box.w > 300 && box.h > 200, JSON.stringify(box));
+  // The Route view's picture for the README: target/e2e/, and docs/ with --docs.
+  {
+    const view = await page.$('#route-view');
+    await view.scrollIntoViewIfNeeded();
+    await view.screenshot({ path: path.join(outDir, 'screenshot-route.png') });
+    if (args.includes('--docs')) {
+      fs.copyFileSync(path.join(outDir, 'screenshot-route.png'), path.join(root, 'docs', 'screenshot-route.png'));
+    }
+  }
 
   // --- A slider moves, the route redraws ---
   {
