@@ -3,47 +3,16 @@
 //! Run with `cargo test --target wasm32-unknown-unknown --test web_route`.
 #![cfg(target_arch = "wasm32")]
 
-use leptos::prelude::*;
-use trencher_mobility::app::App;
 use trencher_mobility::thesis;
 use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
-use web_sys::{Document, Element, HtmlInputElement, HtmlSelectElement};
+use web_sys::{Element, HtmlInputElement, HtmlSelectElement};
 
 wasm_bindgen_test_configure!(run_in_browser);
 
-fn document() -> Document {
-    web_sys::window().and_then(|w| w.document()).expect("a document")
-}
-
-async fn pause(ms: i32) {
-    let p = js_sys::Promise::new(&mut |resolve, _| {
-        let _ = web_sys::window()
-            .expect("window")
-            .set_timeout_with_callback_and_timeout_and_arguments_0(&resolve, ms);
-    });
-    let _ = wasm_bindgen_futures::JsFuture::from(p).await;
-}
-
-fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
-    let w = web_sys::window().expect("window");
-    let path = w.location().pathname().unwrap_or_default();
-    w.history()
-        .expect("history")
-        .replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path))
-        .expect("url");
-    let host = document().create_element("div").expect("div");
-    document().body().expect("body").append_child(&host).expect("append");
-    let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);
-    (host, handle)
-}
-
-fn q(host: &Element, sel: &str) -> Element {
-    host.query_selector(sel)
-        .ok()
-        .flatten()
-        .unwrap_or_else(|| panic!("no element {sel}"))
-}
+#[path = "support/dom.rs"]
+mod dom;
+use dom::{mount, pause, q};
 
 fn text(host: &Element, sel: &str) -> String {
     host.query_selector(sel)
