@@ -13,8 +13,7 @@
 //
 // Usage: node tests/e2e/e2e.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { chromium } from 'playwright-core';
-import http from 'node:http';
+import { tally, serve, launch } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
@@ -37,40 +36,11 @@ const outDir = path.join(root, 'target', 'e2e');
 fs.mkdirSync(outDir, { recursive: true });
 const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 
-let passed = 0;
-let failed = 0;
-const failures = [];
-function check(name, ok, detail = '') {
-  if (ok) {
-    passed += 1;
-    console.log(`ok   ${name}`);
-  } else {
-    failed += 1;
-    failures.push(name);
-    console.log(`FAIL ${name} ${detail}`);
-  }
-}
+const t = tally();
+const check = t.check;
 
-// --- A static server on 127.0.0.1 only. ---
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
-const server = http.createServer((req, res) => {
-  const url = new URL(req.url, 'http://127.0.0.1');
-  let file = path.join(dist, decodeURIComponent(url.pathname));
-  if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
-  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-  if (!fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
-  res.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}/`;
-
-const browser = await chromium.launch({
-  executablePath: browserPath,
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-    '--disable-sync', '--no-first-run', '--disable-quic'],
-});
+const { server, base } = await serve(dist);
+const browser = await launch(browserPath);
 
 const consoleErrors = [];
 async function open(url, viewport = { width: 1280, height: 800 }) {
@@ -459,8 +429,8 @@ First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${first
   server.close();
 }
 
-console.log(`e2e: ${passed} passed, ${failed} failed`);
-if (failed > 0) {
-  console.log(`failed: ${failures.join('; ')}`);
+console.log(`e2e: ${t.passed} passed, ${t.failed} failed`);
+if (t.failed > 0) {
+  console.log(`failed: ${t.failures.join('; ')}`);
   process.exit(1);
 }

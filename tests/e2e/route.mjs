@@ -11,8 +11,7 @@
 // Usage: node tests/e2e/route.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default;
 // --docs, from scripts/performance.sh, also writes docs/screenshot-route.png)
 
-import { chromium } from 'playwright-core';
-import http from 'node:http';
+import { tally, serve, launch } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
@@ -28,40 +27,11 @@ fs.mkdirSync(outDir, { recursive: true });
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'route-e2e-'));
 const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 
-let passed = 0;
-let failed = 0;
-const failures = [];
-function check(name, ok, detail = '') {
-  if (ok) {
-    passed += 1;
-    console.log(`ok   ${name}`);
-  } else {
-    failed += 1;
-    failures.push(name);
-    console.log(`FAIL ${name} ${detail}`);
-  }
-}
+const t = tally();
+const check = t.check;
 
-// --- A static server on 127.0.0.1 only. ---
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
-const server = http.createServer((req, res) => {
-  const url = new URL(req.url, 'http://127.0.0.1');
-  let file = path.join(dist, decodeURIComponent(url.pathname));
-  if (!file.startsWith(dist)) { res.writeHead(403); res.end(); return; }
-  if (fs.existsSync(file) && fs.statSync(file).isDirectory()) file = path.join(file, 'index.html');
-  if (!fs.existsSync(file)) { res.writeHead(404); res.end(); return; }
-  res.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
-  fs.createReadStream(file).pipe(res);
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const base = `http://127.0.0.1:${server.address().port}/`;
-
-const browser = await chromium.launch({
-  executablePath: browserPath,
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-    '--disable-sync', '--no-first-run', '--disable-quic'], // playwright gives each launch a fresh profile directory
-});
+const { server, base } = await serve(dist);
+const browser = await launch(browserPath);
 
 const consoleErrors = [];
 const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, acceptDownloads: true });
@@ -288,5 +258,5 @@ try {
   server.close();
   fs.rmSync(tmp, { recursive: true, force: true });
 }
-console.log(`\n${passed} passed, ${failed} failed${failures.length ? `: ${failures.join('; ')}` : ''}`);
-process.exit(failed ? 1 : 0);
+console.log(`\n${t.passed} passed, ${t.failed} failed${t.failures.length ? `: ${t.failures.join('; ')}` : ''}`);
+process.exit(t.failed ? 1 : 0);
