@@ -110,6 +110,8 @@ fn fill(v: &mut [Option<f64>], kp: &[f64], idx: std::ops::Range<usize>) -> bool 
         } else if i > last {
             v[last]
         } else {
+            // Here first < i < last (v[i] is empty, v[first] and v[last] are not), so `given`
+            // holds an index above i: the loop stops with g + 1 in range.
             while g + 1 < given.len() && given[g + 1] < i {
                 g += 1;
             }
