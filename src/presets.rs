@@ -76,8 +76,8 @@ fn tracks(track_spacing_m: f64) -> Tracks {
 }
 
 /// The CBT2400 as the clay chapter (§7.1.1, Tables 7.2–7.10, 7.25) implies. Every value is an
-/// estimate calibrated by `cargo run --release --example calibrate -- cohesive 1500 4711`
-/// within the plausible bounds stated there.
+/// estimate calibrated by `examples/calibrate.rs` within the plausible bounds stated there (its
+/// last stage: `… calibrate -- cohesive 1500 4711`, see docs/validation.md).
 fn clay_machine() -> (Trencher, Tracks, Tool) {
     let spacing = 5.5; // centre to centre; at the top of its 2.5–5.5 m range (roll barely matters in clay, §7.1.1)
     (
@@ -113,7 +113,8 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
 }
 
 /// The CBT2400 as the sand chapter (§7.1.2, Tables 7.14–7.18, 7.26) implies. Every value is an
-/// estimate calibrated by `cargo run --release --example calibrate -- granular 1500 4712`.
+/// estimate calibrated by `examples/calibrate.rs` (its last stage: `… calibrate -- granular 1500 4712`,
+/// see docs/validation.md).
 fn sand_machine() -> (Trencher, Tracks, Tool) {
     let spacing = 3.11;
     (
