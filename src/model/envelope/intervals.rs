@@ -19,8 +19,13 @@ pub fn bisect(mut lo: f64, mut hi: f64, ok_lo: bool, tol: f64, ok: &mut impl FnM
     0.5 * (lo + hi)
 }
 
-/// Intervals of the grid where `flags` hold, with each edge refined by bisection.
-pub fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) -> bool) -> Intervals {
+/// Intervals of the grid where `flags` hold; `edge(k, [x_k, x_k+1], [flag_k, flag_k+1])`
+/// places each boundary between grid points k and k + 1 where the flag changes.
+fn intervals_on_grid(
+    grid: &[f64],
+    flags: &[bool],
+    mut edge: impl FnMut(usize, [f64; 2], [bool; 2]) -> f64,
+) -> Intervals {
     let mut out = Vec::new();
     let mut start: Option<f64> = None;
     for (k, (pair, fl)) in grid.windows(2).zip(flags.windows(2)).enumerate() {
@@ -28,11 +33,11 @@ pub fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) ->
             start = Some(pair[0]);
         }
         if fl[1] != fl[0] {
-            let edge = bisect(pair[0], pair[1], fl[0], tol, &mut ok);
+            let e = edge(k, [pair[0], pair[1]], [fl[0], fl[1]]);
             if fl[1] {
-                start = Some(edge);
+                start = Some(e);
             } else if let Some(s0) = start.take() {
-                out.push([s0, edge]);
+                out.push([s0, e]);
             }
         }
     }
@@ -43,6 +48,11 @@ pub fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) ->
         out.push([s0, last]);
     }
     out
+}
+
+/// Intervals of the grid where `flags` hold, with each edge refined by bisection.
+pub fn refine(grid: &[f64], flags: &[bool], tol: f64, mut ok: impl FnMut(f64) -> bool) -> Intervals {
+    intervals_on_grid(grid, flags, |_, pair, fl| bisect(pair[0], pair[1], fl[0], tol, &mut ok))
 }
 
 /// A check holds where its margin is ≥ 0 (NaN fails, as in the grid scan).
@@ -142,37 +152,18 @@ pub fn refine_by_values(
     tol: f64,
     mut margin: impl FnMut(f64) -> f64,
 ) -> Intervals {
-    let mut out = Vec::new();
-    let mut start: Option<f64> = None;
-    for (k, (pair, fl)) in grid.windows(2).zip(flags.windows(2)).enumerate() {
-        if k == 0 && fl[0] {
-            start = Some(pair[0]);
-        }
-        if fl[1] != fl[0] {
-            let value = |i: usize| values.get(i).copied().flatten().unwrap_or(f64::NAN);
-            let (m0, m1) = (value(k), value(k + 1));
-            // A flag change between known values: NaN (not expected, as lazy_flags evaluates
-            // both ends of every change) falls back to the midpoint estimate inside `solve`.
-            let (m0, m1) = if m0.is_finite() && m1.is_finite() {
-                (m0, m1)
-            } else {
-                (if fl[0] { 1.0 } else { -1.0 }, if fl[1] { 1.0 } else { -1.0 })
-            };
-            let edge = solve(pair[0], m0, pair[1], m1, tol, &mut margin);
-            if fl[1] {
-                start = Some(edge);
-            } else if let Some(s0) = start.take() {
-                out.push([s0, edge]);
-            }
-        }
-    }
-    if grid.len() == 1 && flags.first() == Some(&true) {
-        start = Some(grid[0]);
-    }
-    if let (Some(s0), Some(&last)) = (start, grid.last()) {
-        out.push([s0, last]);
-    }
-    out
+    intervals_on_grid(grid, flags, |k, pair, fl| {
+        let value = |i: usize| values.get(i).copied().flatten().unwrap_or(f64::NAN);
+        let (m0, m1) = (value(k), value(k + 1));
+        // A flag change between known values: NaN (not expected, as lazy_flags evaluates
+        // both ends of every change) falls back to the midpoint estimate inside `solve`.
+        let (m0, m1) = if m0.is_finite() && m1.is_finite() {
+            (m0, m1)
+        } else {
+            (if fl[0] { 1.0 } else { -1.0 }, if fl[1] { 1.0 } else { -1.0 })
+        };
+        solve(pair[0], m0, pair[1], m1, tol, &mut margin)
+    })
 }
 
 /// Grid indices `k` where `flags[k - 1] != flags[k]`: where the boundaries lie on the grid.
