@@ -9,6 +9,8 @@
 //!
 //! Run: `cargo run --release --example calibrate -- cohesive|granular [iterations] [seed]`.
 //! It prints the best set and its tally; the presets carry it, rounded, with their reasons.
+//! `CAL_START=v1,v2,…` starts from given values (in the order of `PARAMS`), `CAL_FIXED=6,…`
+//! keeps inputs fixed, `CAL_WEIGHTS=shape,responses,figures` weighs the objective (2,2,1.5).
 
 use trencher_mobility::model::envelope::{Envelope, Governing};
 use trencher_mobility::validation::{self, Tally};
@@ -148,9 +150,28 @@ fn evaluate(preset: &str, s: &Scenario) -> Eval {
         }
     }
     // Shapes and responses first, figures second (per share, so both soils weigh alike).
-    let cost =
-        2.0 * shape + 2.0 * responses / tally.responses.max(1) as f64 + 1.5 * figures / tally.figures.max(1) as f64;
+    let [w_shape, w_responses, w_figures] = weights();
+    let cost = w_shape * shape
+        + w_responses * responses / tally.responses.max(1) as f64
+        + w_figures * figures / tally.figures.max(1) as f64;
     Eval { cost, tally, shape }
+}
+
+/// The objective's weights of the shape, the responses and the figures: `CAL_WEIGHTS=2,2,1.5`
+/// by default (shapes and responses first, MODEL-NOTES §8).
+fn weights() -> [f64; 3] {
+    let mut w = [2.0, 2.0, 1.5];
+    if let Ok(v) = std::env::var("CAL_WEIGHTS") {
+        for (k, x) in v
+            .split(',')
+            .filter_map(|x| x.trim().parse::<f64>().ok())
+            .take(3)
+            .enumerate()
+        {
+            w[k] = x;
+        }
+    }
+    w
 }
 
 /// xorshift64*, seeded: the search is repeatable.

@@ -42,13 +42,13 @@ static PRESETS: [Preset; 2] = [
     Preset {
         id: "cbt2400-cohesive",
         title: "CBT2400, cohesive base case",
-        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current. Machine as estimated for the clay chapter (96.9 t submerged).",
+        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current. Machine as estimated for the clay chapter (97.3 t submerged).",
         make: cohesive,
     },
     Preset {
         id: "cbt2400-granular",
         title: "CBT2400, granular base case",
-        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s. Machine as estimated for the sand chapter (168.4 t submerged).",
+        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s. Machine as estimated for the sand chapter (184.2 t submerged).",
         make: granular,
     },
 ];
@@ -77,23 +77,23 @@ fn tracks(track_spacing_m: f64) -> Tracks {
 
 /// The CBT2400 as the clay chapter (§7.1.1, Tables 7.2–7.10, 7.25) implies. Every value is an
 /// estimate calibrated by `examples/calibrate.rs` within the plausible bounds stated there (its
-/// last stage: `… calibrate -- cohesive 1500 4711`, see docs/validation.md).
+/// last stage: `CAL_FIXED=6 … calibrate -- cohesive 1200 41`, see docs/validation.md).
 fn clay_machine() -> (Trencher, Tracks, Tool) {
     let spacing = 5.5; // centre to centre; at the top of its 2.5–5.5 m range (roll barely matters in clay, §7.1.1)
     (
         Trencher {
             // The "on ice" limits of Table 7.2 (Su 70 at +5°, 85 at 0°, 95 at −5°) with CS4
             // adhesion α·Su·L_g·B on every element set W·sin 5° per track: W ≈ 85–100 t.
-            submerged_weight_t: 96.9,
+            submerged_weight_t: 97.3,
             // A little behind the middle and low: the sword's moment (178 kN at 3.3 m depth)
             // brings the load to about the middle on level ground, so the vertical limit
             // governs between −20° and 0° with Su ≈ 10 kPa (Table 7.2).
-            cog_x_m: -0.76,
+            cog_x_m: -0.907,
             cog_y_m: 0.0,
-            cog_z_m: 1.37,
-            // The body the current sees: 9.6 m long, as wide as the tracks' outer edges
+            cog_z_m: 1.515,
+            // The body the current sees: 10 m long, as wide as the tracks' outer edges
             // (spacing + width), 6 m tall (the top of the 3–6 m range).
-            body_length_m: 9.6,
+            body_length_m: 10.0,
             body_width_m: spacing + 1.5,
             body_height_m: 6.0,
             drag_coefficient: 2.0, // Table 7.1
@@ -103,31 +103,31 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
             active: true,
             trench_depth_m: 3.3, // Table 7.1
             // In clay the sword acts like a knife (§3.2): the cutting force is large and lifts
-            // the machine a little (f_vert 0.32); it sets the "on ice" limit at 0°.
-            cutting_force_kn: 178.0,
-            cutting_vertical_factor: 0.32,
+            // the machine a little (f_vert 0.203); it sets the "on ice" limit at 0°.
+            cutting_force_kn: 178.4,
+            cutting_vertical_factor: 0.203,
             extra_force_kn: 0.0,
-            tool_x_m: -4.48,
+            tool_x_m: -4.175,
         },
     )
 }
 
 /// The CBT2400 as the sand chapter (§7.1.2, Tables 7.14–7.18, 7.26) implies. Every value is an
-/// estimate calibrated by `examples/calibrate.rs` (its last stage: `… calibrate -- granular 1500 4712`,
+/// estimate calibrated by `examples/calibrate.rs` (its last stage: `CAL_FIXED=6 … calibrate -- granular 1200 31`,
 /// see docs/validation.md).
 fn sand_machine() -> (Trencher, Tracks, Tool) {
-    let spacing = 3.11;
+    let spacing = 2.97;
     (
         Trencher {
             // RD ≈ 20 % near −6° on the full track area needs N ≈ 1.8 MN (MODEL-NOTES §8):
-            // with the tool's small vertical force that is about 170 t submerged.
-            submerged_weight_t: 168.4,
+            // with the tool's small vertical force that is about 185 t submerged.
+            submerged_weight_t: 184.2,
             // Nearly centred and high: the load is over the middle near −6°, where the vertical
             // limit has its minimum, and moves back uphill, so RD 20–25 % is needed at −5° … +5°
             // (Table 7.14).
-            cog_x_m: -0.45,
+            cog_x_m: -0.426,
             cog_y_m: 0.0,
-            cog_z_m: 3.16,
+            cog_z_m: 3.115,
             // The body the current sees, at the top of the plausible ranges (12 m long, 6 m
             // tall): the sand cases respond to currents (Tables 7.16–7.18), and the drag of a
             // body of this size is still a tenth of the weight at 2 m/s.
@@ -141,10 +141,10 @@ fn sand_machine() -> (Trencher, Tracks, Tool) {
             active: true,
             trench_depth_m: 3.3, // Table 7.13
             // Jetting forces are limited in sand (§3.2).
-            cutting_force_kn: 46.2,
-            cutting_vertical_factor: 0.01,
+            cutting_force_kn: 42.6,
+            cutting_vertical_factor: -0.02,
             extra_force_kn: 0.0,
-            tool_x_m: -5.84,
+            tool_x_m: -5.74,
         },
     )
 }

@@ -126,6 +126,8 @@ pub struct SoilState {
     /// Grouser strip footing (width L_grouser, length B_track), eq. 4.20: the capacity at zero
     /// depth c·Nc·Sc + ½γ'B'NγSγ [kPa] …
     pub strip_capacity0_kpa: f64,
+    /// … the same at the residual strength, Su_r·Nc·Sc (clay; = the peak value in sand) [kPa] …
+    pub residual_strip_capacity0_kpa: f64,
     /// … and the capacity gained per metre of depth γ'·Nq·Sq [kPa/m].
     pub strip_capacity_per_m: f64,
     /// GS3 wedge plane angle θ = 45° − φ/2 from the horizontal: sin, cos, tan (see traction).
@@ -197,6 +199,7 @@ impl SoilState {
         };
         let shape = bearing::shape_factors(phi, kp, bs / ls);
         let strip0 = cohesion * factors.nc * shape.sc + 0.5 * gamma * bs * factors.ngamma * shape.sgamma;
+        let strip_residual0 = residual * factors.nc * shape.sc + 0.5 * gamma * bs * factors.ngamma * shape.sgamma;
         let strip_per_m = gamma * factors.nq * shape.sq;
         let theta = std::f64::consts::FRAC_PI_4 - 0.5 * phi;
         let (lb, ls_) = flow_lengths_m(t.grouser_height_m, t.track_width_m, false);
@@ -223,6 +226,11 @@ impl SoilState {
             pore_pressure_per_m: dp,
             e_modulus_kpa: e_mod,
             strip_capacity0_kpa: strip0,
+            residual_strip_capacity0_kpa: if s.kind == SoilKind::Cohesive {
+                strip_residual0
+            } else {
+                strip0
+            },
             strip_capacity_per_m: strip_per_m,
         }
     }
@@ -243,6 +251,17 @@ impl SoilState {
     /// as a strip footing: d = (p − c·Nc·Sc − ½γ'B'NγSγ)/(γ'·Nq·Sq). Negative: no penetration.
     pub fn penetration_depth_m(&self, grouser_pressure_kpa: f64) -> f64 {
         (grouser_pressure_kpa - self.strip_capacity0_kpa) / self.strip_capacity_per_m
+    }
+
+    /// The same for an element at residual strength when `residual` (clay, behind the first
+    /// N_res elements): its grouser bears on the remolded soil, c = Su_r in eq. 4.20.
+    pub fn acting_penetration_depth_m(&self, grouser_pressure_kpa: f64, residual: bool) -> f64 {
+        let capacity0 = if residual {
+            self.residual_strip_capacity0_kpa
+        } else {
+            self.strip_capacity0_kpa
+        };
+        (grouser_pressure_kpa - capacity0) / self.strip_capacity_per_m
     }
 }
 

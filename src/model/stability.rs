@@ -202,16 +202,27 @@ impl<'a> PitchCase<'a> {
         let h = self.geometry.grouser_height_m;
         // Per track, the first and the last element to leave the soil, and the first and the
         // last to be fully in: the ends of the strength ranges over which the modes change.
-        let mut knots = Vec::with_capacity(8);
+        // Behind the first N_res elements the grousers bear on the remolded soil (Su_r = Su/S_t
+        // in eq. 4.20), so their knots sit S_t times higher on the strength axis.
+        let sensitivity = s.soil.sensitivity.max(1.0);
+        let mut knots = Vec::with_capacity(16);
         for t in &self.tracks {
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for e in t.elements.iter().filter(|e| e.normal_kn > 0.0 && e.contact > 0.0) {
+            // [peak elements, residual elements]: (lowest, highest) grouser pressure.
+            let mut range = [(f64::INFINITY, f64::NEG_INFINITY); 2];
+            for (j, e) in t.elements.iter().enumerate() {
+                if e.normal_kn <= 0.0 || e.contact <= 0.0 {
+                    continue;
+                }
                 let p = e.normal_kn / area;
-                lo = lo.min(p);
-                hi = hi.max(p);
+                let r = &mut range[usize::from(j >= self.residual_element)];
+                r.0 = r.0.min(p);
+                r.1 = r.1.max(p);
             }
-            for p in [lo, hi] {
-                knots.extend([p / nc_sc, (p - per_m * h) / nc_sc]);
+            for (k, (lo, hi)) in range.into_iter().enumerate() {
+                let scale = if k == 1 { sensitivity } else { 1.0 };
+                for p in [lo, hi] {
+                    knots.extend([scale * p / nc_sc, scale * (p - per_m * h) / nc_sc]);
+                }
             }
         }
         knots.retain(|x| x.is_finite() && *x > 0.0);
@@ -635,6 +646,25 @@ mod tests {
         assert!(knots.iter().any(|k| (k - su).abs() < 1e-9));
         assert!(SoilState::new(&s, su).penetration_depth_m(p).abs() < 1e-9);
         assert!(PitchCase::new(&presets::granular(), 0.0).traction_knots().is_empty());
+    }
+
+    #[test]
+    fn residual_knots_sit_s_t_times_higher() {
+        // Behind N_res the grousers bear on Su_r = Su/S_t: an element with pressure p leaves
+        // the soil at Su = S_t·p/(Nc·Sc).
+        let mut s = presets::cohesive();
+        s.soil.sensitivity = 4.0;
+        s.soil.residual_element = 1;
+        let pc = PitchCase::new(&s, 0.0);
+        let knots = pc.traction_knots();
+        let el = pc.tracks[0].elements[1..]
+            .iter()
+            .max_by(|a, b| a.normal_kn.total_cmp(&b.normal_kn))
+            .unwrap();
+        let p = el.normal_kn / (s.tracks.grouser_length_m * s.tracks.track_width_m);
+        let su = 4.0 * p / SoilState::new(&s, 1.0).strip_capacity0_kpa;
+        assert!(knots.iter().any(|k| (k - su).abs() < 1e-9), "{su} not in {knots:?}");
+        assert!(SoilState::new(&s, su).acting_penetration_depth_m(p, true).abs() < 1e-9);
     }
 
     #[test]

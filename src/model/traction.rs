@@ -122,9 +122,12 @@ pub fn element_traction(
             traction_kn: t,
         };
     }
-    // MODEL-NOTES §4: p_grouser = F_element/(L_grouser·B_track); depth from eq. 4.20.
+    // MODEL-NOTES §4: p_grouser = F_element/(L_grouser·B_track); depth from eq. 4.20, with
+    // c = Su_r behind the first N_res elements: their grousers bear on the remolded soil (the
+    // notes are silent on it; the thesis's Table 7.9 lower limits sit at S_t × the same Su_r,
+    // see src/validation_notes.md, "Residual elements penetrate the remolded soil").
     let p = normal_kn / (g.grouser_length_m * g.width_m);
-    let d = soil.penetration_depth_m(p);
+    let d = soil.acting_penetration_depth_m(p, residual);
     let (mode, t) = if d >= g.grouser_height_m {
         (ShearMode::Block, block(g, soil, normal_kn, contact, residual))
     } else if d > 0.0 {
@@ -311,6 +314,29 @@ mod tests {
         assert!((e.traction_kn - 5.318_18).abs() < 1e-4);
         let r = element_traction(&geom(), &st, 10.0, 1.0, true);
         assert!((r.traction_kn - 2.526_14).abs() < 1e-4, "{}", r.traction_kn);
+    }
+
+    #[test]
+    fn residual_elements_penetrate_the_remolded_soil_eq_4_20() {
+        // Su 40, S_t 4 → Su_r 10. Strip 0.13 × 1.5 m: Sc = 1 + 0.2·0.13/1.5 = 1.017333,
+        // Nc·Sc = 5.141593·1.017333 = 5.230714; γ'·Nq·Sq = 6.5·1·1 = 6.5 kPa/m (Sq = 1 at φ = 0).
+        // F = 15 kN → p = 15/0.195 = 76.923077 kPa.
+        // Peak: (76.923077 − 40·5.230714)/6.5 < 0 → no penetration (CS4).
+        // Residual: (76.923077 − 10·5.230714)/6.5 = 3.787068 m ≥ h → block (CS1) at Su_r.
+        let mut s = presets::cohesive();
+        s.tracks.track_width_m = 1.5;
+        s.tracks.grouser_length_m = 0.13;
+        s.tracks.grouser_height_m = 0.1;
+        s.soil.sensitivity = 4.0;
+        let st = SoilState::new(&s, 40.0);
+        let peak = element_traction(&geom(), &st, 15.0, 1.0, false);
+        assert_eq!(peak.mode, ShearMode::Surface);
+        let r = element_traction(&geom(), &st, 15.0, 1.0, true);
+        assert_eq!(r.mode, ShearMode::Block);
+        assert!((r.depth_m - 3.787_068).abs() < 1e-5, "{}", r.depth_m);
+        // CS1 at Su_r (eq. 5.34): α(10) = 1 − 10/110 = 0.909091;
+        // grouser (0.13·1.5 + 2·0.13·0.1)·0.909091·10 = 2.009091, soil (0.07·1.5 + 2·0.07·0.1)·10 = 1.19.
+        assert!((r.traction_kn - 3.199_091).abs() < 1e-5, "{}", r.traction_kn);
     }
 
     #[test]
