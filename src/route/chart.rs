@@ -234,7 +234,7 @@ pub fn draw<DB: DrawingBackend>(
         .x_label_area_size(px(4.0))
         .build_cartesian_2d(kp0..kp1, dmin..dmax)
         .map_err(err)?;
-    mesh(&mut c, "seabed, −depth [m]", None)?;
+    mesh(&mut c, "−depth [m]", None)?;
     let top_px = c.plotting_area().get_pixel_range().1.start;
     let profile = thin(st.iter().map(|s| (s.kp_km, -s.depth_m)), kp0, kp1, columns);
     c.draw_series(AreaSeries::new(
@@ -254,7 +254,7 @@ pub fn draw<DB: DrawingBackend>(
         .x_label_area_size(px(4.0))
         .build_cartesian_2d(kp0..kp1, -pmax..pmax)
         .map_err(err)?;
-    mesh(&mut c, "pitch [°] (uphill > 0)", None)?;
+    mesh(&mut c, "pitch [°]", None)?;
     c.draw_series(LineSeries::new(
         vec![(kp0, 0.0), (kp1, 0.0)],
         line(RGBColor(160, 160, 160), 1.0),
@@ -344,8 +344,8 @@ pub fn draw<DB: DrawingBackend>(
         .map_err(err)?;
     {
         let mut m = c.configure_mesh();
-        m.x_desc("KP [km]")
-            .x_labels(10)
+        // The axis name is drawn at the left under the labels (below), clear of the legend.
+        m.x_labels(10)
             .y_labels(0)
             .disable_y_mesh()
             .x_label_formatter(&|v| format!("{v:.1}"))
@@ -389,9 +389,15 @@ pub fn draw<DB: DrawingBackend>(
         .map_err(err)?;
     }
     let (xr, yr) = c.plotting_area().get_pixel_range();
-    // Legend of the ribbon's colours, under the KP axis on the right.
+    // Legend of the ribbon's colours, under the KP axis on the right; the axis name on the left.
     let lx = (w as f64 - 10.0 * k) as i32;
     let ly = (h as f64 - 8.0 * k) as i32;
+    root.draw_text(
+        "KP [km] (pitch > 0 uphill)",
+        &font(12.0).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Bottom)),
+        (xr.start, ly),
+    )
+    .map_err(err)?;
     let mut x = lx;
     for v in Verdict::ALL.iter().rev() {
         let label = v.as_str().replace('_', " ");
