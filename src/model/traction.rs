@@ -246,12 +246,18 @@ mod tests {
         }
     }
 
-    fn clay(su: f64) -> SoilState {
+    /// Clay of sensitivity `st` with the tracks of [`geom`].
+    fn clay_sensitive(su: f64, st: f64) -> SoilState {
         let mut s = presets::cohesive();
         s.tracks.track_width_m = 1.5;
         s.tracks.grouser_length_m = 0.13;
         s.tracks.grouser_height_m = 0.1;
+        s.soil.sensitivity = st;
         SoilState::new(&s, su)
+    }
+
+    fn clay(su: f64) -> SoilState {
+        clay_sensitive(su, 1.0)
     }
 
     fn sand(rd: f64, v: f64) -> SoilState {
@@ -303,12 +309,7 @@ mod tests {
         // Su 60: α = 1 − 60/110 = 0.454545; F = 0.195·0.454545·60 = 5.31818 kN. Residual, S_t = 4:
         // Su_r = 15, α(15) = 1 − 15/110 = 0.863636, F = 0.195·0.863636·15 = 2.52614 kN
         // (MODEL-NOTES §4: the adhesion factor at the acting strength).
-        let mut s = presets::cohesive();
-        s.soil.sensitivity = 4.0;
-        s.tracks.track_width_m = 1.5;
-        s.tracks.grouser_length_m = 0.13;
-        s.tracks.grouser_height_m = 0.1;
-        let st = SoilState::new(&s, 60.0);
+        let st = clay_sensitive(60.0, 4.0);
         let e = element_traction(&geom(), &st, 10.0, 1.0, false);
         assert_eq!(e.mode, ShearMode::Surface);
         assert!((e.traction_kn - 5.318_18).abs() < 1e-4);
@@ -323,12 +324,7 @@ mod tests {
         // F = 15 kN → p = 15/0.195 = 76.923077 kPa.
         // Peak: (76.923077 − 40·5.230714)/6.5 < 0 → no penetration (CS4).
         // Residual: (76.923077 − 10·5.230714)/6.5 = 3.787068 m ≥ h → block (CS1) at Su_r.
-        let mut s = presets::cohesive();
-        s.tracks.track_width_m = 1.5;
-        s.tracks.grouser_length_m = 0.13;
-        s.tracks.grouser_height_m = 0.1;
-        s.soil.sensitivity = 4.0;
-        let st = SoilState::new(&s, 40.0);
+        let st = clay_sensitive(40.0, 4.0);
         let peak = element_traction(&geom(), &st, 15.0, 1.0, false);
         assert_eq!(peak.mode, ShearMode::Surface);
         let r = element_traction(&geom(), &st, 15.0, 1.0, true);
