@@ -17,6 +17,8 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 use trencher_mobility::model::envelope::envelope_grid_scan;
+use trencher_mobility::model::shear::SoilState;
+use trencher_mobility::model::stability::PitchCase;
 use trencher_mobility::{presets, EnvelopeOptions, Scenario};
 
 fn envelopes(c: &mut Criterion) {
@@ -60,6 +62,32 @@ fn methods(c: &mut Criterion) {
         g.bench_function("traced", |b| {
             b.iter(|| trencher_mobility::envelope_with(black_box(&s), &o))
         });
+        g.finish();
+    }
+}
+
+/// The parts of an envelope's work, each once, at level pitch and mid strength: what the
+/// envelope's evaluation counts (src/model/envelope.rs, `evaluation_counts`) multiply.
+fn parts(c: &mut Criterion) {
+    for p in presets::all() {
+        let s = p.scenario();
+        let mut g = c.benchmark_group(format!("parts/{}", p.id));
+        g.measurement_time(Duration::from_secs(1))
+            .warm_up_time(Duration::from_millis(300));
+        let x = 0.5 * s.strength_max();
+        let pc = PitchCase::new(&s, 5.0);
+        let soil = SoilState::new(&s, x);
+        g.bench_function("pitch_case_new", |b| {
+            b.iter(|| PitchCase::new(black_box(&s), black_box(5.0)))
+        });
+        g.bench_function("soil_state_new", |b| {
+            b.iter(|| SoilState::new(black_box(&s), black_box(x)))
+        });
+        g.bench_function("margins", |b| b.iter(|| black_box(&pc).margins(black_box(&soil))));
+        g.bench_function("vertical_margin", |b| {
+            b.iter(|| black_box(&pc).vertical_margin(black_box(&soil)))
+        });
+        g.bench_function("traction_knots", |b| b.iter(|| black_box(&pc).traction_knots()));
         g.finish();
     }
 }
@@ -117,7 +145,7 @@ fn write_summary() {
     }
 }
 
-criterion_group!(benches, envelopes, methods);
+criterion_group!(benches, envelopes, methods, parts);
 
 fn main() {
     benches();

@@ -124,6 +124,27 @@ impl StrengthGrid {
     }
 }
 
+/// The soil state at a strength off the grid (a root refinement's probe).
+fn soil_at(s: &Scenario, x: f64) -> SoilState {
+    #[cfg(test)]
+    counts::bump(&counts::OFF_GRID_SOILS);
+    SoilState::new(s, x)
+}
+
+/// Evaluation counters for the tests: soil states built off the grid.
+#[cfg(test)]
+mod counts {
+    use std::cell::Cell;
+
+    thread_local! {
+        pub static OFF_GRID_SOILS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn bump(c: &'static std::thread::LocalKey<Cell<usize>>) {
+        c.with(|c| c.set(c.get() + 1));
+    }
+}
+
 /// How the grid flags of a pitch are found; both give the same envelope (within the
 /// tolerance, see tests/envelope_equality.rs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -239,11 +260,9 @@ fn slice_in(
                     (m.vertical_kn >= 0.0, m.horizontal_kn >= 0.0)
                 })
                 .unzip();
-            let vertical = refine(&grid.strengths, &v, tol, |x| {
-                pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
-            });
+            let vertical = refine(&grid.strengths, &v, tol, |x| pc.vertical_margin(&soil_at(s, x)) >= 0.0);
             let horizontal = refine(&grid.strengths, &h, tol, |x| {
-                pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
+                pc.margins(&soil_at(s, x)).horizontal_kn >= 0.0
             });
             (v, h, vertical, horizontal, None)
         }
@@ -266,10 +285,10 @@ fn slice_in(
                 pc.margins(&grid.soils[k]).horizontal_kn
             });
             let vertical = refine_by_values(&grid.strengths, &v.flags, &v.values, tol, |x| {
-                pc.vertical_margin(&SoilState::new(s, x))
+                pc.vertical_margin(&soil_at(s, x))
             });
             let horizontal = refine_by_values(&grid.strengths, &h.flags, &h.values, tol, |x| {
-                pc.margins(&SoilState::new(s, x)).horizontal_kn
+                pc.margins(&soil_at(s, x)).horizontal_kn
             });
             (v.flags.clone(), h.flags.clone(), vertical, horizontal, Some((v, h)))
         }
@@ -537,4 +556,41 @@ pub fn check(
     }
     let pc = PitchCase::new(s, pitch_deg);
     Ok(pc.explain(&SoilState::new(s, strength)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::stability::counts as sc;
+    use crate::presets;
+
+    /// (pitch cases, full margins, vertical margins, traction knots, off-grid soil states) of
+    /// one envelope by `method`.
+    fn evaluations(s: &Scenario, method: Method) -> [usize; 5] {
+        let before = sc::read();
+        let off = counts::OFF_GRID_SOILS.with(std::cell::Cell::get);
+        envelope_by(s, &EnvelopeOptions::default(), method).expect("a valid preset");
+        let after = sc::read();
+        let off = counts::OFF_GRID_SOILS.with(std::cell::Cell::get) - off;
+        [
+            after[0] - before[0],
+            after[1] - before[1],
+            after[2] - before[2],
+            after[3] - before[3],
+            off,
+        ]
+    }
+
+    #[test]
+    fn evaluation_counts() {
+        for p in presets::all() {
+            let s = p.scenario();
+            let g = evaluations(&s, Method::GridScan);
+            let t = evaluations(&s, Method::Traced);
+            println!(
+                "{}: grid scan {g:?}, traced {t:?} (pitch cases, margins, vertical, knots, off-grid soils)",
+                p.id
+            );
+        }
+    }
 }

@@ -117,9 +117,34 @@ pub fn residual_element(s: &Scenario, element_length_m: f64, n: usize) -> usize 
     }
 }
 
+/// Evaluation counters for the envelope's tests (how many margins of each kind an envelope
+/// evaluates); per thread, so parallel tests do not mix.
+#[cfg(test)]
+pub(crate) mod counts {
+    use std::cell::Cell;
+
+    thread_local! {
+        pub static PITCH_CASES: Cell<usize> = const { Cell::new(0) };
+        pub static MARGINS: Cell<usize> = const { Cell::new(0) };
+        pub static VERTICAL: Cell<usize> = const { Cell::new(0) };
+        pub static KNOTS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn bump(c: &'static std::thread::LocalKey<Cell<usize>>) {
+        c.with(|c| c.set(c.get() + 1));
+    }
+
+    /// (pitch cases, full margins, vertical margins, traction knots) so far on this thread.
+    pub fn read() -> [usize; 4] {
+        [&PITCH_CASES, &MARGINS, &VERTICAL, &KNOTS].map(|c| c.with(Cell::get))
+    }
+}
+
 impl<'a> PitchCase<'a> {
     /// Loads, effective areas and element forces at `pitch_deg`.
     pub fn new(s: &'a Scenario, pitch_deg: f64) -> PitchCase<'a> {
+        #[cfg(test)]
+        counts::bump(&counts::PITCH_CASES);
         let t = &s.tracks;
         let loads = Loads::new(s, pitch_deg);
         let n = element_count(t.track_length_m, t.element_length_m);
@@ -187,6 +212,8 @@ impl<'a> PitchCase<'a> {
     /// and for a flat belt. The envelope probes these points so that a narrow mobile pocket
     /// beside a jump is found.
     pub fn traction_knots(&self) -> Vec<f64> {
+        #[cfg(test)]
+        counts::bump(&counts::KNOTS);
         let s = self.scenario;
         if s.soil.kind != SoilKind::Cohesive || self.geometry.is_flat() || self.tipping {
             return Vec::new();
@@ -222,6 +249,8 @@ impl<'a> PitchCase<'a> {
 
     /// The two margins and the failure mode at one soil strength.
     pub fn margins(&self, soil: &SoilState) -> Margins {
+        #[cfg(test)]
+        counts::bump(&counts::MARGINS);
         if self.tipping {
             return self.tipping_margins();
         }
@@ -260,6 +289,8 @@ impl<'a> PitchCase<'a> {
     /// The vertical margin alone (no traction): what the vertical limit's root refinement needs.
     /// Equal to `margins(soil).vertical_kn`.
     pub fn vertical_margin(&self, soil: &SoilState) -> f64 {
+        #[cfg(test)]
+        counts::bump(&counts::VERTICAL);
         if self.tipping {
             return self.tipping_margins().vertical_kn;
         }
