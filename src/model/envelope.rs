@@ -28,7 +28,7 @@
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
-use intervals::{bisect, changes, intersect, refine, refine_by_values, Intervals};
+use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -112,6 +112,9 @@ pub struct PitchSlice {
 pub struct StrengthGrid {
     pub strengths: Vec<f64>,
     pub soils: Vec<SoilState>,
+    /// The soil at strength 1, which [`PitchCase::traction_knots_with`] reads its
+    /// strength-free factors from.
+    pub knot_soil: SoilState,
 }
 
 impl StrengthGrid {
@@ -120,7 +123,11 @@ impl StrengthGrid {
         let n = (max / step).ceil().clamp(2.0, 10_000.0) as usize;
         let strengths: Vec<f64> = (0..=n).map(|k| max * k as f64 / n as f64).collect();
         let soils = strengths.iter().map(|&x| SoilState::new(s, x)).collect();
-        StrengthGrid { strengths, soils }
+        StrengthGrid {
+            strengths,
+            soils,
+            knot_soil: SoilState::new(s, 1.0),
+        }
     }
 }
 
@@ -250,7 +257,7 @@ fn slice_in(
         };
         return (empty, GridBoundaries::default());
     }
-    let (v, h, vertical, horizontal, lazy) = match method {
+    let (v, h, vertical, horizontal) = match method {
         Method::GridScan => {
             let (v, h): (Vec<bool>, Vec<bool>) = grid
                 .soils
@@ -264,7 +271,7 @@ fn slice_in(
             let horizontal = refine(&grid.strengths, &h, tol, |x| {
                 pc.margins(&soil_at(s, x)).horizontal_kn >= 0.0
             });
-            (v, h, vertical, horizontal, None)
+            (v, h, vertical, horizontal)
         }
         Method::Traced => {
             let n = grid.soils.len();
@@ -274,7 +281,7 @@ fn slice_in(
             // grid brackets of those strengths, so a pocket beside a jump is not missed.
             let step = grid.strengths.get(1).copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
             let mut probes: Vec<usize> = pc
-                .traction_knots()
+                .traction_knots_with(&grid.knot_soil)
                 .into_iter()
                 .map(|x| (x / step).ceil())
                 .filter(|k| k.is_finite() && *k >= 1.0 && *k < n as f64)
@@ -284,22 +291,45 @@ fn slice_in(
             let h = traced::lazy_flags_with_probes(n, &hints.horizontal, &probes, |k| {
                 pc.margins(&grid.soils[k]).horizontal_kn
             });
-            let vertical = refine_by_values(&grid.strengths, &v.flags, &v.values, tol, |x| {
-                pc.vertical_margin(&soil_at(s, x))
-            });
-            let horizontal = refine_by_values(&grid.strengths, &h.flags, &h.values, tol, |x| {
-                pc.margins(&soil_at(s, x)).horizontal_kn
-            });
-            (v.flags.clone(), h.flags.clone(), vertical, horizontal, Some((v, h)))
+            let (vc, hc) = (v.changes(), h.changes());
+            let vertical = refine_changes(
+                &grid.strengths,
+                v.flag(0),
+                &vc,
+                |k| v.value(k),
+                tol,
+                |x| pc.vertical_margin(&soil_at(s, x)),
+            );
+            let horizontal = refine_changes(
+                &grid.strengths,
+                h.flag(0),
+                &hc,
+                |k| h.value(k),
+                tol,
+                |x| pc.margins(&soil_at(s, x)).horizontal_kn,
+            );
+            let mobile = intersect(&vertical, &horizontal);
+            let bounds = GridBoundaries {
+                vertical: vc,
+                horizontal: hc,
+                vertical_flags: v,
+                horizontal_flags: h,
+            };
+            return (
+                PitchSlice {
+                    vertical,
+                    horizontal,
+                    mobile,
+                },
+                bounds,
+            );
         }
     };
     let mobile = intersect(&vertical, &horizontal);
-    let (vertical_flags, horizontal_flags) = lazy.unwrap_or_default();
     let bounds = GridBoundaries {
         vertical: changes(&v),
         horizontal: changes(&h),
-        vertical_flags,
-        horizontal_flags,
+        ..GridBoundaries::default()
     };
     (
         PitchSlice {

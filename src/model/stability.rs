@@ -212,14 +212,18 @@ impl<'a> PitchCase<'a> {
     /// and for a flat belt. The envelope probes these points so that a narrow mobile pocket
     /// beside a jump is found.
     pub fn traction_knots(&self) -> Vec<f64> {
+        self.traction_knots_with(&SoilState::new(self.scenario, 1.0))
+    }
+
+    /// [`PitchCase::traction_knots`] with the soil state at Su = 1 built once by the caller
+    /// (Nc·Sc and γ'·Nq·Sq do not depend on Su at φ = 0, so they are read off it).
+    pub fn traction_knots_with(&self, unit: &SoilState) -> Vec<f64> {
         #[cfg(test)]
         counts::bump(&counts::KNOTS);
         let s = self.scenario;
         if s.soil.kind != SoilKind::Cohesive || self.geometry.is_flat() || self.tipping {
             return Vec::new();
         }
-        // Nc·Sc and γ'·Nq·Sq do not depend on Su at φ = 0: read them off the state at Su = 1.
-        let unit = SoilState::new(s, 1.0);
         let nc_sc = unit.strip_capacity0_kpa;
         let per_m = unit.strip_capacity_per_m;
         if nc_sc <= 0.0 {

@@ -142,28 +142,46 @@ pub fn solve(
     0.5 * (lo + hi)
 }
 
-/// Intervals where `flags` hold on a grid whose margins are known at both ends of every
-/// change (`values[k]`, as [`super::traced::lazy_flags`] leaves them), each edge refined by
-/// [`solve`] from those values.
-pub fn refine_by_values(
+/// Intervals where a check holds on a grid, from the flag at its first point, the grid indices
+/// `k` of its changes (between k − 1 and k, ascending) and the margins at both ends of each
+/// change (`value(k)`, as [`super::traced::LazyFlags`] keeps them), each edge refined by
+/// [`solve`] from those values. Only the changes are walked, not the grid.
+pub fn refine_changes(
     grid: &[f64],
-    flags: &[bool],
-    values: &[Option<f64>],
+    first: bool,
+    changes: &[usize],
+    value: impl Fn(usize) -> Option<f64>,
     tol: f64,
     mut margin: impl FnMut(f64) -> f64,
 ) -> Intervals {
-    intervals_on_grid(grid, flags, |k, pair, fl| {
-        let value = |i: usize| values.get(i).copied().flatten().unwrap_or(f64::NAN);
-        let (m0, m1) = (value(k), value(k + 1));
-        // A flag change between known values: NaN (not expected, as lazy_flags evaluates
-        // both ends of every change) falls back to the midpoint estimate inside `solve`.
+    let mut out = Vec::new();
+    let mut start = if first { grid.first().copied() } else { None };
+    let mut state = first;
+    for &k in changes {
+        let (Some(&x0), Some(&x1)) = (k.checked_sub(1).and_then(|i| grid.get(i)), grid.get(k)) else {
+            continue;
+        };
+        let fl = [state, !state];
+        let (m0, m1) = (value(k - 1).unwrap_or(f64::NAN), value(k).unwrap_or(f64::NAN));
+        // A change between known values: NaN (not expected, as lazy_flags evaluates both ends
+        // of every change) falls back to the midpoint estimate inside `solve`.
         let (m0, m1) = if m0.is_finite() && m1.is_finite() {
             (m0, m1)
         } else {
             (if fl[0] { 1.0 } else { -1.0 }, if fl[1] { 1.0 } else { -1.0 })
         };
-        solve(pair[0], m0, pair[1], m1, tol, &mut margin)
-    })
+        let e = solve(x0, m0, x1, m1, tol, &mut margin);
+        state = fl[1];
+        if state {
+            start = Some(e);
+        } else if let Some(s0) = start.take() {
+            out.push([s0, e]);
+        }
+    }
+    if let (Some(s0), Some(&last)) = (start, grid.last()) {
+        out.push([s0, last]);
+    }
+    out
 }
 
 /// Grid indices `k` where `flags[k - 1] != flags[k]`: where the boundaries lie on the grid.
@@ -252,22 +270,40 @@ mod tests {
     }
 
     #[test]
-    fn refine_by_values_equals_refine_on_a_smooth_margin() {
-        let grid: Vec<f64> = (0..=10).map(|k| k as f64).collect();
-        let m = |x: f64| (x - 2.3) * (7.6 - x);
-        let values: Vec<Option<f64>> = grid.iter().map(|&x| Some(m(x))).collect();
-        let flags: Vec<bool> = grid.iter().map(|&x| holds(m(x))).collect();
-        let a = refine_by_values(&grid, &flags, &values, 0.01, m);
-        let b = refine(&grid, &flags, 0.01, |x| holds(m(x)));
-        assert_eq!(a.len(), 1);
-        assert!(
-            (a[0][0] - b[0][0]).abs() <= 0.01 && (a[0][1] - b[0][1]).abs() <= 0.01,
-            "{a:?} {b:?}"
+    fn refine_changes_equals_refine_on_smooth_margins() {
+        // One interval inside the grid; two, one open at the top; one from the axis' start.
+        let grid: Vec<f64> = (0..=20).map(|k| k as f64).collect();
+        let cases: [(fn(f64) -> f64, &[[f64; 2]]); 3] = [
+            (|x| (x - 2.3) * (7.6 - x), &[[2.3, 7.6]]),
+            (|x| (x - 2.3) * (7.6 - x) * (12.2 - x), &[[2.3, 7.6], [12.2, 20.0]]),
+            (|x| (3.1 - x) * (x + 9.4), &[[0.0, 3.1]]),
+        ];
+        for (m, want) in cases {
+            let values: Vec<Option<f64>> = grid.iter().map(|&x| Some(m(x))).collect();
+            let flags: Vec<bool> = grid.iter().map(|&x| holds(m(x))).collect();
+            let a = refine_changes(&grid, flags[0], &changes(&flags), |k| values[k], 0.01, m);
+            let b = refine(&grid, &flags, 0.01, |x| holds(m(x)));
+            assert_eq!(a.len(), want.len(), "{a:?}");
+            for ((x, y), w) in a.iter().zip(&b).zip(want) {
+                for i in 0..2 {
+                    assert!(
+                        (x[i] - y[i]).abs() <= 0.01 && (x[i] - w[i]).abs() <= 0.005,
+                        "{a:?} {b:?}"
+                    );
+                }
+            }
+        }
+        // No changes: the whole axis or nothing; a one-point grid; no grid.
+        assert_eq!(
+            refine_changes(&[0.0, 1.0], true, &[], |_| None, 0.01, |_| 1.0),
+            vec![[0.0, 1.0]]
         );
-        assert!(
-            (a[0][0] - 2.3).abs() <= 0.005 && (a[0][1] - 7.6).abs() <= 0.005,
-            "{a:?}"
+        assert!(refine_changes(&[0.0, 1.0], false, &[], |_| None, 0.01, |_| -1.0).is_empty());
+        assert_eq!(
+            refine_changes(&[5.0], true, &[], |_| None, 0.01, |_| 1.0),
+            vec![[5.0, 5.0]]
         );
+        assert!(refine_changes(&[], true, &[], |_| None, 0.01, |_| 1.0).is_empty());
     }
 
     #[test]

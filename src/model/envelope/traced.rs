@@ -37,37 +37,100 @@ pub fn cell_of(k: usize) -> usize {
     k.saturating_sub(1) / COARSE
 }
 
-/// The check's flags on a grid: `flags[k]` is margin ≥ 0 at point k; `values[k]` the margin
-/// where it was evaluated.
+/// The check's flags on a grid of `len` points, kept sparse: the margin at each evaluated grid
+/// point, and the evaluated points in ascending order. An unevaluated point lies between two
+/// evaluated points of the same state and takes it (see the module doc), so the flag at k is
+/// that of the last evaluated point at or below k, and every change between neighbouring grid
+/// points lies between two neighbouring evaluated points.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LazyFlags {
-    pub flags: Vec<bool>,
-    pub values: Vec<Option<f64>>,
+    values: Vec<Option<f64>>,
+    evaluated: Vec<usize>,
 }
 
 impl LazyFlags {
+    fn new(len: usize) -> LazyFlags {
+        LazyFlags {
+            values: vec![None; len],
+            evaluated: Vec::with_capacity(4 * len.div_ceil(COARSE) + 8),
+        }
+    }
+
+    /// The number of grid points.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Whether the grid has no points (the flags of a tipping pitch, or of the grid scan).
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
     /// Whether grid point k was evaluated.
     pub fn evaluated(&self, k: usize) -> bool {
         self.values.get(k).is_some_and(Option::is_some)
     }
 
+    /// The margin at grid point k where it was evaluated.
+    pub fn value(&self, k: usize) -> Option<f64> {
+        self.values.get(k).copied().flatten()
+    }
+
+    /// The flag at grid point k (margin ≥ 0; NaN fails): its own where evaluated, else that of
+    /// the last evaluated point below it; false below the first one (and off the grid's end,
+    /// the last point's).
+    pub fn flag(&self, k: usize) -> bool {
+        let i = self.evaluated.partition_point(|&j| j <= k);
+        // i ≤ evaluated.len(), so evaluated[i − 1] exists for i > 0; its value was set.
+        i.checked_sub(1)
+            .and_then(|i| self.evaluated.get(i))
+            .and_then(|&j| self.value(j))
+            .is_some_and(|m| m >= 0.0)
+    }
+
+    /// The flags at every grid point (what the grid scan would give where the module doc's
+    /// guarantee holds).
+    pub fn flags(&self) -> Vec<bool> {
+        (0..self.len()).map(|k| self.flag(k)).collect()
+    }
+
+    /// Grid indices `k` where the flags of k − 1 and k differ, ascending: the boundaries. Only
+    /// neighbouring evaluated points can differ, and those are neighbouring grid points.
+    pub fn changes(&self) -> Vec<usize> {
+        let flag = |j: usize| self.value(j).is_some_and(|m| m >= 0.0);
+        self.evaluated
+            .windows(2)
+            .filter(|w| flag(w[0]) != flag(w[1]))
+            .map(|w| w[1])
+            .collect()
+    }
+
     /// Evaluates both points of the grid bracket (k − 1, k) where they were not, keeping the
     /// values; whether they have the flags given them. False for a bracket off the grid.
     pub fn confirm(&mut self, k: usize, mut margin: impl FnMut(usize) -> f64) -> bool {
-        if k == 0 || k >= self.flags.len() {
+        if k == 0 || k >= self.len() {
             return false;
         }
         for i in [k - 1, k] {
-            // i < flags.len() = values.len() (checked above).
-            if self.values[i].is_none() {
+            if !self.evaluated(i) {
+                let given = self.flag(i);
                 let m = margin(i);
-                self.values[i] = Some(m);
-                if (m >= 0.0) != self.flags[i] {
+                self.set(i, m);
+                if (m >= 0.0) != given {
                     return false;
                 }
             }
         }
         true
+    }
+
+    /// Records the margin m at an unevaluated grid point i < len, keeping `evaluated` sorted.
+    fn set(&mut self, i: usize, m: f64) {
+        if let Some(v) = self.values.get_mut(i) {
+            *v = Some(m);
+            let at = self.evaluated.partition_point(|&j| j < i);
+            self.evaluated.insert(at, i);
+        }
     }
 }
 
@@ -88,39 +151,39 @@ pub fn lazy_flags_with_probes(
     probes: &[usize],
     mut margin: impl FnMut(usize) -> f64,
 ) -> LazyFlags {
-    let mut val: Vec<Option<f64>> = vec![None; len];
-    if len < 2 {
-        for (k, v) in val.iter_mut().enumerate() {
-            *v = Some(margin(k));
-        }
-        return finish(val);
-    }
-    // Every index below is < len = val.len(): knots are, cells c < knots.len() − 1 have
-    // knots[c + 1], and the bisection and hint indices lie between two of them.
-    let mut knots: Vec<usize> = (0..len).step_by(COARSE).collect();
-    if knots.last() != Some(&(len - 1)) {
-        knots.push(len - 1);
-    }
-    let mut eval = |k: usize, val: &mut Vec<Option<f64>>| -> f64 {
-        match val[k] {
-            Some(m) => m,
-            None => {
+    let mut lf = LazyFlags::new(len);
+    // Every index passed to `eval` below is < len = values.len(): knots are, and the probe,
+    // hint, fill and bisection indices lie between two of them. (`get` keeps it safe anyway.)
+    let mut eval = |k: usize, lf: &mut LazyFlags| -> f64 {
+        match lf.values.get(k) {
+            Some(Some(m)) => *m,
+            Some(None) => {
                 let m = margin(k);
-                val[k] = Some(m);
+                lf.values[k] = Some(m);
+                lf.evaluated.push(k);
                 m
             }
+            None => f64::NAN,
         }
     };
-    for &k in &knots {
-        eval(k, &mut val);
+    if len < 2 {
+        for k in 0..len {
+            eval(k, &mut lf);
+        }
+        return lf;
+    }
+    // The knots: every COARSE-th grid point and the last; cell c runs from knot(c) to knot(c + 1).
+    let cells = (len - 1).div_ceil(COARSE);
+    let knot = |c: usize| (c * COARSE).min(len - 1);
+    for c in 0..=cells {
+        eval(knot(c), &mut lf);
     }
     for &k in probes {
         if (1..len).contains(&k) {
-            eval(k - 1, &mut val);
-            eval(k, &mut val);
+            eval(k - 1, &mut lf);
+            eval(k, &mut lf);
         }
     }
-    let cells = knots.len() - 1;
     let mut filled = vec![false; cells];
     // A change, or a value that is not finite (then the cell is evaluated throughout).
     let differ = |a: f64, b: f64| !(a.is_finite() && b.is_finite()) || (a >= 0.0) != (b >= 0.0);
@@ -128,68 +191,52 @@ pub fn lazy_flags_with_probes(
         if !(1..len).contains(&k) {
             continue;
         }
-        let (m0, m1) = (eval(k - 1, &mut val), eval(k, &mut val));
+        let (m0, m1) = (eval(k - 1, &mut lf), eval(k, &mut lf));
         let c = cell_of(k).min(cells - 1);
+        // c < cells = filled.len().
         if differ(m0, m1) || filled[c] {
             continue;
         }
-        let (a, b) = (knots[c], knots[c + 1]);
-        if !differ(eval(a, &mut val), eval(b, &mut val)) {
+        let (a, b) = (knot(c), knot(c + 1));
+        if !differ(eval(a, &mut lf), eval(b, &mut lf)) {
             for j in a + 1..b {
-                eval(j, &mut val);
+                eval(j, &mut lf);
             }
             filled[c] = true;
         }
     }
     // A margin that is not finite at a knot: evaluate its cells throughout.
-    for c in 0..cells {
-        let (a, b) = (knots[c], knots[c + 1]);
-        let finite = |k: usize| val[k].is_some_and(f64::is_finite);
-        if !(filled[c] || finite(a) && finite(b)) {
+    for (c, done) in filled.iter().enumerate() {
+        let (a, b) = (knot(c), knot(c + 1));
+        let finite = |k: usize| lf.value(k).is_some_and(f64::is_finite);
+        if !(*done || finite(a) && finite(b)) {
             for j in a + 1..b {
-                eval(j, &mut val);
+                eval(j, &mut lf);
             }
-            filled[c] = true;
         }
     }
     // Bisect on grid indices between neighbouring evaluated points that differ, down to
     // neighbouring grid points; each discarded part has ends of one state.
-    let mut prev: Option<usize> = None;
-    for k in 0..len {
-        if val[k].is_none() {
-            continue;
-        }
-        if let Some(j) = prev {
-            let (mut lo, mut hi) = (j, k);
-            let flag = |m: Option<f64>| m.is_some_and(|m| m >= 0.0);
-            let f_lo = flag(val[j]);
-            if f_lo != flag(val[k]) {
-                while hi > lo + 1 {
-                    let mid = (lo + hi) / 2;
-                    if flag(Some(eval(mid, &mut val))) != f_lo {
-                        hi = mid;
-                    } else {
-                        lo = mid;
-                    }
+    lf.evaluated.sort_unstable();
+    let flag = |m: f64| m >= 0.0;
+    for i in 1..lf.evaluated.len() {
+        // The new points lie between evaluated[i − 1] and evaluated[i] and are pushed after
+        // the entries this loop walks (its range was fixed before), which stay in place.
+        let (mut lo, mut hi) = (lf.evaluated[i - 1], lf.evaluated[i]);
+        let f_lo = flag(eval(lo, &mut lf));
+        if f_lo != flag(eval(hi, &mut lf)) {
+            while hi > lo + 1 {
+                let mid = (lo + hi) / 2;
+                if flag(eval(mid, &mut lf)) != f_lo {
+                    hi = mid;
+                } else {
+                    lo = mid;
                 }
             }
         }
-        prev = Some(k);
     }
-    finish(val)
-}
-
-/// Unevaluated points lie between two evaluated ones of the same state and take it.
-fn finish(val: Vec<Option<f64>>) -> LazyFlags {
-    let mut flags = Vec::with_capacity(val.len());
-    let mut last = false;
-    for v in &val {
-        if let Some(m) = v {
-            last = *m >= 0.0;
-        }
-        flags.push(last);
-    }
-    LazyFlags { flags, values: val }
+    lf.evaluated.sort_unstable();
+    lf
 }
 
 #[cfg(test)]
@@ -210,7 +257,7 @@ mod tests {
             n += 1;
             f(k)
         });
-        assert_eq!(flags.flags, full(111, f));
+        assert_eq!(flags.flags(), full(111, f));
         let knots = 110usize.div_ceil(COARSE) + 1;
         let bisection = (COARSE as f64).log2().ceil() as usize;
         assert!(n <= knots + bisection, "{n} evaluations");
@@ -220,21 +267,21 @@ mod tests {
     fn features_a_cell_wide_are_found_narrower_ones_may_not_be() {
         // A gap of COARSE grid points always holds a knot: found, with its exact edges.
         let wide = |k: usize| if (40..40 + COARSE).contains(&k) { -1.0 } else { 1.0 };
-        assert_eq!(lazy_flags(111, &[], wide).flags, full(111, wide));
+        assert_eq!(lazy_flags(111, &[], wide).flags(), full(111, wide));
         let wide = |k: usize| if (43..43 + COARSE).contains(&k) { -1.0 } else { 1.0 };
-        assert_eq!(lazy_flags(111, &[], wide).flags, full(111, wide));
+        assert_eq!(lazy_flags(111, &[], wide).flags(), full(111, wide));
         // The limit of the coarse scan: a one-point dip between knots, with no boundary at the
         // neighbouring pitch, is missed.
         let dip = |k: usize| if k == 42 { -1.0 } else { 0.5 + 0.01 * k as f64 };
-        assert_ne!(lazy_flags(111, &[], dip).flags, full(111, dip));
+        assert_ne!(lazy_flags(111, &[], dip).flags(), full(111, dip));
     }
 
     #[test]
     fn a_previous_boundary_is_traced_even_far_from_zero() {
         // A spike to positive at 21 from a margin of −100: only the hint finds it.
         let f = |k: usize| if k == 21 { 1.0 } else { -100.0 };
-        assert_ne!(lazy_flags(111, &[], f).flags, full(111, f));
-        assert_eq!(lazy_flags(111, &[21, 22], f).flags, full(111, f));
+        assert_ne!(lazy_flags(111, &[], f).flags(), full(111, f));
+        assert_eq!(lazy_flags(111, &[21, 22], f).flags(), full(111, f));
     }
 
     #[test]
@@ -251,8 +298,8 @@ mod tests {
                 1.0
             }
         };
-        assert_eq!(lazy_flags(len, &[], f).flags, full(len, f));
-        let flags = lazy_flags(len, &[], |k| if k == nan { f64::NEG_INFINITY } else { 1.0 }).flags;
+        assert_eq!(lazy_flags(len, &[], f).flags(), full(len, f));
+        let flags = lazy_flags(len, &[], |k| if k == nan { f64::NEG_INFINITY } else { 1.0 }).flags();
         assert!(!flags[nan] && flags[nan - 1] && flags[nan + 1]);
     }
 
@@ -261,13 +308,13 @@ mod tests {
         // A one-point pocket at 44 beside a jump at 45: the coarse scan misses it, a probe at the
         // jump's bracket (44, 45) finds it with its edges.
         let f = |k: usize| if k == 44 { 1.0 } else { -1.0 };
-        assert_ne!(lazy_flags(111, &[], f).flags, full(111, f));
-        assert_eq!(lazy_flags_with_probes(111, &[], &[45], f).flags, full(111, f));
+        assert_ne!(lazy_flags(111, &[], f).flags(), full(111, f));
+        assert_eq!(lazy_flags_with_probes(111, &[], &[45], f).flags(), full(111, f));
     }
 
     #[test]
     fn short_grids() {
-        assert_eq!(lazy_flags(1, &[], |_| 1.0).flags, vec![true]);
-        assert_eq!(lazy_flags(3, &[5], |k| k as f64 - 1.0).flags, vec![false, true, true]);
+        assert_eq!(lazy_flags(1, &[], |_| 1.0).flags(), vec![true]);
+        assert_eq!(lazy_flags(3, &[5], |k| k as f64 - 1.0).flags(), vec![false, true, true]);
     }
 }
