@@ -481,14 +481,33 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
             let pc = PitchCase::new(s, p);
-            // As the grid scan's `any_mobile`: a mobile grid point answers at once; here the
-            // points beside the neighbouring pitches' boundaries, where a vanishing region
-            // is traced. Indices off the grid are skipped by `get`.
-            let near = hints
-                .horizontal
-                .iter()
-                .chain(&hints.vertical)
-                .flat_map(|&i| [i.saturating_sub(1), i]);
+            // As the grid scan's `any_mobile`: a mobile grid point answers at once; here first
+            // the grid point nearest the middle of each of the neighbouring pitches' mobile
+            // intervals (where a shrinking region lasts longest), then the points beside their
+            // boundaries, where a vanishing region is traced. Indices off the grid are skipped
+            // by `get`.
+            let middle = |iv: &[f64; 2]| {
+                let x = 0.5 * (iv[0] + iv[1]);
+                let i = grid.strengths.partition_point(|&g| g < x);
+                match (
+                    i.checked_sub(1).and_then(|h| grid.strengths.get(h)),
+                    grid.strengths.get(i),
+                ) {
+                    (Some(&a), Some(&b)) if x - a < b - x => i - 1,
+                    _ => i,
+                }
+            };
+            let middles = [k, j]
+                .into_iter()
+                .filter_map(|q| slices.get(q))
+                .flat_map(|sl| sl.mobile.iter().map(middle));
+            let near = middles.chain(
+                hints
+                    .horizontal
+                    .iter()
+                    .chain(&hints.vertical)
+                    .flat_map(|&i| [i.saturating_sub(1), i]),
+            );
             let hit = !pc.tipping
                 && near.filter_map(|i| grid.soils.get(i)).any(|soil| {
                     let m = pc.margins(soil);
