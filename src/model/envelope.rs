@@ -237,16 +237,24 @@ pub fn slice_with(
     method: Method,
     hints: &GridBoundaries,
 ) -> (PitchSlice, GridBoundaries) {
-    slice_in(&PitchCase::new(s, pitch_deg), grid, tol, method, hints)
+    slice_in(
+        &PitchCase::new(s, pitch_deg),
+        grid,
+        tol,
+        method,
+        hints,
+        &mut traced::Scratch::default(),
+    )
 }
 
-/// [`slice_with`] on a pitch case already built.
+/// [`slice_with`] on a pitch case already built, with the traced method's cache in `scratch`.
 fn slice_in(
     pc: &PitchCase,
     grid: &StrengthGrid,
     tol: f64,
     method: Method,
     hints: &GridBoundaries,
+    scratch: &mut traced::Scratch,
 ) -> (PitchSlice, GridBoundaries) {
     let s = pc.scenario;
     if pc.tipping {
@@ -276,7 +284,7 @@ fn slice_in(
         Method::Traced => {
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
-            let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
+            let v = traced::lazy_flags_in(scratch, n, &hints.vertical, &[], |k| pc.vertical_margin(&grid.soils[k]));
             // Where an element's grouser enters or leaves the soil the traction jumps: probe the
             // grid brackets of those strengths, so a pocket beside a jump is not missed.
             let step = grid.strengths.get(1).copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
@@ -288,7 +296,7 @@ fn slice_in(
                 .map(|k| k as usize)
                 .collect();
             probes.dedup();
-            let h = traced::lazy_flags_with_probes(n, &hints.horizontal, &probes, |k| {
+            let h = traced::lazy_flags_in(scratch, n, &hints.horizontal, &probes, |k| {
                 pc.margins(&grid.soils[k]).horizontal_kn
             });
             let (vc, hc) = (v.changes(), h.changes());
@@ -421,10 +429,11 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
     let tol = o.tolerance;
     let none = GridBoundaries::default();
     let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
+    let mut scratch = traced::Scratch::default();
     let cases: Vec<PitchCase> = pitch.iter().map(|&p| PitchCase::new(s, p)).collect();
     for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
-        let (sl, b) = slice_in(pc, &grid, tol, method, hints);
+        let (sl, b) = slice_in(pc, &grid, tol, method, hints, &mut scratch);
         slices.push(sl);
         bounds.push(b);
     }
@@ -442,7 +451,7 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
             }
             let before = if k > 0 { &bounds[k - 1] } else { &none };
             let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
-            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints);
+            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints, &mut scratch);
             slices[k] = sl;
             bounds[k] = b;
         }
@@ -476,7 +485,7 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
 
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
     // Between grid pitches k and j the traced slice starts from both of their boundaries.
-    let any = |p: f64, k: usize, j: usize| match method {
+    let mut any = |p: f64, k: usize, j: usize| match method {
         Method::GridScan => any_mobile(s, p, &grid, tol),
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
@@ -513,7 +522,10 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
                     let m = pc.margins(soil);
                     m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
                 });
-            hit || !slice_in(&pc, &grid, tol, method, &hints).0.mobile.is_empty()
+            hit || !slice_in(&pc, &grid, tol, method, &hints, &mut scratch)
+                .0
+                .mobile
+                .is_empty()
         }
     };
     let pitch_tol = 0.05;

@@ -37,55 +37,58 @@ pub fn cell_of(k: usize) -> usize {
     k.saturating_sub(1) / COARSE
 }
 
-/// The check's flags on a grid of `len` points, kept sparse: the margin at each evaluated grid
-/// point, and the evaluated points in ascending order. An unevaluated point lies between two
-/// evaluated points of the same state and takes it (see the module doc), so the flag at k is
-/// that of the last evaluated point at or below k, and every change between neighbouring grid
-/// points lies between two neighbouring evaluated points.
+/// The check's flags on a grid of `len` points, kept sparse: the evaluated grid points in
+/// ascending order with their margins. An unevaluated point lies between two evaluated points
+/// of the same state and takes it (see the module doc), so the flag at k is that of the last
+/// evaluated point at or below k, and every change between neighbouring grid points lies
+/// between two neighbouring evaluated points.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LazyFlags {
+    len: usize,
+    points: Vec<(usize, f64)>,
+}
+
+/// The dense cache of margins one slice evaluates, kept between slices so that no slice
+/// allocates it (every entry is `None` between calls).
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
     values: Vec<Option<f64>>,
-    evaluated: Vec<usize>,
 }
 
 impl LazyFlags {
-    fn new(len: usize) -> LazyFlags {
-        LazyFlags {
-            values: vec![None; len],
-            evaluated: Vec::with_capacity(4 * len.div_ceil(COARSE) + 8),
-        }
-    }
-
     /// The number of grid points.
     pub fn len(&self) -> usize {
-        self.values.len()
+        self.len
     }
 
     /// Whether the grid has no points (the flags of a tipping pitch, or of the grid scan).
     pub fn is_empty(&self) -> bool {
-        self.values.is_empty()
+        self.len == 0
+    }
+
+    /// Where grid point k is, or would be, in `points`.
+    fn find(&self, k: usize) -> Result<usize, usize> {
+        self.points.binary_search_by_key(&k, |p| p.0)
     }
 
     /// Whether grid point k was evaluated.
     pub fn evaluated(&self, k: usize) -> bool {
-        self.values.get(k).is_some_and(Option::is_some)
+        self.find(k).is_ok()
     }
 
     /// The margin at grid point k where it was evaluated.
     pub fn value(&self, k: usize) -> Option<f64> {
-        self.values.get(k).copied().flatten()
+        self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.1)
     }
 
     /// The flag at grid point k (margin ≥ 0; NaN fails): its own where evaluated, else that of
     /// the last evaluated point below it; false below the first one (and off the grid's end,
     /// the last point's).
     pub fn flag(&self, k: usize) -> bool {
-        let i = self.evaluated.partition_point(|&j| j <= k);
-        // i ≤ evaluated.len(), so evaluated[i − 1] exists for i > 0; its value was set.
+        let i = self.points.partition_point(|p| p.0 <= k);
         i.checked_sub(1)
-            .and_then(|i| self.evaluated.get(i))
-            .and_then(|&j| self.value(j))
-            .is_some_and(|m| m >= 0.0)
+            .and_then(|i| self.points.get(i))
+            .is_some_and(|p| p.1 >= 0.0)
     }
 
     /// The flags at every grid point (what the grid scan would give where the module doc's
@@ -97,11 +100,10 @@ impl LazyFlags {
     /// Grid indices `k` where the flags of k − 1 and k differ, ascending: the boundaries. Only
     /// neighbouring evaluated points can differ, and those are neighbouring grid points.
     pub fn changes(&self) -> Vec<usize> {
-        let flag = |j: usize| self.value(j).is_some_and(|m| m >= 0.0);
-        self.evaluated
+        self.points
             .windows(2)
-            .filter(|w| flag(w[0]) != flag(w[1]))
-            .map(|w| w[1])
+            .filter(|w| (w[0].1 >= 0.0) != (w[1].1 >= 0.0))
+            .map(|w| w[1].0)
             .collect()
     }
 
@@ -112,10 +114,10 @@ impl LazyFlags {
             return false;
         }
         for i in [k - 1, k] {
-            if !self.evaluated(i) {
+            if let Err(at) = self.find(i) {
                 let given = self.flag(i);
                 let m = margin(i);
-                self.set(i, m);
+                self.points.insert(at, (i, m));
                 if (m >= 0.0) != given {
                     return false;
                 }
@@ -123,14 +125,32 @@ impl LazyFlags {
         }
         true
     }
+}
 
-    /// Records the margin m at an unevaluated grid point i < len, keeping `evaluated` sorted.
-    fn set(&mut self, i: usize, m: f64) {
-        if let Some(v) = self.values.get_mut(i) {
-            *v = Some(m);
-            let at = self.evaluated.partition_point(|&j| j < i);
-            self.evaluated.insert(at, i);
-        }
+/// The margins evaluated so far in one call of [`lazy_flags_in`]: the scratch's dense cache
+/// and the evaluated points in the order evaluated (sorted where the walk needs it).
+struct Work<'a> {
+    values: &'a mut Vec<Option<f64>>,
+    evaluated: Vec<usize>,
+}
+
+impl Work<'_> {
+    fn value(&self, k: usize) -> Option<f64> {
+        self.values.get(k).copied().flatten()
+    }
+
+    /// The sparse flags, leaving the scratch all `None` again.
+    fn finish(self, len: usize) -> LazyFlags {
+        let mut evaluated = self.evaluated;
+        evaluated.sort_unstable();
+        let points = evaluated
+            .iter()
+            .map(|&k| {
+                let m = self.values.get_mut(k).and_then(Option::take).unwrap_or(f64::NAN);
+                (k, m)
+            })
+            .collect();
+        LazyFlags { len, points }
     }
 }
 
@@ -138,7 +158,7 @@ impl LazyFlags {
 /// `margin(k)` only where a boundary can lie (see the module doc). `hints` are the grid
 /// indices `k` of the neighbouring pitches' boundaries (between `k − 1` and `k`).
 pub fn lazy_flags(len: usize, hints: &[usize], margin: impl FnMut(usize) -> f64) -> LazyFlags {
-    lazy_flags_with_probes(len, hints, &[], margin)
+    lazy_flags_in(&mut Scratch::default(), len, hints, &[], margin)
 }
 
 /// [`lazy_flags`], and also both points of every grid bracket (k − 1, k) in `probes`: where the
@@ -149,17 +169,36 @@ pub fn lazy_flags_with_probes(
     len: usize,
     hints: &[usize],
     probes: &[usize],
+    margin: impl FnMut(usize) -> f64,
+) -> LazyFlags {
+    lazy_flags_in(&mut Scratch::default(), len, hints, probes, margin)
+}
+
+/// [`lazy_flags_with_probes`] with its cache in `scratch`.
+pub fn lazy_flags_in(
+    scratch: &mut Scratch,
+    len: usize,
+    hints: &[usize],
+    probes: &[usize],
     mut margin: impl FnMut(usize) -> f64,
 ) -> LazyFlags {
-    let mut lf = LazyFlags::new(len);
-    // Every index passed to `eval` below is < len = values.len(): knots are, and the probe,
-    // hint, fill and bisection indices lie between two of them. (`get` keeps it safe anyway.)
-    let mut eval = |k: usize, lf: &mut LazyFlags| -> f64 {
-        match lf.values.get(k) {
+    if scratch.values.len() < len {
+        scratch.values.resize(len, None);
+    }
+    let mut lf = Work {
+        values: &mut scratch.values,
+        evaluated: Vec::with_capacity(4 * len.div_ceil(COARSE) + 8),
+    };
+    // Every index passed to `eval` below is < len ≤ values.len(): knots are, and the probe,
+    // hint, fill and bisection indices lie between two of them. (The check keeps it safe
+    // anyway: the scratch may be longer than this grid.)
+    let mut eval = |k: usize, lf: &mut Work| -> f64 {
+        match lf.values.get_mut(k) {
+            _ if k >= len => f64::NAN,
             Some(Some(m)) => *m,
-            Some(None) => {
+            Some(v @ None) => {
                 let m = margin(k);
-                lf.values[k] = Some(m);
+                *v = Some(m);
                 lf.evaluated.push(k);
                 m
             }
@@ -170,7 +209,7 @@ pub fn lazy_flags_with_probes(
         for k in 0..len {
             eval(k, &mut lf);
         }
-        return lf;
+        return lf.finish(len);
     }
     // The knots: every COARSE-th grid point and the last; cell c runs from knot(c) to knot(c + 1).
     let cells = (len - 1).div_ceil(COARSE);
@@ -235,8 +274,7 @@ pub fn lazy_flags_with_probes(
             }
         }
     }
-    lf.evaluated.sort_unstable();
-    lf
+    lf.finish(len)
 }
 
 #[cfg(test)]
