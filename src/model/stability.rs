@@ -185,12 +185,20 @@ impl<'a> PitchCase<'a> {
                 elements,
             }
         };
-        let tracks = [track(&loads.tracks[0]), track(&loads.tracks[1])];
+        // Both tracks carry the same load (level, no side loads): the same elements, built once.
+        let symmetric = loads.tracks[0] == loads.tracks[1];
+        let port = track(&loads.tracks[0]);
+        let starboard = if symmetric {
+            port.clone()
+        } else {
+            track(&loads.tracks[1])
+        };
+        let tracks = [port, starboard];
         PitchCase {
             scenario: s,
             pitch_deg,
             residual_element: residual_element(s, le, n),
-            symmetric: loads.tracks[0] == loads.tracks[1],
+            symmetric,
             loads,
             tracks,
             geometry,
@@ -735,6 +743,30 @@ mod tests {
             let r = t.resistance_total_kn;
             assert!(r > 0.0);
             assert!((t.horizontal_margin_kn - (t.traction_kn - r - op.abs())).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn each_track_has_the_elements_of_its_own_load() {
+        // Symmetric (built once) and asymmetric (roll) cases: every element of both tracks is
+        // the integral of its own track's line load (Table 4.1) over the element.
+        let s = presets::cohesive();
+        let mut r = s.clone();
+        r.environment.roll_deg = 5.0;
+        for (sc, symmetric) in [(&s, true), (&r, false)] {
+            let pc = PitchCase::new(sc, 3.0);
+            assert_eq!(pc.symmetric, symmetric);
+            let l = sc.tracks.track_length_m;
+            for tc in &pc.tracks {
+                let line = LineLoad::new(tc.load.normal_kn, tc.load.ecc_along_m, l);
+                let le = pc.geometry.length_m;
+                for (j, e) in tc.elements.iter().enumerate() {
+                    let hi = 0.5 * l - j as f64 * le;
+                    assert_eq!(e.normal_kn, line.integral(hi - le, hi));
+                    assert_eq!(e.contact, line.contact_fraction(hi - le, hi));
+                }
+            }
+            assert_eq!(pc.tracks[0].load == pc.tracks[1].load, symmetric);
         }
     }
 

@@ -273,7 +273,8 @@ mod tests {
     fn refine_changes_equals_refine_on_smooth_margins() {
         // One interval inside the grid; two, one open at the top; one from the axis' start.
         let grid: Vec<f64> = (0..=20).map(|k| k as f64).collect();
-        let cases: [(fn(f64) -> f64, &[[f64; 2]]); 3] = [
+        type Case = (fn(f64) -> f64, &'static [[f64; 2]]);
+        let cases: [Case; 3] = [
             (|x| (x - 2.3) * (7.6 - x), &[[2.3, 7.6]]),
             (|x| (x - 2.3) * (7.6 - x) * (12.2 - x), &[[2.3, 7.6], [12.2, 20.0]]),
             (|x| (3.1 - x) * (x + 9.4), &[[0.0, 3.1]]),
