@@ -8,6 +8,10 @@
 //!   - `grid_scan`: the reference envelope (both checks at every 1 kPa / 1 % grid point);
 //!   - `traced`: the envelope (`envelope_with`, boundaries traced from pitch to pitch).
 //!
+//! * `parts/<preset>/…`: one `PitchCase::new`, `SoilState::new`, `margins`, `vertical_margin`
+//!   and `traction_knots` each, the costs that the envelope's evaluation counts multiply
+//!   (`cargo test --release --lib evaluation_counts -- --nocapture` prints the counts).
+//!
 //! After the run the medians and their ratios are written to
 //! `target/criterion/methods-summary.txt` (read from criterion's `estimates.json`).
 

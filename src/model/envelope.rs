@@ -644,6 +644,9 @@ mod tests {
 
     #[test]
     fn evaluation_counts() {
+        // What the traced envelope saves, counted (not timed): full margin evaluations at most
+        // a quarter of the grid scan's (measured: cohesive 2125 of 10575, granular 1310 of
+        // 8994), no more pitch cases or off-grid soil states. `--nocapture` prints them.
         for p in presets::all() {
             let s = p.scenario();
             let g = evaluations(&s, Method::GridScan);
@@ -652,6 +655,8 @@ mod tests {
                 "{}: grid scan {g:?}, traced {t:?} (pitch cases, margins, vertical, knots, off-grid soils)",
                 p.id
             );
+            assert!(4 * t[1] <= g[1], "{}: margins {} vs {}", p.id, t[1], g[1]);
+            assert!(t[0] <= g[0] && t[4] <= g[4], "{}: {t:?} vs {g:?}", p.id);
         }
     }
 }
