@@ -28,7 +28,7 @@
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
-use intervals::{bisect, changes, intersect, refine, refine_by_values, Intervals};
+use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -112,6 +112,9 @@ pub struct PitchSlice {
 pub struct StrengthGrid {
     pub strengths: Vec<f64>,
     pub soils: Vec<SoilState>,
+    /// The soil at strength 1, which [`PitchCase::traction_knots_with`] reads its
+    /// strength-free factors from.
+    pub knot_soil: SoilState,
 }
 
 impl StrengthGrid {
@@ -120,7 +123,32 @@ impl StrengthGrid {
         let n = (max / step).ceil().clamp(2.0, 10_000.0) as usize;
         let strengths: Vec<f64> = (0..=n).map(|k| max * k as f64 / n as f64).collect();
         let soils = strengths.iter().map(|&x| SoilState::new(s, x)).collect();
-        StrengthGrid { strengths, soils }
+        StrengthGrid {
+            strengths,
+            soils,
+            knot_soil: SoilState::new(s, 1.0),
+        }
+    }
+}
+
+/// The soil state at a strength off the grid (a root refinement's probe).
+fn soil_at(s: &Scenario, x: f64) -> SoilState {
+    #[cfg(test)]
+    counts::bump(&counts::OFF_GRID_SOILS);
+    SoilState::new(s, x)
+}
+
+/// Evaluation counters for the tests: soil states built off the grid.
+#[cfg(test)]
+mod counts {
+    use std::cell::Cell;
+
+    thread_local! {
+        pub static OFF_GRID_SOILS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn bump(c: &'static std::thread::LocalKey<Cell<usize>>) {
+        c.with(|c| c.set(c.get() + 1));
     }
 }
 
@@ -209,16 +237,24 @@ pub fn slice_with(
     method: Method,
     hints: &GridBoundaries,
 ) -> (PitchSlice, GridBoundaries) {
-    slice_in(&PitchCase::new(s, pitch_deg), grid, tol, method, hints)
+    slice_in(
+        &PitchCase::new(s, pitch_deg),
+        grid,
+        tol,
+        method,
+        hints,
+        &mut traced::Scratch::default(),
+    )
 }
 
-/// [`slice_with`] on a pitch case already built.
+/// [`slice_with`] on a pitch case already built, with the traced method's cache in `scratch`.
 fn slice_in(
     pc: &PitchCase,
     grid: &StrengthGrid,
     tol: f64,
     method: Method,
     hints: &GridBoundaries,
+    scratch: &mut traced::Scratch,
 ) -> (PitchSlice, GridBoundaries) {
     let s = pc.scenario;
     if pc.tipping {
@@ -229,7 +265,7 @@ fn slice_in(
         };
         return (empty, GridBoundaries::default());
     }
-    let (v, h, vertical, horizontal, lazy) = match method {
+    let (v, h, vertical, horizontal) = match method {
         Method::GridScan => {
             let (v, h): (Vec<bool>, Vec<bool>) = grid
                 .soils
@@ -239,48 +275,69 @@ fn slice_in(
                     (m.vertical_kn >= 0.0, m.horizontal_kn >= 0.0)
                 })
                 .unzip();
-            let vertical = refine(&grid.strengths, &v, tol, |x| {
-                pc.vertical_margin(&SoilState::new(s, x)) >= 0.0
-            });
+            let vertical = refine(&grid.strengths, &v, tol, |x| pc.vertical_margin(&soil_at(s, x)) >= 0.0);
             let horizontal = refine(&grid.strengths, &h, tol, |x| {
-                pc.margins(&SoilState::new(s, x)).horizontal_kn >= 0.0
+                pc.margins(&soil_at(s, x)).horizontal_kn >= 0.0
             });
-            (v, h, vertical, horizontal, None)
+            (v, h, vertical, horizontal)
         }
         Method::Traced => {
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
-            let v = traced::lazy_flags(n, &hints.vertical, |k| pc.vertical_margin(&grid.soils[k]));
+            let v = traced::lazy_flags_in(scratch, n, &hints.vertical, &[], |k| pc.vertical_margin(&grid.soils[k]));
             // Where an element's grouser enters or leaves the soil the traction jumps: probe the
             // grid brackets of those strengths, so a pocket beside a jump is not missed.
             let step = grid.strengths.get(1).copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
             let mut probes: Vec<usize> = pc
-                .traction_knots()
+                .traction_knots_with(&grid.knot_soil)
                 .into_iter()
                 .map(|x| (x / step).ceil())
                 .filter(|k| k.is_finite() && *k >= 1.0 && *k < n as f64)
                 .map(|k| k as usize)
                 .collect();
             probes.dedup();
-            let h = traced::lazy_flags_with_probes(n, &hints.horizontal, &probes, |k| {
+            let h = traced::lazy_flags_in(scratch, n, &hints.horizontal, &probes, |k| {
                 pc.margins(&grid.soils[k]).horizontal_kn
             });
-            let vertical = refine_by_values(&grid.strengths, &v.flags, &v.values, tol, |x| {
-                pc.vertical_margin(&SoilState::new(s, x))
-            });
-            let horizontal = refine_by_values(&grid.strengths, &h.flags, &h.values, tol, |x| {
-                pc.margins(&SoilState::new(s, x)).horizontal_kn
-            });
-            (v.flags.clone(), h.flags.clone(), vertical, horizontal, Some((v, h)))
+            let (vc, hc) = (v.changes(), h.changes());
+            let vertical = refine_changes(
+                &grid.strengths,
+                v.flag(0),
+                &vc,
+                |k| v.value(k),
+                tol,
+                |x| pc.vertical_margin(&soil_at(s, x)),
+            );
+            let horizontal = refine_changes(
+                &grid.strengths,
+                h.flag(0),
+                &hc,
+                |k| h.value(k),
+                tol,
+                |x| pc.margins(&soil_at(s, x)).horizontal_kn,
+            );
+            let mobile = intersect(&vertical, &horizontal);
+            let bounds = GridBoundaries {
+                vertical: vc,
+                horizontal: hc,
+                vertical_flags: v,
+                horizontal_flags: h,
+            };
+            return (
+                PitchSlice {
+                    vertical,
+                    horizontal,
+                    mobile,
+                },
+                bounds,
+            );
         }
     };
     let mobile = intersect(&vertical, &horizontal);
-    let (vertical_flags, horizontal_flags) = lazy.unwrap_or_default();
     let bounds = GridBoundaries {
         vertical: changes(&v),
         horizontal: changes(&h),
-        vertical_flags,
-        horizontal_flags,
+        ..GridBoundaries::default()
     };
     (
         PitchSlice {
@@ -372,10 +429,11 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
     let tol = o.tolerance;
     let none = GridBoundaries::default();
     let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
+    let mut scratch = traced::Scratch::default();
     let cases: Vec<PitchCase> = pitch.iter().map(|&p| PitchCase::new(s, p)).collect();
     for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
-        let (sl, b) = slice_in(pc, &grid, tol, method, hints);
+        let (sl, b) = slice_in(pc, &grid, tol, method, hints, &mut scratch);
         slices.push(sl);
         bounds.push(b);
     }
@@ -393,7 +451,7 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
             }
             let before = if k > 0 { &bounds[k - 1] } else { &none };
             let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
-            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints);
+            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints, &mut scratch);
             slices[k] = sl;
             bounds[k] = b;
         }
@@ -427,25 +485,47 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
 
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
     // Between grid pitches k and j the traced slice starts from both of their boundaries.
-    let any = |p: f64, k: usize, j: usize| match method {
+    let mut any = |p: f64, k: usize, j: usize| match method {
         Method::GridScan => any_mobile(s, p, &grid, tol),
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
             let pc = PitchCase::new(s, p);
-            // As the grid scan's `any_mobile`: a mobile grid point answers at once; here the
-            // points beside the neighbouring pitches' boundaries, where a vanishing region
-            // is traced. Indices off the grid are skipped by `get`.
-            let near = hints
-                .horizontal
-                .iter()
-                .chain(&hints.vertical)
-                .flat_map(|&i| [i.saturating_sub(1), i]);
+            // As the grid scan's `any_mobile`: a mobile grid point answers at once; here first
+            // the grid point nearest the middle of each of the neighbouring pitches' mobile
+            // intervals (where a shrinking region lasts longest), then the points beside their
+            // boundaries, where a vanishing region is traced. Indices off the grid are skipped
+            // by `get`.
+            let middle = |iv: &[f64; 2]| {
+                let x = 0.5 * (iv[0] + iv[1]);
+                let i = grid.strengths.partition_point(|&g| g < x);
+                match (
+                    i.checked_sub(1).and_then(|h| grid.strengths.get(h)),
+                    grid.strengths.get(i),
+                ) {
+                    (Some(&a), Some(&b)) if x - a < b - x => i - 1,
+                    _ => i,
+                }
+            };
+            let middles = [k, j]
+                .into_iter()
+                .filter_map(|q| slices.get(q))
+                .flat_map(|sl| sl.mobile.iter().map(middle));
+            let near = middles.chain(
+                hints
+                    .horizontal
+                    .iter()
+                    .chain(&hints.vertical)
+                    .flat_map(|&i| [i.saturating_sub(1), i]),
+            );
             let hit = !pc.tipping
                 && near.filter_map(|i| grid.soils.get(i)).any(|soil| {
                     let m = pc.margins(soil);
                     m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
                 });
-            hit || !slice_in(&pc, &grid, tol, method, &hints).0.mobile.is_empty()
+            hit || !slice_in(&pc, &grid, tol, method, &hints, &mut scratch)
+                .0
+                .mobile
+                .is_empty()
         }
     };
     let pitch_tol = 0.05;
@@ -537,4 +617,46 @@ pub fn check(
     }
     let pc = PitchCase::new(s, pitch_deg);
     Ok(pc.explain(&SoilState::new(s, strength)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::stability::counts as sc;
+    use crate::presets;
+
+    /// (pitch cases, full margins, vertical margins, traction knots, off-grid soil states) of
+    /// one envelope by `method`.
+    fn evaluations(s: &Scenario, method: Method) -> [usize; 5] {
+        let before = sc::read();
+        let off = counts::OFF_GRID_SOILS.with(std::cell::Cell::get);
+        envelope_by(s, &EnvelopeOptions::default(), method).expect("a valid preset");
+        let after = sc::read();
+        let off = counts::OFF_GRID_SOILS.with(std::cell::Cell::get) - off;
+        [
+            after[0] - before[0],
+            after[1] - before[1],
+            after[2] - before[2],
+            after[3] - before[3],
+            off,
+        ]
+    }
+
+    #[test]
+    fn evaluation_counts() {
+        // What the traced envelope saves, counted (not timed): full margin evaluations at most
+        // a quarter of the grid scan's (measured: cohesive 2125 of 10575, granular 1310 of
+        // 8994), no more pitch cases or off-grid soil states. `--nocapture` prints them.
+        for p in presets::all() {
+            let s = p.scenario();
+            let g = evaluations(&s, Method::GridScan);
+            let t = evaluations(&s, Method::Traced);
+            println!(
+                "{}: grid scan {g:?}, traced {t:?} (pitch cases, margins, vertical, knots, off-grid soils)",
+                p.id
+            );
+            assert!(4 * t[1] <= g[1], "{}: margins {} vs {}", p.id, t[1], g[1]);
+            assert!(t[0] <= g[0] && t[4] <= g[4], "{}: {t:?} vs {g:?}", p.id);
+        }
+    }
 }

@@ -117,9 +117,34 @@ pub fn residual_element(s: &Scenario, element_length_m: f64, n: usize) -> usize 
     }
 }
 
+/// Evaluation counters for the envelope's tests (how many margins of each kind an envelope
+/// evaluates); per thread, so parallel tests do not mix.
+#[cfg(test)]
+pub(crate) mod counts {
+    use std::cell::Cell;
+
+    thread_local! {
+        pub static PITCH_CASES: Cell<usize> = const { Cell::new(0) };
+        pub static MARGINS: Cell<usize> = const { Cell::new(0) };
+        pub static VERTICAL: Cell<usize> = const { Cell::new(0) };
+        pub static KNOTS: Cell<usize> = const { Cell::new(0) };
+    }
+
+    pub fn bump(c: &'static std::thread::LocalKey<Cell<usize>>) {
+        c.with(|c| c.set(c.get() + 1));
+    }
+
+    /// (pitch cases, full margins, vertical margins, traction knots) so far on this thread.
+    pub fn read() -> [usize; 4] {
+        [&PITCH_CASES, &MARGINS, &VERTICAL, &KNOTS].map(|c| c.with(Cell::get))
+    }
+}
+
 impl<'a> PitchCase<'a> {
     /// Loads, effective areas and element forces at `pitch_deg`.
     pub fn new(s: &'a Scenario, pitch_deg: f64) -> PitchCase<'a> {
+        #[cfg(test)]
+        counts::bump(&counts::PITCH_CASES);
         let t = &s.tracks;
         let loads = Loads::new(s, pitch_deg);
         let n = element_count(t.track_length_m, t.element_length_m);
@@ -160,12 +185,20 @@ impl<'a> PitchCase<'a> {
                 elements,
             }
         };
-        let tracks = [track(&loads.tracks[0]), track(&loads.tracks[1])];
+        // Both tracks carry the same load (level, no side loads): the same elements, built once.
+        let symmetric = loads.tracks[0] == loads.tracks[1];
+        let port = track(&loads.tracks[0]);
+        let starboard = if symmetric {
+            port.clone()
+        } else {
+            track(&loads.tracks[1])
+        };
+        let tracks = [port, starboard];
         PitchCase {
             scenario: s,
             pitch_deg,
             residual_element: residual_element(s, le, n),
-            symmetric: loads.tracks[0] == loads.tracks[1],
+            symmetric,
             loads,
             tracks,
             geometry,
@@ -187,12 +220,18 @@ impl<'a> PitchCase<'a> {
     /// and for a flat belt. The envelope probes these points so that a narrow mobile pocket
     /// beside a jump is found.
     pub fn traction_knots(&self) -> Vec<f64> {
+        self.traction_knots_with(&SoilState::new(self.scenario, 1.0))
+    }
+
+    /// [`PitchCase::traction_knots`] with the soil state at Su = 1 built once by the caller
+    /// (Nc·Sc and γ'·Nq·Sq do not depend on Su at φ = 0, so they are read off it).
+    pub fn traction_knots_with(&self, unit: &SoilState) -> Vec<f64> {
+        #[cfg(test)]
+        counts::bump(&counts::KNOTS);
         let s = self.scenario;
         if s.soil.kind != SoilKind::Cohesive || self.geometry.is_flat() || self.tipping {
             return Vec::new();
         }
-        // Nc·Sc and γ'·Nq·Sq do not depend on Su at φ = 0: read them off the state at Su = 1.
-        let unit = SoilState::new(s, 1.0);
         let nc_sc = unit.strip_capacity0_kpa;
         let per_m = unit.strip_capacity_per_m;
         if nc_sc <= 0.0 {
@@ -233,6 +272,8 @@ impl<'a> PitchCase<'a> {
 
     /// The two margins and the failure mode at one soil strength.
     pub fn margins(&self, soil: &SoilState) -> Margins {
+        #[cfg(test)]
+        counts::bump(&counts::MARGINS);
         if self.tipping {
             return self.tipping_margins();
         }
@@ -271,6 +312,8 @@ impl<'a> PitchCase<'a> {
     /// The vertical margin alone (no traction): what the vertical limit's root refinement needs.
     /// Equal to `margins(soil).vertical_kn`.
     pub fn vertical_margin(&self, soil: &SoilState) -> f64 {
+        #[cfg(test)]
+        counts::bump(&counts::VERTICAL);
         if self.tipping {
             return self.tipping_margins().vertical_kn;
         }
@@ -730,6 +773,30 @@ mod tests {
             let r = t.resistance_total_kn;
             assert!(r > 0.0);
             assert!((t.horizontal_margin_kn - (t.traction_kn - r - op.abs())).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn each_track_has_the_elements_of_its_own_load() {
+        // Symmetric (built once) and asymmetric (roll) cases: every element of both tracks is
+        // the integral of its own track's line load (Table 4.1) over the element.
+        let s = presets::cohesive();
+        let mut r = s.clone();
+        r.environment.roll_deg = 5.0;
+        for (sc, symmetric) in [(&s, true), (&r, false)] {
+            let pc = PitchCase::new(sc, 3.0);
+            assert_eq!(pc.symmetric, symmetric);
+            let l = sc.tracks.track_length_m;
+            for tc in &pc.tracks {
+                let line = LineLoad::new(tc.load.normal_kn, tc.load.ecc_along_m, l);
+                let le = pc.geometry.length_m;
+                for (j, e) in tc.elements.iter().enumerate() {
+                    let hi = 0.5 * l - j as f64 * le;
+                    assert_eq!(e.normal_kn, line.integral(hi - le, hi));
+                    assert_eq!(e.contact, line.contact_fraction(hi - le, hi));
+                }
+            }
+            assert_eq!(pc.tracks[0].load == pc.tracks[1].load, symmetric);
         }
     }
 
