@@ -340,10 +340,7 @@ pub fn draw_layers<DB: DrawingBackend>(
     let mut rows: Vec<Vec<(f64, usize)>> = vec![Vec::new()];
     let mut x = 10.0 * k;
     for (i, e) in legend.iter().enumerate() {
-        let tw = root
-            .estimate_text_size(e.0, &label_font.clone().into())
-            .map(|(w, _)| w as f64)
-            .unwrap_or(8.0 * k * e.0.len() as f64);
+        let tw = legend_width(root, e.0, &label_font).unwrap_or(8.0 * k * e.0.len() as f64);
         let ew = sw + gap + tw + spacing;
         if x + ew > w as f64 - 10.0 * k && rows.last().is_some_and(|r| !r.is_empty()) {
             rows.push(Vec::new());
@@ -399,6 +396,44 @@ pub fn draw_layers<DB: DrawingBackend>(
 }
 
 type LegendEntry = (&'static str, RGBAColor, bool, bool);
+
+thread_local! {
+    /// Legend labels' widths [px] by backend, label and font size, measured once: the
+    /// dynamic layer needs the legend's height on every frame, and in a browser plotters
+    /// measures text in the DOM (a span and a forced layout per label, tests/e2e/profile.mjs).
+    static LEGEND_WIDTHS: std::cell::RefCell<Vec<(&'static str, &'static str, u64, f64)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The width of a legend label in `font` on this backend [px] (memoised, see
+/// `LEGEND_WIDTHS`).
+fn legend_width<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    label: &'static str,
+    font: &FontDesc<'_>,
+) -> Option<f64> {
+    let backend = std::any::type_name::<DB>();
+    let size = font.get_size().to_bits();
+    let known = LEGEND_WIDTHS.with(|c| {
+        c.borrow()
+            .iter()
+            .find(|(b, l, s, _)| *b == backend && *l == label && *s == size)
+            .map(|e| e.3)
+    });
+    if known.is_some() {
+        return known;
+    }
+    let w = root.estimate_text_size(label, &font.clone().into()).ok()?.0 as f64;
+    LEGEND_WIDTHS.with(|c| {
+        let mut c = c.borrow_mut();
+        // Bounded: a handful of labels × two font sizes × the backends in use.
+        if c.len() > 64 {
+            c.clear();
+        }
+        c.push((backend, label, size, w));
+    });
+    Some(w)
+}
 
 /// The title and the legend rows in the strip above the plot.
 #[allow(clippy::too_many_arguments)]

@@ -1,7 +1,7 @@
 //! The envelope chart on a canvas (plotters-canvas), sharp on high-DPI screens and as wide as
 //! its box; hovering names the point, clicking explains it.
 
-use crate::app::{io, AppState};
+use crate::app::{io, observe, AppState};
 use crate::chart::{self, ChartExtras, Layers, StaticKey};
 use crate::model::shear::SoilState;
 use crate::model::stability::{Failure, PitchCase};
@@ -9,19 +9,6 @@ use leptos::prelude::*;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
 use std::cell::RefCell;
-
-/// Size the canvas's backing store to its CSS box × device pixel ratio.
-pub fn fit(canvas: &web_sys::HtmlCanvasElement, dpr: f64) -> (u32, u32) {
-    let w = (f64::from(canvas.client_width().max(1)) * dpr).round() as u32;
-    let h = (f64::from(canvas.client_height().max(1)) * dpr).round() as u32;
-    if canvas.width() != w {
-        canvas.set_width(w);
-    }
-    if canvas.height() != h {
-        canvas.set_height(h);
-    }
-    (w, h)
-}
 
 thread_local! {
     /// The static layer last drawn: on which canvas, and for what.
@@ -47,8 +34,9 @@ pub fn draw(state: AppState) -> Drawn {
     ) else {
         return drawn;
     };
-    let (w, h) = fit(&fg, dpr);
-    fit(&bg, dpr);
+    // Sizes from the observer (observe.rs): no layout is forced here.
+    let (w, h) = observe::fit(&fg, dpr, move || state.schedule(false));
+    observe::fit(&bg, dpr, move || state.schedule(false));
     let base = state.baseline.get_untracked();
     let marker = state.selected.get_untracked().map(|r| (r.pitch_deg, r.strength));
     let extras = ChartExtras {

@@ -2,8 +2,7 @@
 //! drawn to scale from its breakdown at every frame's work, and the pitch sweep that moves the
 //! point along the pitch axis for demos (Play / Pause, or the keyboard on the side view).
 
-use crate::app::chart_view::fit;
-use crate::app::{io, AppState};
+use crate::app::{io, observe, AppState};
 use crate::chart::{self, front::FrontScene, side::SideScene};
 use crate::scenario::Scenario;
 use leptos::prelude::*;
@@ -32,33 +31,37 @@ pub fn draw(state: AppState, s: &Scenario) {
     let dpr = io::device_pixel_ratio();
     if let Some(canvas) = state.side_canvas.get_untracked() {
         if let Some(scene) = SideScene::new(s, &report) {
-            on_canvas(&canvas, dpr, |root| chart::side::draw(root, &scene, dpr));
+            on_canvas(state, &canvas, dpr, |root| chart::side::draw(root, &scene, dpr));
         }
     }
     if let Some(canvas) = state.front_canvas.get_untracked() {
         let scene = FrontScene::new(s, &report);
-        on_canvas(&canvas, dpr, |root| chart::front::draw(root, &scene, dpr));
+        on_canvas(state, &canvas, dpr, |root| chart::front::draw(root, &scene, dpr));
     }
     if let Some(canvas) = state.element_canvas.get_untracked() {
-        // Only when the breakdown is open: a closed panel's canvas has no size.
-        if canvas.client_width() > 0 {
+        // Only when the breakdown is open (a closed panel's canvas has no size) and the chart
+        // is on screen: it is not printed, and it is drawn as it comes into view. Its axis
+        // labels are measured in the DOM by plotters (a forced layout each), so drawing it
+        // unseen cost several layouts per slider step.
+        if observe::on_screen(&canvas) {
             if let Some(t) = report.breakdown.governing_track() {
                 let h = report.breakdown.grouser_height_m;
-                on_canvas(&canvas, dpr, |root| chart::draw_elements(root, t, h, dpr));
+                on_canvas(state, &canvas, dpr, |root| chart::draw_elements(root, t, h, dpr));
             }
         }
     }
 }
 
 fn on_canvas(
+    state: AppState,
     canvas: &web_sys::HtmlCanvasElement,
     dpr: f64,
     f: impl FnOnce(&DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<(), String>,
 ) {
-    if canvas.client_width() == 0 {
+    if observe::css_size(canvas, move || state.schedule(false)).0 == 0 {
         return;
     }
-    fit(canvas, dpr);
+    observe::fit(canvas, dpr, move || state.schedule(false));
     if let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) {
         let root = backend.into_drawing_area();
         // A drawing error leaves the view as it was; the chart above reports its own errors.

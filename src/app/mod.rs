@@ -9,6 +9,7 @@ mod figures;
 mod io;
 mod machine;
 mod machine_note;
+mod observe;
 mod print;
 pub mod route_view;
 mod share_bar;

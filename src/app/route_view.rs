@@ -12,8 +12,7 @@
 //! with the newest inputs, so states in between are dropped, never queued. Each finished
 //! assessment's timing goes on `window.__mobilityRouteTimings`.
 
-use crate::app::chart_view::fit;
-use crate::app::{io, AppState};
+use crate::app::{io, observe, AppState};
 use crate::route::chart::{self as strip, station_at, StripExtras, StripGeometry};
 use crate::route::stations::StationPoint;
 use crate::route::{self, summary, verdicts, Assessment, Direction, Route, RouteOptions, Station, Verdict};
@@ -328,11 +327,11 @@ pub fn draw(rs: RouteState) {
     let (Some(canvas), Some(Some(a))) = (rs.canvas.get_untracked(), rs.assessed.try_get_untracked()) else {
         return;
     };
-    if canvas.client_width() == 0 {
+    if observe::css_size(&canvas, move || draw(rs)).0 == 0 {
         return;
     }
     let dpr = io::device_pixel_ratio();
-    fit(&canvas, dpr);
+    observe::fit(&canvas, dpr, move || draw(rs));
     let el: &web_sys::HtmlCanvasElement = &canvas;
     let extras = StripExtras {
         scale: dpr,

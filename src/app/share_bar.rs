@@ -7,8 +7,11 @@ use wasm_bindgen::JsCast;
 
 #[component]
 pub fn ShareBar(state: AppState) -> impl IntoView {
+    // The link is the case as last written into the URL (once the inputs rest, state.rs): a
+    // long text that would otherwise be formatted and laid out again at every slider step.
     let link = move || {
-        let s = state.scenario.get();
+        state.url_written.track();
+        let s = state.scenario.get_untracked();
         let base = web_sys::window()
             .and_then(|w| w.location().href().ok())
             .map(|h| h.split('#').next().unwrap_or_default().to_string())

@@ -44,6 +44,9 @@ pub struct AppState {
     pub geometry: RwSignal<Option<ChartGeometry>>,
     /// Frames drawn so far (tests wait on it).
     pub frames: RwSignal<u64>,
+    /// Bumped each time the scenario is written into the URL (once the inputs rest): the
+    /// share bar's link follows it rather than every slider step.
+    pub url_written: RwSignal<u64>,
     /// The chart's dynamic layer (curves, shading, marker) …
     pub canvas: NodeRef<leptos::html::Canvas>,
     /// … over its static layer (axes, grid, labels, legend).
@@ -99,6 +102,7 @@ impl AppState {
             playing: RwSignal::new(false),
             geometry: RwSignal::new(None),
             frames: RwSignal::new(0),
+            url_written: RwSignal::new(0),
             canvas: NodeRef::new(),
             canvas_static: NodeRef::new(),
             element_canvas: NodeRef::new(),
@@ -219,6 +223,7 @@ impl AppState {
                     if let Some(s) = self.scenario.try_get_untracked() {
                         if s.validate().is_ok() {
                             io::set_location_hash(&share::to_fragment(&s));
+                            self.url_written.update(|n| *n += 1);
                         }
                     }
                 }

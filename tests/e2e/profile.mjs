@@ -1,0 +1,164 @@
+// Where the main thread's time goes per slider update: one drag of the e2e's kind (a keyboard
+// step of a slider, waited for until drawn, then the next animation frame), under a Chrome
+// trace (devtools.timeline, blink, v8). Sums the renderer main thread's events by name as self
+// time (an event's duration less its children's) per update, beside Chrome's TaskDuration over
+// the same drag, and lists the layouts and style recalculations forced from script (inside a
+// FunctionCall / event dispatch rather than the frame's own lifecycle update).
+//
+// Writes only under target/e2e/ (profile-<case>.json: the summary; trace-<case>.json: the raw
+// trace, to open in DevTools' Performance panel). Measures, never asserts.
+//
+// Usage: node tests/e2e/profile.mjs [dist-dir] [--case base|asym|both] [--updates N]
+
+import { serve, launch } from './harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+const args = process.argv.slice(2);
+const opt = (name, dflt) => { const i = args.indexOf(name); return i >= 0 && args[i + 1] ? args[i + 1] : dflt; };
+const positional = args.filter((a, i) => !a.startsWith('--') && !(i > 0 && args[i - 1].startsWith('--')));
+const dist = path.resolve(positional[0] || path.join(root, 'dist'));
+const which = opt('--case', 'both');
+const updates = Number(opt('--updates', '40'));
+// --no-trace: only Chrome's TaskDuration per update (median, p95), as the e2e takes it.
+const trace = !args.includes('--no-trace');
+const outDir = path.join(root, 'target', 'e2e');
+fs.mkdirSync(outDir, { recursive: true });
+
+const categories = ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'blink', 'v8', 'toplevel',
+  'disabled-by-default-devtools.timeline.frame', 'blink.user_timing',
+  // The script stack of each forced layout, and what invalidated style and layout.
+  ...(args.includes('--stacks') ? ['disabled-by-default-devtools.timeline.stack', 'disabled-by-default-devtools.timeline.invalidationTracking'] : [])];
+
+const { server, base } = await serve(dist);
+const browser = await launch(process.env.CHROMIUM || '/usr/bin/chromium');
+
+const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).length);
+const nextFrame = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+/// Self time per event name on the renderer main thread, and forced layouts.
+function analyse(trace) {
+  const events = trace.traceEvents || trace;
+  const main = events.find((e) => e.ph === 'M' && e.name === 'thread_name' && e.args && e.args.name === 'CrRendererMain'
+    && events.some((x) => x.pid === e.pid && x.name === 'FunctionCall'));
+  if (!main) return null;
+  const mine = events.filter((e) => e.pid === main.pid && e.tid === main.tid);
+  // Complete events, and B/E pairs turned into complete ones.
+  const spans = [];
+  const open = [];
+  for (const e of mine) {
+    if (e.ph === 'X' && typeof e.dur === 'number') spans.push({ name: e.name, ts: e.ts, end: e.ts + e.dur, args: e.args });
+    else if (e.ph === 'B') open.push(e);
+    else if (e.ph === 'E') {
+      for (let i = open.length - 1; i >= 0; i -= 1) {
+        if (open[i].name === e.name || !e.name) { spans.push({ name: open[i].name, ts: open[i].ts, end: e.ts, args: open[i].args }); open.splice(i, 1); break; }
+      }
+    }
+  }
+  spans.sort((a, b) => a.ts - b.ts || b.end - a.end);
+  const self = new Map();
+  const forced = new Map();
+  const stack = [];
+  let top = 0;
+  const js = new Set(['FunctionCall', 'EventDispatch', 'v8.callFunction', 'TimerFire', 'FireAnimationFrame', 'v8.run', 'EvaluateScript']);
+  const layoutish = new Set(['Layout', 'UpdateLayoutTree', 'RecalculateStyles', 'UpdateLayerTree', 'PrePaint', 'Paint']);
+  const close = (until) => {
+    while (stack.length && stack[stack.length - 1].end <= until) {
+      const s = stack.pop();
+      const d = s.end - s.ts - s.childTime;
+      self.set(s.name, (self.get(s.name) || 0) + d);
+    }
+  };
+  for (const s of spans) {
+    close(s.ts);
+    s.childTime = 0;
+    if (stack.length) stack[stack.length - 1].childTime += Math.min(s.end, stack[stack.length - 1].end) - s.ts;
+    else if (s.name === 'RunTask' || s.name === 'ThreadControllerImpl::RunTask') top += s.end - s.ts;
+    if (layoutish.has(s.name)) {
+      const inJs = stack.find((p) => js.has(p.name));
+      if (inJs) {
+        const k = `${s.name} inside ${inJs.name}`;
+        const f = forced.get(k) || { count: 0, ms: 0 };
+        f.count += 1; f.ms += (s.end - s.ts) / 1000;
+        forced.set(k, f);
+      }
+    }
+    stack.push(s);
+  }
+  close(Infinity);
+  const rows = [...self.entries()].map(([name, us]) => ({ name, ms: us / 1000 })).sort((a, b) => b.ms - a.ms);
+  return { rows, forced: Object.fromEntries(forced), topLevelTasksMs: top / 1000 };
+}
+
+async function profile(name, setup, key, steps) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  await page.goto(base);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+  await setup(page);
+  await nextFrame(page);
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
+  const taskDuration = async () => {
+    const { metrics } = await cdp.send('Performance.getMetrics');
+    return (metrics.find((m) => m.name === 'TaskDuration') || { value: 0 }).value * 1000;
+  };
+  await page.focus(`#sl-${key}`);
+  if (trace) await browser.startTracing(page, { categories });
+  let busy = 0;
+  const busyEach = [];
+  for (const arrow of steps) {
+    const n = await frames(page);
+    const b0 = await taskDuration();
+    await page.keyboard.press(arrow);
+    await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
+    await nextFrame(page);
+    const b1 = await taskDuration();
+    busy += b1 - b0;
+    busyEach.push(b1 - b0);
+  }
+  const n = steps.length;
+  const sorted = [...busyEach].sort((x, y) => x - y);
+  if (!trace) {
+    await context.close();
+    const q = (p) => sorted[Math.min(n - 1, Math.max(0, Math.ceil(p * n) - 1))];
+    console.log(`${name}: ${n} updates, TaskDuration per update median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (${path.basename(path.dirname(dist))}/${path.basename(dist)})`);
+    return;
+  }
+  const buf = await browser.stopTracing();
+  await context.close();
+  const a = analyse(JSON.parse(buf.toString('utf8')));
+  fs.writeFileSync(path.join(outDir, `trace-${name}.json`), buf);
+  const summary = {
+    case: name, updates: n,
+    taskDurationPerUpdateMs: busy / n,
+    taskDurationMedianMs: sorted[Math.floor(n / 2)],
+    topLevelTasksPerUpdateMs: a ? a.topLevelTasksMs / n : null,
+    selfPerUpdateMs: a ? a.rows.filter((r) => r.ms / n >= 0.02).map((r) => ({ name: r.name, ms: +(r.ms / n).toFixed(3) })) : null,
+    forcedPerUpdate: a ? Object.fromEntries(Object.entries(a.forced).map(([k, v]) => [k, { count: +(v.count / n).toFixed(2), ms: +(v.ms / n).toFixed(3) }])) : null,
+  };
+  fs.writeFileSync(path.join(outDir, `profile-${name}.json`), JSON.stringify(summary, null, 1));
+  console.log(`\n== ${name}: ${n} updates; TaskDuration per update mean ${summary.taskDurationPerUpdateMs.toFixed(2)} ms, median ${summary.taskDurationMedianMs.toFixed(2)} ms (tracing on adds its own cost); top-level tasks traced ${summary.topLevelTasksPerUpdateMs?.toFixed(2)} ms`);
+  for (const r of (summary.selfPerUpdateMs || []).slice(0, 30)) console.log(`  ${r.ms.toFixed(3).padStart(7)} ms  ${r.name}`);
+  console.log('  forced from script (per update):', JSON.stringify(summary.forcedPerUpdate));
+}
+
+// As the e2e: the current 0 … 3 m/s and back; roll 10° ± 5° (the slider stays in its range).
+const upDown = (k) => [...Array(k).fill('ArrowRight'), ...Array(k).fill('ArrowLeft')];
+try {
+  if (which === 'base' || which === 'both') {
+    await profile('base', async () => {}, 'current_speed_ms', upDown(Math.ceil(updates / 2)));
+  }
+  if (which === 'asym' || which === 'both') {
+    await profile('asym', async (page) => {
+      await page.click('#more-sliders > summary');
+      for (const [id, v] of [['#in-roll_deg', '10'], ['#in-current_speed_ms', '1'], ['#in-current_angle_deg', '90']]) await page.fill(id, v);
+    }, 'roll_deg', Array.from({ length: Math.ceil(updates / 20) }, () => upDown(10)).flat());
+  }
+} finally {
+  await browser.close();
+  server.close();
+}
