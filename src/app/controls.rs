@@ -53,7 +53,10 @@ pub fn NumberInput(state: AppState, key: &'static str, #[prop(optional)] compact
     });
     let id = format!("in-{key}");
     let err_id = format!("err-{key}");
-    let shown = move || typed.get().unwrap_or_else(|| fmt_num((f.get)(&state.scenario.get())));
+    // This field's value and messages as memos: a slider step changes one field, and only
+    // the boxes of that field are written again (the page has some 50 of them).
+    let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
+    let shown = move || typed.get().unwrap_or_else(|| fmt_num(value.get()));
     let on_input = move |ev: web_sys::Event| {
         AppState::note_input(ev.time_stamp());
         let raw = event_target_value(&ev);
@@ -68,18 +71,19 @@ pub fn NumberInput(state: AppState, key: &'static str, #[prop(optional)] compact
             }
         }
     };
-    let messages = move || {
+    let messages = Memo::new(move |_| {
         let mut m: Vec<String> = error.get().into_iter().collect();
         m.extend(field_problems(state, key));
         m
-    };
+    });
+    let invalid = Memo::new(move |_| messages.with(|m| !m.is_empty()));
     let label = if compact {
         None
     } else {
         Some(view! { <label for=id.clone()>{f.label}<span class="unit">{format!(" [{}]", f.unit)}</span></label> })
     };
     view! {
-        <div class="field" class:invalid=move || !messages().is_empty()>
+        <div class="field" class:invalid=move || invalid.get()>
             {label}
             <input
                 type="text"
@@ -87,14 +91,14 @@ pub fn NumberInput(state: AppState, key: &'static str, #[prop(optional)] compact
                 id=id.clone()
                 aria-label=format!("{} [{}]", f.label, f.unit)
                 aria-describedby=err_id.clone()
-                aria-invalid=move || if messages().is_empty() { "false" } else { "true" }
+                aria-invalid=move || if invalid.get() { "true" } else { "false" }
                 title=format!("{} — allowed {}", f.help, f.range_text())
                 prop:value=shown
                 on:change=on_input
                 on:input=on_input
             />
             <span class="range">{f.range_text()}</span>
-            <span class="error" id=err_id role="alert">{move || messages().join("; ")}</span>
+            <span class="error" id=err_id role="alert">{move || messages.with(|m| m.join("; "))}</span>
         </div>
     }
 }
@@ -112,15 +116,16 @@ pub fn Slider(
 ) -> impl IntoView {
     let f = spec(key);
     let id = format!("sl-{key}");
-    let disabled = move || clay_only && state.scenario.with(|s| s.soil.kind == SoilKind::Granular);
-    let value = move || (f.get)(&state.scenario.get());
+    let disabled = Memo::new(move |_| clay_only && state.scenario.with(|s| s.soil.kind == SoilKind::Granular));
+    // Only this slider's own value: the other sliders are not touched by its steps.
+    let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
     let on_input = move |ev: web_sys::Event| {
         AppState::note_input(ev.time_stamp());
         // A range input only yields values in its own range, which lies inside the field's.
         let _ = apply(state, f, &event_target_value(&ev));
     };
     view! {
-        <div class="slider" class:disabled=disabled>
+        <div class="slider" class:disabled=move || disabled.get()>
             <label for=id.clone() title=f.help>
                 {f.label}
                 {if clay_only { " (clay)" } else { "" }}
@@ -132,9 +137,9 @@ pub fn Slider(
                     min=min
                     max=max
                     step=step
-                    disabled=disabled
-                    aria-valuetext=move || format!("{} {}", fmt_num(value()), f.unit)
-                    prop:value=move || value().to_string()
+                    disabled=move || disabled.get()
+                    aria-valuetext=move || format!("{} {}", fmt_num(value.get()), f.unit)
+                    prop:value=move || value.get().to_string()
                     on:input=on_input
                 />
                 <NumberInput state=state key=key compact=true/>

@@ -54,10 +54,12 @@ pub fn InputsTable(state: AppState) -> impl IntoView {
                     {FIELDS
                         .iter()
                         .map(|f| {
+                            // A memo per input: a slider step formats only the row that changed.
+                            let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
                             view! {
                                 <tr data-key=f.key>
                                     <th scope="row">{f.label}</th>
-                                    <td class="num">{move || fmt_num(state.scenario.with(|s| (f.get)(s)))}</td>
+                                    <td class="num">{move || fmt_num(value.get())}</td>
                                     <td class="unit">{if f.unit == "-" { "" } else { f.unit }}</td>
                                 </tr>
                             }

@@ -172,7 +172,10 @@ impl AppState {
             match crate::envelope(&s) {
                 Ok(env) => {
                     self.envelope.set(Some(Arc::new(env)));
-                    self.problems.set(Vec::new());
+                    // Set only when there were problems: every field's mark subscribes to them.
+                    if self.problems.with_untracked(|p| !p.is_empty()) {
+                        self.problems.set(Vec::new());
+                    }
                     self.write_url_later();
                     computed = true;
                 }

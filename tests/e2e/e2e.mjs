@@ -13,7 +13,7 @@
 //
 // Usage: node tests/e2e/e2e.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch } from './harness.mjs';
+import { tally, serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
@@ -284,22 +284,22 @@ try {
   // --- Speed: slider updates, each waited for; the app's timing beside Chrome's ---
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
-  const taskDuration = async () => {
-    const { metrics } = await cdp.send('Performance.getMetrics');
-    return (metrics.find((m) => m.name === 'TaskDuration') || { value: 0 }).value * 1000;
-  };
   async function timeUpdates(key, steps) {
     const out = [];
     await page.focus(`#sl-${key}`);
     for (const arrow of steps) {
       const n = await frames(page);
-      const busy0 = await taskDuration();
+      const m0 = await taskMetrics(cdp);
       await page.keyboard.press(arrow);
-      await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
-      await nextFrame(page);
-      const busy1 = await taskDuration();
+      await page.evaluate(drawnThenFrame, n);
+      const m1 = await taskMetrics(cdp);
       const t = await page.evaluate((k) => window.__mobilityTimings[k], n);
-      if (t && t.total !== null) out.push({ ...t, busy: busy1 - busy0 });
+      // "busy" leaves out the DevTools commands: they are this test reading the page, not the
+      // update (a user's browser runs none). The key press itself is an input event, not a
+      // command, and stays in. `taskDuration` keeps the raw difference.
+      const taskDuration = m1.task - m0.task;
+      const devtools = m1.devtools - m0.devtools;
+      if (t && t.total !== null) out.push({ ...t, busy: taskDuration - devtools, taskDuration, devtools });
     }
     return out;
   }
@@ -373,7 +373,9 @@ try {
 
 | Per slider update | Median | 95th percentile | Goal |
 |---|---:|---:|---|
-${r('Main-thread busy (Chrome TaskDuration)', 'busy', `95th percentile < 16 ms: ${busy.p95 < 16 ? 'met' : '**not met**'}`)}
+${r('Main-thread busy (Chrome TaskDuration less the test\'s DevTools commands)', 'busy', `95th percentile < 16 ms: ${busy.p95 < 16 ? 'met' : '**not met**'}`)}
+${r('Chrome TaskDuration as counted (with the test\'s commands)', 'taskDuration')}
+${r('Of it, the test\'s DevTools commands', 'devtools')}
 ${r('Input to drawn (the app)', 'total')}
 ${r('Compute (envelope and point)', 'compute')}
 ${r('Draw: envelope chart (dynamic layer)', 'draw')}
@@ -388,7 +390,10 @@ Measured by the end-to-end test (\`node tests/e2e/e2e.mjs dist --docs\`, run by
 (1280×800, device pixel ratio 1), ${new Date().toISOString().slice(0, 10)}, on ${machine}.
 Each update is one keyboard step of a slider, waited for. "Main-thread busy" is Chrome's own
 task accounting (CDP \`Performance.getMetrics\` TaskDuration, the difference across the
-update and the next animation frame): compute, draw, DOM, style, layout and paint. "Input to
+update and the next animation frame): compute, draw, DOM, style, layout and paint, less
+DevToolsCommandDuration over the same span — the test's own protocol calls into the page
+(reading the metrics, waiting for the drawing), which a user's browser does not run; the raw
+TaskDuration is the row below it. "Input to
 drawn" runs from the input event's time stamp to the end of drawing, in the app. The chart's
 static layer (axes, grid, labels, legend) is drawn once per size or soil change; each update
 redraws only the curves, the shading and the marker, and the side and front views. The
@@ -415,8 +420,8 @@ First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${first
     fs.copyFileSync(path.join(outDir, 'screenshot.png'), path.join(root, 'docs', 'screenshot.png'));
   }
   for (const [title, ts] of cases) {
-    const b = stat(ts, 'busy'); const t = stat(ts, 'total'); const v = stat(ts, 'views');
-    console.log(`${title}: busy median ${ms(b.median)}, p95 ${ms(b.p95)}; input→drawn median ${ms(t.median)}, p95 ${ms(t.p95)}; views p95 ${ms(v.p95)}`);
+    const b = stat(ts, 'busy'); const t = stat(ts, 'total'); const v = stat(ts, 'views'); const raw = stat(ts, 'taskDuration');
+    console.log(`${title}: busy median ${ms(b.median)}, p95 ${ms(b.p95)} (raw TaskDuration ${ms(raw.median)}, ${ms(raw.p95)}); input→drawn median ${ms(t.median)}, p95 ${ms(t.p95)}; views p95 ${ms(v.p95)}`);
   }
   console.log(`wasm ${kb(raw)} raw, ${kb(gz)} gzip; first chart ${ms(firstChart)}; written to ${path.relative(root, outDir)}/${writeDocs ? ' and docs/' : ''}`);
   // Speed is measured and written down, never asserted (a loaded machine must not fail the

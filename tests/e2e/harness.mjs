@@ -1,6 +1,7 @@
-// What the end-to-end tests share (tests/e2e/e2e.mjs, tests/e2e/route.mjs): a tally of named
-// checks, a static server for the release build on 127.0.0.1 only, and headless Debian
-// Chromium with the flags this closed network needs.
+// What the end-to-end tests share (tests/e2e/e2e.mjs, tests/e2e/route.mjs, tests/e2e/profile.mjs):
+// a tally of named checks, a static server for the release build on 127.0.0.1 only, headless
+// Debian Chromium with the flags this closed network needs, and the timing of one slider update
+// (Chrome's task accounting, the wait until drawn).
 
 import { chromium } from 'playwright-core';
 import http from 'node:http';
@@ -48,3 +49,28 @@ export function launch(executablePath) {
       '--disable-sync', '--no-first-run', '--disable-quic'],
   });
 }
+
+/// Chrome's task accounting now [ms] (CDP `Performance.getMetrics`, after `Performance.enable`):
+/// `task`, all main-thread tasks (TaskDuration), and `devtools`, the DevTools protocol commands
+/// among them (DevToolsCommandDuration): a test's own calls into the page, such as reading these
+/// metrics or the evaluate below.
+export async function taskMetrics(cdp) {
+  const { metrics } = await cdp.send('Performance.getMetrics');
+  const v = (k) => (metrics.find((m) => m.name === k) || { value: 0 }).value * 1000;
+  return { task: v('TaskDuration'), devtools: v('DevToolsCommandDuration') };
+}
+
+/// For `page.evaluate(drawnThenFrame, k)`: resolves once the app has recorded its timing number
+/// k (the update is drawn), then after the next animation frame (two requestAnimationFrame
+/// callbacks). One protocol call: the former `waitForFunction` + a second evaluate cost 3.0 ms
+/// of TaskDuration per step with no update at all (1.9 ms of it DevTools commands), this one
+/// 1.7 ms (0.6 ms), measured idle on the 2-core VM.
+export const drawnThenFrame = (k) => new Promise((resolve, reject) => {
+  const until = performance.now() + 10000;
+  const poll = () => {
+    if ((window.__mobilityTimings || []).length > k) requestAnimationFrame(() => requestAnimationFrame(resolve));
+    else if (performance.now() > until) reject(new Error('no update drawn within 10 s'));
+    else requestAnimationFrame(poll);
+  };
+  poll();
+});

@@ -10,7 +10,7 @@
 //
 // Usage: node tests/e2e/profile.mjs [dist-dir] [--case base|asym|both] [--updates N]
 
-import { serve, launch } from './harness.mjs';
+import { serve, launch, drawnThenFrame } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -24,7 +24,10 @@ const dist = path.resolve(positional[0] || path.join(root, 'dist'));
 const which = opt('--case', 'both');
 const updates = Number(opt('--updates', '40'));
 // --no-trace: only Chrome's TaskDuration per update (median, p95), as the e2e takes it.
-const trace = !args.includes('--no-trace');
+const trace = !args.includes('--no-trace') && !args.includes('--cpu');
+// --cpu: V8's sampling profiler instead of the trace: self and total time per function
+// (JavaScript and WebAssembly), per update.
+const cpu = args.includes('--cpu');
 const outDir = path.join(root, 'target', 'e2e');
 fs.mkdirSync(outDir, { recursive: true });
 
@@ -93,6 +96,34 @@ function analyse(trace) {
   return { rows, forced: Object.fromEntries(forced), topLevelTasksMs: top / 1000 };
 }
 
+/// Self and total time per function of a CPU profile, per update (the top 40 of each).
+function summariseCpu(prof, n) {
+  const byId = new Map(prof.nodes.map((x) => [x.id, x]));
+  const parent = new Map();
+  for (const x of prof.nodes) for (const c of x.children || []) parent.set(c, x.id);
+  const self = new Map();
+  const total = new Map();
+  const clean = (f) => (f || '(anonymous)').replace(/::h[0-9a-f]{16}$/, '').replace(/^\$/, '');
+  prof.samples.forEach((id, i) => {
+    const dt = (prof.timeDeltas[i] || 0) / 1000;
+    const node = byId.get(id);
+    const name = clean(node.callFrame.functionName);
+    self.set(name, (self.get(name) || 0) + dt);
+    const seen = new Set();
+    for (let at = id; at !== undefined; at = parent.get(at)) {
+      const nm = clean(byId.get(at).callFrame.functionName);
+      if (seen.has(nm)) continue;
+      seen.add(nm);
+      total.set(nm, (total.get(nm) || 0) + dt);
+    }
+  });
+  const top = (m) => [...m.entries()].filter(([k]) => !['(idle)', '(root)', '(program)'].includes(k)).sort((a, b) => b[1] - a[1]).slice(0, 40);
+  console.log('  self per update:');
+  for (const [k, v] of top(self)) console.log(`  ${(v / n).toFixed(3).padStart(7)} ms  ${k.slice(0, 150)}`);
+  console.log('  total per update:');
+  for (const [k, v] of top(total)) console.log(`  ${(v / n).toFixed(3).padStart(7)} ms  ${k.slice(0, 150)}`);
+}
+
 async function profile(name, setup, key, steps) {
   const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
   const page = await context.newPage();
@@ -102,30 +133,51 @@ async function profile(name, setup, key, steps) {
   await nextFrame(page);
   const cdp = await context.newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
-  const taskDuration = async () => {
+  // Chrome's task accounting: TaskDuration (the e2e's figure) and its parts [ms].
+  const parts = ['TaskDuration', 'ScriptDuration', 'LayoutDuration', 'RecalcStyleDuration', 'DevToolsCommandDuration', 'TaskOtherDuration', 'ThreadTime'];
+  const metricsNow = async () => {
     const { metrics } = await cdp.send('Performance.getMetrics');
-    return (metrics.find((m) => m.name === 'TaskDuration') || { value: 0 }).value * 1000;
+    return Object.fromEntries(parts.map((k) => [k, ((metrics.find((m) => m.name === k) || { value: 0 }).value) * 1000]));
   };
+  const taskDuration = async () => (await metricsNow()).TaskDuration;
+  const partsEach = [];
   await page.focus(`#sl-${key}`);
   if (trace) await browser.startTracing(page, { categories });
+  if (cpu) {
+    await cdp.send('Profiler.enable');
+    await cdp.send('Profiler.setSamplingInterval', { interval: 100 });
+    await cdp.send('Profiler.start');
+  }
   let busy = 0;
   const busyEach = [];
   for (const arrow of steps) {
     const n = await frames(page);
-    const b0 = await taskDuration();
+    const m0 = await metricsNow();
     await page.keyboard.press(arrow);
-    await page.waitForFunction((k) => (window.__mobilityTimings || []).length > k, n, { timeout: 10000 });
-    await nextFrame(page);
-    const b1 = await taskDuration();
-    busy += b1 - b0;
-    busyEach.push(b1 - b0);
+    await page.evaluate(drawnThenFrame, n);
+    const m1 = await metricsNow();
+    const d = Object.fromEntries(parts.map((k) => [k, m1[k] - m0[k]]));
+    partsEach.push(d);
+    // As the e2e: TaskDuration less the DevTools commands (this script's own calls).
+    const b = d.TaskDuration - d.DevToolsCommandDuration;
+    busy += b;
+    busyEach.push(b);
   }
   const n = steps.length;
   const sorted = [...busyEach].sort((x, y) => x - y);
+  if (cpu) {
+    const { profile: prof } = await cdp.send('Profiler.stop');
+    await context.close();
+    fs.writeFileSync(path.join(outDir, `cpu-${name}.cpuprofile`), JSON.stringify(prof));
+    summariseCpu(prof, n);
+    return;
+  }
   if (!trace) {
     await context.close();
     const q = (p) => sorted[Math.min(n - 1, Math.max(0, Math.ceil(p * n) - 1))];
-    console.log(`${name}: ${n} updates, TaskDuration per update median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (${path.basename(path.dirname(dist))}/${path.basename(dist)})`);
+    console.log(`${name}: ${n} updates, busy (TaskDuration less DevTools commands) per update median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (${path.basename(path.dirname(dist))}/${path.basename(dist)})`);
+    const med = (k) => { const xs = partsEach.map((d) => d[k]).sort((x, y) => x - y); return xs[Math.floor(xs.length / 2)]; };
+    console.log(`  medians: ${parts.map((k) => `${k.replace('Duration', '')} ${med(k).toFixed(2)}`).join(', ')}`);
     return;
   }
   const buf = await browser.stopTracing();
@@ -141,7 +193,7 @@ async function profile(name, setup, key, steps) {
     forcedPerUpdate: a ? Object.fromEntries(Object.entries(a.forced).map(([k, v]) => [k, { count: +(v.count / n).toFixed(2), ms: +(v.ms / n).toFixed(3) }])) : null,
   };
   fs.writeFileSync(path.join(outDir, `profile-${name}.json`), JSON.stringify(summary, null, 1));
-  console.log(`\n== ${name}: ${n} updates; TaskDuration per update mean ${summary.taskDurationPerUpdateMs.toFixed(2)} ms, median ${summary.taskDurationMedianMs.toFixed(2)} ms (tracing on adds its own cost); top-level tasks traced ${summary.topLevelTasksPerUpdateMs?.toFixed(2)} ms`);
+  console.log(`\n== ${name}: ${n} updates; busy (TaskDuration less DevTools commands) per update mean ${summary.taskDurationPerUpdateMs.toFixed(2)} ms, median ${summary.taskDurationMedianMs.toFixed(2)} ms (tracing on adds its own cost); top-level tasks traced ${summary.topLevelTasksPerUpdateMs?.toFixed(2)} ms`);
   for (const r of (summary.selfPerUpdateMs || []).slice(0, 30)) console.log(`  ${r.ms.toFixed(3).padStart(7)} ms  ${r.name}`);
   console.log('  forced from script (per update):', JSON.stringify(summary.forcedPerUpdate));
 }
