@@ -81,10 +81,20 @@ pub fn App() -> impl IntoView {
         <Banner state=state/>
         <main class="layout">
             <section class="controls no-print" aria-label="Inputs">
-                <controls::Switches state=state/>
+                // The pickers whose selection the app sets (the preset or thesis case on
+                // screen) each in a form of their own: Chrome's autofill reads the whole form
+                // of a control whose selection changed, and for controls in no form that is
+                // every input of the page — 8 ms a time, measured (tests/e2e/profile.mjs), at
+                // each slider step that enters or leaves a thesis case. The forms are
+                // `display: contents` and never submit.
+                <form class="own-form" on:submit=|ev: web_sys::SubmitEvent| ev.prevent_default()>
+                    <controls::Switches state=state/>
+                </form>
                 <controls::Sliders state=state/>
                 <controls::FieldPanel state=state/>
-                <thesis_cases::ThesisPicker state=state/>
+                <form class="own-form" on:submit=|ev: web_sys::SubmitEvent| ev.prevent_default()>
+                    <thesis_cases::ThesisPicker state=state/>
+                </form>
                 <machine_note::MachineNote state=state/>
                 <share_bar::ShareBar state=state/>
                 <route_view::RouteLinkNote/>
