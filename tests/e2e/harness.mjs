@@ -53,11 +53,12 @@ export function launch(executablePath) {
 /// Chrome's task accounting now [ms] (CDP `Performance.getMetrics`, after `Performance.enable`):
 /// `task`, all main-thread tasks (TaskDuration), and `devtools`, the DevTools protocol commands
 /// among them (DevToolsCommandDuration): a test's own calls into the page, such as reading these
-/// metrics or the evaluate below.
+/// metrics or the evaluate below; and `thread`, the main thread's CPU time (ThreadTime), which
+/// a loaded machine moves less than the wall-clock task time.
 export async function taskMetrics(cdp) {
   const { metrics } = await cdp.send('Performance.getMetrics');
   const v = (k) => (metrics.find((m) => m.name === k) || { value: 0 }).value * 1000;
-  return { task: v('TaskDuration'), devtools: v('DevToolsCommandDuration') };
+  return { task: v('TaskDuration'), devtools: v('DevToolsCommandDuration'), thread: v('ThreadTime') };
 }
 
 /// For `page.evaluate(drawnThenFrame, k)`: resolves once the app has recorded its timing number

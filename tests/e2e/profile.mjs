@@ -152,11 +152,14 @@ async function profile(name, setup, key, steps) {
   const busyEach = [];
   for (const arrow of steps) {
     const n = await frames(page);
+    const thesisBefore = await page.evaluate(() => !!document.getElementById('thesis-col'));
     const m0 = await metricsNow();
     await page.keyboard.press(arrow);
     await page.evaluate(drawnThenFrame, n);
     const m1 = await metricsNow();
     const d = Object.fromEntries(parts.map((k) => [k, m1[k] - m0[k]]));
+    // Whether the figures' "Thesis" column came or went with this step (a thesis case).
+    d.thesisToggled = thesisBefore !== await page.evaluate(() => !!document.getElementById('thesis-col'));
     partsEach.push(d);
     // As the e2e: TaskDuration less the DevTools commands (this script's own calls).
     const b = d.TaskDuration - d.DevToolsCommandDuration;
@@ -178,6 +181,10 @@ async function profile(name, setup, key, steps) {
     console.log(`${name}: ${n} updates, busy (TaskDuration less DevTools commands) per update median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (${path.basename(path.dirname(dist))}/${path.basename(dist)})`);
     const med = (k) => { const xs = partsEach.map((d) => d[k]).sort((x, y) => x - y); return xs[Math.floor(xs.length / 2)]; };
     console.log(`  medians: ${parts.map((k) => `${k.replace('Duration', '')} ${med(k).toFixed(2)}`).join(', ')}`);
+    const mean = (xs, k) => xs.reduce((a, d) => a + d[k], 0) / Math.max(1, xs.length);
+    for (const [label, xs] of [['thesis column toggled', partsEach.filter((d) => d.thesisToggled)], ['other steps', partsEach.filter((d) => !d.thesisToggled)]]) {
+      console.log(`  ${label} (${xs.length}): mean ${parts.map((k) => `${k.replace('Duration', '')} ${mean(xs, k).toFixed(2)}`).join(', ')}`);
+    }
     return;
   }
   const buf = await browser.stopTracing();

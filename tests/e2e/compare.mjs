@@ -1,0 +1,91 @@
+// Two release builds side by side in one run, under the same machine load: the e2e's timed
+// drags (base case: current speed 0 … 3 m/s and back; asymmetric: roll 10° ± 5° with a 1 m/s
+// side current), one slider step on build A, then the same step on build B, alternating which
+// goes first. Each step is timed as the e2e times it: Chrome's TaskDuration less the DevTools
+// commands, across the step and the next animation frame (harness.mjs). On a shared 2-core
+// machine the load moves every figure; taken step by step in turn, it moves both builds alike,
+// so their ratio holds.
+//
+// Writes target/e2e/compare.json. Measures, never asserts.
+//
+// Usage: node tests/e2e/compare.mjs <dist-A> <dist-B> [--rounds N]   (N drags of each case, 1)
+
+import { serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+const args = process.argv.slice(2);
+const ri = args.indexOf('--rounds');
+const rounds = ri >= 0 ? Number(args[ri + 1]) : 1;
+const dists = args.filter((a, i) => !a.startsWith('--') && !(i > 0 && args[i - 1] === '--rounds')).map((d) => path.resolve(d));
+if (dists.length !== 2) {
+  console.log('usage: node tests/e2e/compare.mjs <dist-A> <dist-B> [--rounds N]');
+  process.exit(2);
+}
+const outDir = path.join(root, 'target', 'e2e');
+fs.mkdirSync(outDir, { recursive: true });
+
+const browser = await launch(process.env.CHROMIUM || '/usr/bin/chromium');
+const servers = await Promise.all(dists.map((d) => serve(d)));
+
+async function open(base, setup) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  await page.goto(base);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+  await setup(page);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const cdp = await context.newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
+  return { context, page, cdp };
+}
+
+async function step(p, arrow) {
+  const n = await p.page.evaluate(() => (window.__mobilityTimings || []).length);
+  const m0 = await taskMetrics(p.cdp);
+  await p.page.keyboard.press(arrow);
+  await p.page.evaluate(drawnThenFrame, n);
+  const m1 = await taskMetrics(p.cdp);
+  const t = await p.page.evaluate((k) => window.__mobilityTimings[k], n);
+  return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), taskDuration: m1.task - m0.task, thread: m1.thread - m0.thread, total: t ? t.total : null };
+}
+
+const upDown = (k) => [...Array(k).fill('ArrowRight'), ...Array(k).fill('ArrowLeft')];
+const cases = [
+  ['base', async () => {}, 'current_speed_ms', upDown(60)],
+  ['asymmetric', async (page) => {
+    await page.click('#more-sliders > summary');
+    for (const [id, v] of [['#in-roll_deg', '10'], ['#in-current_speed_ms', '1'], ['#in-current_angle_deg', '90']]) await page.fill(id, v);
+  }, 'roll_deg', Array.from({ length: 6 }, () => upDown(10)).flat()],
+];
+const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+const result = { date: new Date().toISOString(), builds: dists, cases: {} };
+try {
+  for (const [name, setup, key, steps] of cases) {
+    const out = dists.map(() => []);
+    for (let r = 0; r < rounds; r += 1) {
+      const pages = [];
+      for (const s of servers) pages.push(await open(s.base, setup));
+      for (const p of pages) await p.page.focus(`#sl-${key}`);
+      for (const [i, arrow] of steps.entries()) {
+        const order = i % 2 === 0 ? [0, 1] : [1, 0];
+        for (const k of order) out[k].push(await step(pages[k], arrow));
+      }
+      for (const p of pages) await p.context.close();
+    }
+    result.cases[name] = out;
+    const stat = (xs, k) => ({ median: q(xs.map((x) => x[k]), 0.5), p95: q(xs.map((x) => x[k]), 0.95) });
+    const [a, b] = out.map((xs) => stat(xs, 'busy'));
+    const [ta, tb] = out.map((xs) => stat(xs, 'total'));
+    const [ca, cb] = out.map((xs) => stat(xs, 'thread'));
+    console.log(`${name} (${out[0].length} steps each): busy median / p95 — A ${a.median.toFixed(1)} / ${a.p95.toFixed(1)} ms, B ${b.median.toFixed(1)} / ${b.p95.toFixed(1)} ms, B/A ${(b.median / a.median).toFixed(2)} / ${(b.p95 / a.p95).toFixed(2)}; main-thread CPU (ThreadTime) median A ${ca.median.toFixed(1)}, B ${cb.median.toFixed(1)} ms, B/A ${(cb.median / ca.median).toFixed(2)}; input→drawn median A ${ta.median.toFixed(1)}, B ${tb.median.toFixed(1)} ms`);
+  }
+  console.log(`A = ${dists[0]}\nB = ${dists[1]}\nload average ${fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ')}`);
+  fs.writeFileSync(path.join(outDir, 'compare.json'), JSON.stringify(result, null, 1));
+} finally {
+  await browser.close();
+  for (const s of servers) s.server.close();
+}
