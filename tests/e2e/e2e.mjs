@@ -396,8 +396,11 @@ DevToolsCommandDuration over the same span — the test's own protocol calls int
 TaskDuration is the row below it. "Input to
 drawn" runs from the input event's time stamp to the end of drawing, in the app. The chart's
 static layer (axes, grid, labels, legend) is drawn once per size or soil change; each update
-redraws only the curves, the shading and the marker, and the side and front views. The
-machine's other load moves the 95th percentile from run to run; the median much less.
+redraws only the curves, the shading and the marker, and the side and front views (the
+breakdown's element chart only while on screen); canvas sizes come from a ResizeObserver, so no
+step forces a layout. The machine's other load moves the 95th percentile from run to run, the
+median much less: for two builds side by side under the same load, \`node tests/e2e/compare.mjs
+<dist-A> <dist-B>\` times them step by step in turn.
 
 ${cases.map(rowsFor).join('\n')}
 | Release wasm | Size | Goal |
