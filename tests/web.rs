@@ -205,3 +205,32 @@ fn the_summary_keeps_the_opening_section_and_each_later_verdict() {
     assert_eq!(s[5], Block::Paragraph("4 of 10 figures within the aim.".into()));
     assert_eq!(s.len(), 6);
 }
+
+#[wasm_bindgen_test]
+async fn a_canvas_whose_box_changes_is_redrawn_at_its_new_size() {
+    // The canvas sizes come from a ResizeObserver (src/app/observe.rs), not from reading the
+    // layout at every draw: a box that changes size without a window resize (a panel opened,
+    // a scroll bar appearing) must still be followed.
+    let (host, _h) = mount();
+    pause(300).await;
+    let chart: web_sys::HtmlCanvasElement = q(&host, "#envelope").unchecked_into();
+    let dpr = web_sys::window().expect("window").device_pixel_ratio();
+    let drawn_before = chart.to_data_url().expect("data url");
+    chart.style().set_property("width", "413px").expect("style");
+    chart.style().set_property("height", "271px").expect("style");
+    pause(300).await;
+    assert_eq!(
+        chart.width(),
+        (413.0 * dpr).round() as u32,
+        "backing store follows the width"
+    );
+    assert_eq!(chart.height(), (271.0 * dpr).round() as u32, "and the height");
+    assert_ne!(
+        chart.to_data_url().expect("data url"),
+        drawn_before,
+        "drawn again at the new size"
+    );
+    let fig = q(&host, "#figures").text_content().unwrap_or_default();
+    assert!(fig.contains("Max. pitch"), "{fig}");
+    host.remove();
+}
