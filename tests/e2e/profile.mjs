@@ -1,14 +1,23 @@
 // Where the main thread's time goes per slider update: one drag of the e2e's kind (a keyboard
-// step of a slider, waited for until drawn, then the next animation frame), under a Chrome
-// trace (devtools.timeline, blink, v8). Sums the renderer main thread's events by name as self
-// time (an event's duration less its children's) per update, beside Chrome's TaskDuration over
-// the same drag, and lists the layouts and style recalculations forced from script (inside a
-// FunctionCall / event dispatch rather than the frame's own lifecycle update).
+// step of a slider, waited for until drawn, then the next animation frame; harness.mjs), on the
+// base case (current speed) and the asymmetric case (roll with a side current).
 //
-// Writes only under target/e2e/ (profile-<case>.json: the summary; trace-<case>.json: the raw
-// trace, to open in DevTools' Performance panel). Measures, never asserts.
+// Default: under a Chrome trace (devtools.timeline, blink, v8), the renderer main thread's
+// events summed by name as self time (an event's duration less its children's) per update, and
+// the style recalculations and layouts forced from script (inside a FunctionCall or an event
+// dispatch rather than the frame's own lifecycle). `--stacks` adds each forced layout's script
+// stack and what invalidated style and layout (the raw trace shows them).
+// `--cpu`: V8's sampling profiler instead, self and total time per function (JavaScript and
+// WebAssembly, by name) per update.
+// `--no-trace`: only Chrome's task accounting per update, as the e2e takes it (TaskDuration less
+// the DevTools commands), with its parts (script, layout, style, other, CPU time), and the steps
+// that bring or take the figures' "Thesis" column apart from the others.
+//
+// Writes only under target/e2e/ (profile-<case>.json and trace-<case>.json, to open in DevTools'
+// Performance panel; cpu-<case>.cpuprofile). Measures, never asserts.
 //
 // Usage: node tests/e2e/profile.mjs [dist-dir] [--case base|asym|both] [--updates N]
+//        [--stacks | --cpu | --no-trace]
 
 import { serve, launch, drawnThenFrame } from './harness.mjs';
 import fs from 'node:fs';
