@@ -316,6 +316,19 @@ try {
   await nextFrame(page);
   const asymTimings = await timeUpdates('roll_deg', [...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10), ...upDown(10)]);
   check('at least 100 timed updates per case', baseTimings.length >= 100 && asymTimings.length >= 100, `${baseTimings.length}, ${asymTimings.length}`);
+  // The floor under every figure above: a key press on the slider that changes nothing (Shift),
+  // timed alike (the press, the wait, the next animation frame), with no update to wait for.
+  const floorTimings = [];
+  const framesBeforeFloor = await frames(page);
+  for (let i = 0; i < 40; i += 1) {
+    const n = await frames(page);
+    const m0 = await taskMetrics(cdp);
+    await page.keyboard.press('Shift');
+    await page.evaluate(drawnThenFrame, n - 1);
+    const m1 = await taskMetrics(cdp);
+    floorTimings.push({ busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) });
+  }
+  check('a key press that changes nothing computes nothing', (await frames(page)) === framesBeforeFloor, `${framesBeforeFloor} → ${await frames(page)}`);
   await page.context().close();
 
   // --- Phone (390×844): the chart stays in view while the sliders scroll beneath it ---
@@ -408,10 +421,14 @@ ${cases.map(rowsFor).join('\n')}
 | Raw | ${kb(raw)} (${raw} bytes) | |
 | gzip -9 | ${kb(gz)} (${gz} bytes) | < ${WASM_GZIP_BUDGET / 1000} KB: ${gz < WASM_GZIP_BUDGET ? 'met' : '**not met**'} |
 
+The floor under these figures: a key press on the slider that changes nothing (Shift), timed
+the same way, keeps the main thread busy ${ms(stat(floorTimings, 'busy').median)} (median), ${ms(stat(floorTimings, 'busy').p95)} (95th percentile):
+the key events, the frames waited for and the test's own messages.
+
 First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${firstChart < 1500 ? 'met' : '**not met**'}).
 <!-- browser:end -->
 `;
-  fs.writeFileSync(path.join(outDir, 'timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: version, machine, base: baseTimings, asymmetric: asymTimings, wasm: { raw, gzip: gz }, firstChart }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: version, machine, base: baseTimings, asymmetric: asymTimings, floor: floorTimings, wasm: { raw, gzip: gz }, firstChart }, null, 1));
   fs.writeFileSync(path.join(outDir, 'browser-section.md'), section);
   if (writeDocs) {
     const perfFile = path.join(root, 'docs', 'performance.md');
