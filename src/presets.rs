@@ -77,7 +77,7 @@ fn tracks(track_spacing_m: f64) -> Tracks {
 
 /// The CBT2400 as the clay chapter (§7.1.1, Tables 7.2–7.10, 7.25) implies. Every value is an
 /// estimate calibrated by `examples/calibrate.rs` within the plausible bounds stated there (its
-/// last stage: `CAL_FIXED=6 … calibrate -- cohesive 1200 41`, see docs/validation.md).
+/// last stage: `CAL_FIXED=6 … calibrate -- cohesive 1200 71`, see docs/validation.md).
 fn clay_machine() -> (Trencher, Tracks, Tool) {
     let spacing = 5.5; // centre to centre; at the top of its 2.5–5.5 m range (roll barely matters in clay, §7.1.1)
     (
@@ -85,15 +85,15 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
             // The "on ice" limits of Table 7.2 (Su 70 at +5°, 85 at 0°, 95 at −5°) with CS4
             // adhesion α·Su·L_g·B on every element set W·sin 5° per track: W ≈ 85–100 t.
             submerged_weight_t: 97.3,
-            // A little behind the middle and low: the sword's moment (178 kN at 3.3 m depth)
+            // A little behind the middle and low: the sword's moment (177 kN at 3.3 m depth)
             // brings the load to about the middle on level ground, so the vertical limit
             // governs between −20° and 0° with Su ≈ 10 kPa (Table 7.2).
             cog_x_m: -0.907,
             cog_y_m: 0.0,
-            cog_z_m: 1.515,
-            // The body the current sees: 10 m long, as wide as the tracks' outer edges
+            cog_z_m: 1.466,
+            // The body the current sees: 10.7 m long, as wide as the tracks' outer edges
             // (spacing + width), 6 m tall (the top of the 3–6 m range).
-            body_length_m: 10.0,
+            body_length_m: 10.7,
             body_width_m: spacing + 1.5,
             body_height_m: 6.0,
             drag_coefficient: 2.0, // Table 7.1
@@ -103,11 +103,11 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
             active: true,
             trench_depth_m: 3.3, // Table 7.1
             // In clay the sword acts like a knife (§3.2): the cutting force is large and lifts
-            // the machine a little (f_vert 0.203); it sets the "on ice" limit at 0°.
-            cutting_force_kn: 178.4,
-            cutting_vertical_factor: 0.203,
+            // the machine a little (f_vert 0.21); it sets the "on ice" limit at 0°.
+            cutting_force_kn: 176.7,
+            cutting_vertical_factor: 0.21,
             extra_force_kn: 0.0,
-            tool_x_m: -4.175,
+            tool_x_m: -4.26,
         },
     )
 }
