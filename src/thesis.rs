@@ -144,12 +144,28 @@ pub fn find(id: &str) -> Option<&'static ThesisCase> {
 /// The thesis case a scenario is, if any: its preset with exactly that case's settings (the
 /// scenario's name does not count).
 pub fn matching(s: &Scenario) -> Option<&'static ThesisCase> {
-    cases().iter().find(|c| {
-        c.scenario().is_ok_and(|mut cs| {
-            cs.name.clone_from(&s.name);
-            cs == *s
+    // Every case's scenario, built and validated once: the app asks at every slider step.
+    static SCENARIOS: OnceLock<Vec<(&'static ThesisCase, Scenario)>> = OnceLock::new();
+    SCENARIOS
+        .get_or_init(|| cases().iter().filter_map(|c| Some((c, c.scenario().ok()?))).collect())
+        .iter()
+        .find(|(_, cs)| {
+            // Every field but the name (exhaustive: a new field must be named here).
+            let Scenario {
+                name: _,
+                soil,
+                trencher,
+                tracks,
+                environment,
+                tool,
+            } = s;
+            cs.trencher == *trencher
+                && cs.soil == *soil
+                && cs.tracks == *tracks
+                && cs.environment == *environment
+                && cs.tool == *tool
         })
-    })
+        .map(|(c, _)| *c)
 }
 
 /// The base case of a case's preset.
