@@ -6,16 +6,17 @@
 //! `IntersectionObserver` whether a canvas is in the viewport; each canvas's redraw runs when its
 //! size changes or when it comes into view.
 //!
-//! The observers are reached through `js_sys` (the crate's web-sys features do not include
-//! them). Without them (an old browser) every call reads the size as before and every canvas
+//! Without the observers (an old browser) every call reads the size as before and every canvas
 //! counts as on screen.
 
-use js_sys::{Array, Function, Reflect};
+use js_sys::Array;
 use std::cell::RefCell;
 use std::rc::Rc;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
-use web_sys::HtmlCanvasElement;
+use web_sys::{
+    HtmlCanvasElement, IntersectionObserver, IntersectionObserverEntry, ResizeObserver, ResizeObserverEntry,
+};
 
 struct Watched {
     canvas: HtmlCanvasElement,
@@ -27,8 +28,8 @@ struct Watched {
 }
 
 struct Observers {
-    resize: JsValue,
-    intersect: JsValue,
+    resize: ResizeObserver,
+    intersect: IntersectionObserver,
     // The callbacks live as long as the observers.
     _callbacks: [Closure<dyn FnMut(Array)>; 2],
 }
@@ -48,8 +49,8 @@ pub fn css_size(canvas: &HtmlCanvasElement, redraw: impl Fn() + 'static) -> (i32
     }
     let size = (canvas.client_width(), canvas.client_height());
     if with_observers(|o| {
-        call(&o.resize, "observe", canvas);
-        call(&o.intersect, "observe", canvas);
+        o.resize.observe(canvas);
+        o.intersect.observe(canvas);
     }) {
         WATCHED.with(|w| {
             let mut w = w.borrow_mut();
@@ -58,8 +59,8 @@ pub fn css_size(canvas: &HtmlCanvasElement, redraw: impl Fn() + 'static) -> (i32
                 let keep = e.canvas.is_connected();
                 if !keep {
                     with_observers(|o| {
-                        call(&o.resize, "unobserve", &e.canvas);
-                        call(&o.intersect, "unobserve", &e.canvas);
+                        o.resize.unobserve(&e.canvas);
+                        o.intersect.unobserve(&e.canvas);
                     });
                 }
                 keep
@@ -101,24 +102,6 @@ pub fn fit(canvas: &HtmlCanvasElement, dpr: f64, redraw: impl Fn() + 'static) ->
     (w, h)
 }
 
-fn call(target: &JsValue, method: &str, arg: &JsValue) {
-    if let Some(f) = Reflect::get(target, &JsValue::from_str(method))
-        .ok()
-        .and_then(|f| f.dyn_into::<Function>().ok())
-    {
-        let _ = f.call1(target, arg);
-    }
-}
-
-fn construct(name: &str, callback: &Closure<dyn FnMut(Array)>) -> Option<JsValue> {
-    let w = web_sys::window()?;
-    let ctor = Reflect::get(&w, &JsValue::from_str(name))
-        .ok()?
-        .dyn_into::<Function>()
-        .ok()?;
-    Reflect::construct(&ctor, &Array::of1(callback.as_ref())).ok()
-}
-
 /// Run `f` with the observers (made on first use): false when the browser has none.
 fn with_observers(f: impl FnOnce(&Observers)) -> bool {
     OBSERVERS.with(|o| {
@@ -126,9 +109,10 @@ fn with_observers(f: impl FnOnce(&Observers)) -> bool {
         let made = o.get_or_insert_with(|| {
             let resize = Closure::<dyn FnMut(Array)>::new(on_resize);
             let intersect = Closure::<dyn FnMut(Array)>::new(on_intersect);
+            // Either constructor throws (Err) in a browser without it.
             Some(Observers {
-                resize: construct("ResizeObserver", &resize)?,
-                intersect: construct("IntersectionObserver", &intersect)?,
+                resize: ResizeObserver::new(resize.as_ref().unchecked_ref()).ok()?,
+                intersect: IntersectionObserver::new(intersect.as_ref().unchecked_ref()).ok()?,
                 _callbacks: [resize, intersect],
             })
         });
@@ -140,10 +124,6 @@ fn with_observers(f: impl FnOnce(&Observers)) -> bool {
             None => false,
         }
     })
-}
-
-fn target(entry: &JsValue) -> Option<HtmlCanvasElement> {
-    Reflect::get(entry, &JsValue::from_str("target")).ok()?.dyn_into().ok()
 }
 
 /// Run the redraws collected while `WATCHED` was borrowed (a redraw reads it again).
@@ -159,7 +139,12 @@ fn on_resize(entries: Array) {
     WATCHED.with(|w| {
         let mut w = w.borrow_mut();
         for entry in entries.iter() {
-            let Some(c) = target(&entry) else { continue };
+            let Ok(entry) = entry.dyn_into::<ResizeObserverEntry>() else {
+                continue;
+            };
+            let Ok(c) = entry.target().dyn_into::<HtmlCanvasElement>() else {
+                continue;
+            };
             if let Some(e) = w.iter_mut().find(|e| e.canvas == c) {
                 let size = (c.client_width(), c.client_height());
                 if size != e.size {
@@ -178,11 +163,13 @@ fn on_intersect(entries: Array) {
     WATCHED.with(|w| {
         let mut w = w.borrow_mut();
         for entry in entries.iter() {
-            let Some(c) = target(&entry) else { continue };
-            let on = Reflect::get(&entry, &JsValue::from_str("isIntersecting"))
-                .ok()
-                .and_then(|v| v.as_bool())
-                .unwrap_or(true);
+            let Ok(entry) = entry.dyn_into::<IntersectionObserverEntry>() else {
+                continue;
+            };
+            let Ok(c) = entry.target().dyn_into::<HtmlCanvasElement>() else {
+                continue;
+            };
+            let on = entry.is_intersecting();
             if let Some(e) = w.iter_mut().find(|e| e.canvas == c) {
                 let was = e.on_screen;
                 e.on_screen = on;
