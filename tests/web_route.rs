@@ -172,6 +172,9 @@ async fn a_thesis_case_shows_the_thesis_column_with_its_figures() {
     pause(200).await;
     assert!(host.query_selector("#thesis-col").ok().flatten().is_some());
     assert!(text(&host, "#thesis-on-screen").contains(&c.title()));
+    // The picker is an action: once the case is loaded it is back at its prompt, and the line
+    // under it names the case on screen.
+    assert_eq!(select.value(), "");
     let cells = host.query_selector_all("#figures td.thesis").expect("cells");
     let cell = |i: u32| cells.get(i).and_then(|n| n.text_content()).unwrap_or_default();
     assert_eq!(cells.length(), 10);

@@ -7,6 +7,7 @@ use crate::app::AppState;
 use crate::model::envelope::Envelope;
 use crate::thesis::{self, Aim, ThesisCase, NEEDED_PITCHES};
 use leptos::prelude::*;
+use wasm_bindgen::JsCast;
 
 /// One cell of the "Thesis" column: the thesis's value, and whether the model is within the
 /// aim of it.
@@ -73,13 +74,22 @@ pub fn column(state: AppState) -> Memo<Option<Vec<Option<ThesisCell>>>> {
     })
 }
 
-/// "Thesis cases": load any of the thesis's cases; shows which one is on screen.
+/// "Thesis cases": load any of the thesis's cases; the line under it says which one is on
+/// screen. The picker is an action (it goes back to its prompt once a case is loaded) rather than
+/// a display of the case on screen: a select whose selection follows the scenario changes at
+/// every slider step that enters or leaves a case, and Chrome's autofill rereads the form each
+/// time (about 3 ms of such a step, tests/e2e/profile.mjs).
 #[component]
 pub fn ThesisPicker(state: AppState) -> impl IntoView {
     let case = on_screen(state);
-    let on_screen_id = Memo::new(move |_| case.get().map(|c| c.id()).unwrap_or_default());
     let pick = move |ev: web_sys::Event| {
         let id = event_target_value(&ev);
+        if let Some(select) = ev
+            .target()
+            .and_then(|t| t.dyn_into::<web_sys::HtmlSelectElement>().ok())
+        {
+            select.set_value("");
+        }
         let Some(c) = thesis::find(&id) else { return };
         match c.scenario() {
             Ok(s) => state.replace(s),
@@ -106,15 +116,13 @@ pub fn ThesisPicker(state: AppState) -> impl IntoView {
             <div class="field">
                 <label for="thesis-case">"Load a chapter 7 case"</label>
                 <select id="thesis-case" on:change=pick>
-                    <option value="" prop:selected=move || on_screen_id.get().is_empty()>"— none on screen —"</option>
+                    <option value="" selected=true>"— choose a case —"</option>
                     {groups.into_iter().map(|(preset, cases)| {
                         let label = crate::presets::find(&preset).map_or(preset.clone(), |p| p.title.to_string());
                         view! {
                             <optgroup label=label>
                                 {cases.into_iter().map(|c| {
-                                    let id = c.id();
-                                    let id2 = id.clone();
-                                    view! { <option value=id prop:selected=move || on_screen_id.get() == id2>{c.title()}</option> }
+                                    view! { <option value=c.id()>{c.title()}</option> }
                                 }).collect_view()}
                             </optgroup>
                         }
