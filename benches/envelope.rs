@@ -5,11 +5,15 @@
 //! * `methods/<preset>/…`: side by side in one run, on each preset,
 //!   - `dense_check_peer`: every point of 0.1 kPa / 0.1 % × 1° evaluated with
 //!     `trencher_mobility::check`, the way a script would map the envelope;
-//!   - `grid_scan`: the reference envelope (both checks at every 1 kPa / 1 % grid point);
+//!   - `grid_scan`: the reference envelope (both checks at every 1 kPa / 1 % grid point, the
+//!     traction summed element by element): the method as it was when issue 8 was filed;
+//!   - `grid_scan_summed`: the same grid scan with the clay traction summed in closed form, as
+//!     the traced envelope sums it (what tracing gains apart from the cheaper margin);
 //!   - `traced`: the envelope (`envelope_with`, boundaries traced from pitch to pitch).
 //!
-//! * `parts/<preset>/…`: one `PitchCase::new`, `SoilState::new`, `margins`, `vertical_margin`
-//!   and `traction_knots` each, the costs that the envelope's evaluation counts multiply
+//! * `parts/<preset>/…`: one `PitchCase::new`, `SoilState::new`, `margins` (and
+//!   `margins_by_element`, the traction element by element), `vertical_margin` and
+//!   `traction_knots` each, the costs that the envelope's evaluation counts multiply
 //!   (`cargo test --release --lib evaluation_counts -- --nocapture` prints the counts).
 //!
 //! After the run the medians and their ratios are written to
@@ -20,9 +24,9 @@ use std::fmt::Write as _;
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
-use trencher_mobility::model::envelope::envelope_grid_scan;
+use trencher_mobility::model::envelope::{envelope_by_traction, envelope_grid_scan, Method};
 use trencher_mobility::model::shear::SoilState;
-use trencher_mobility::model::stability::PitchCase;
+use trencher_mobility::model::stability::{PitchCase, Traction};
 use trencher_mobility::{presets, EnvelopeOptions, Scenario};
 
 fn envelopes(c: &mut Criterion) {
@@ -63,6 +67,9 @@ fn methods(c: &mut Criterion) {
         g.measurement_time(Duration::from_secs(3));
         g.sample_size(30);
         g.bench_function("grid_scan", |b| b.iter(|| envelope_grid_scan(black_box(&s), &o)));
+        g.bench_function("grid_scan_summed", |b| {
+            b.iter(|| envelope_by_traction(black_box(&s), &o, Method::GridScan, Traction::Summed))
+        });
         g.bench_function("traced", |b| {
             b.iter(|| trencher_mobility::envelope_with(black_box(&s), &o))
         });
@@ -88,6 +95,10 @@ fn parts(c: &mut Criterion) {
             b.iter(|| SoilState::new(black_box(&s), black_box(x)))
         });
         g.bench_function("margins", |b| b.iter(|| black_box(&pc).margins(black_box(&soil))));
+        let by_element = PitchCase::with_traction(&s, 5.0, Traction::ByElement);
+        g.bench_function("margins_by_element", |b| {
+            b.iter(|| black_box(&by_element).margins(black_box(&soil)))
+        });
         g.bench_function("vertical_margin", |b| {
             b.iter(|| black_box(&pc).vertical_margin(black_box(&soil)))
         });
@@ -121,22 +132,30 @@ fn write_summary() {
     let dir = criterion_dir();
     let mut out = String::from(
         "Envelope methods, medians of one criterion run (cargo bench --bench envelope)\n\n\
-         preset             dense check peer   grid scan    traced     grid/traced  dense/traced\n",
+         preset             dense check peer   grid scan  grid scan, summed   traced   grid/traced  summed grid/traced  dense/traced\n",
     );
     let mut any = false;
     for p in presets::all() {
         let group = format!("methods/{}", p.id);
         let m = |n| median_ns(&dir, &group, n);
-        if let (Some(d), Some(g), Some(t)) = (m("dense_check_peer"), m("grid_scan"), m("traced")) {
+        let all = (
+            m("dense_check_peer"),
+            m("grid_scan"),
+            m("grid_scan_summed"),
+            m("traced"),
+        );
+        if let (Some(d), Some(g), Some(gs), Some(t)) = all {
             any = true;
             let _ = writeln!(
                 out,
-                "{:<18} {:>12.1} ms {:>9.3} ms {:>7.3} ms {:>10.2}× {:>11.0}×",
+                "{:<18} {:>12.1} ms {:>9.3} ms {:>14.3} ms {:>7.3} ms {:>10.2}× {:>17.2}× {:>11.0}×",
                 p.id,
                 d / 1e6,
                 g / 1e6,
+                gs / 1e6,
                 t / 1e6,
                 g / t,
+                gs / t,
                 d / t
             );
         }

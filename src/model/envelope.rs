@@ -26,7 +26,7 @@
 //! (tests/envelope_equality.rs states each rule).
 
 use crate::model::shear::SoilState;
-use crate::model::stability::PitchCase;
+use crate::model::stability::{PitchCase, Traction};
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
 use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
@@ -163,6 +163,19 @@ pub enum Method {
     Traced,
 }
 
+impl Method {
+    /// How the method's margins sum the traction: the grid scan, the reference, element by
+    /// element as it always has; the traced method in closed form where it can (the same up to
+    /// rounding; `PitchCase`'s test `summed_clay_traction_equals_the_elements_sum`). So the
+    /// equality test also holds the closed form against the element-by-element sum.
+    pub fn traction(self) -> Traction {
+        match self {
+            Method::GridScan => Traction::ByElement,
+            Method::Traced => Traction::Summed,
+        }
+    }
+}
+
 /// Where a pitch's checks change on the strength grid: grid indices `k` with the change
 /// between points `k − 1` and `k`. The traced method starts the next pitch from them.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -224,21 +237,24 @@ fn holds_traced(pc: &PitchCase, grid: &StrengthGrid, here: &mut GridBoundaries, 
 
 /// Scan one pitch on the full grid (the reference).
 pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> PitchSlice {
-    slice_with(s, pitch_deg, grid, tol, Method::GridScan, &GridBoundaries::default()).0
+    let (method, none) = (Method::GridScan, GridBoundaries::default());
+    slice_with(s, pitch_deg, grid, tol, method, method.traction(), &none).0
 }
 
-/// One pitch by `method`; `hints` are the neighbouring pitches' boundaries (used by
-/// [`Method::Traced`] only). Also returns this pitch's boundaries on the grid.
+/// One pitch by `method`, its traction summed as `traction` says; `hints` are the neighbouring
+/// pitches' boundaries (used by [`Method::Traced`] only). Also returns this pitch's boundaries
+/// on the grid.
 pub fn slice_with(
     s: &Scenario,
     pitch_deg: f64,
     grid: &StrengthGrid,
     tol: f64,
     method: Method,
+    traction: Traction,
     hints: &GridBoundaries,
 ) -> (PitchSlice, GridBoundaries) {
     slice_in(
-        &PitchCase::new(s, pitch_deg),
+        &PitchCase::with_traction(s, pitch_deg, traction),
         grid,
         tol,
         method,
@@ -351,8 +367,8 @@ fn slice_in(
 
 /// Whether any strength is mobile at `pitch_deg`: a mobile grid point answers at once, else
 /// the full refined slice decides (a narrow interval between grid points still counts).
-fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> bool {
-    let pc = PitchCase::new(s, pitch_deg);
+fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64, traction: Traction) -> bool {
+    let pc = PitchCase::with_traction(s, pitch_deg, traction);
     if pc.tipping {
         return false;
     }
@@ -360,7 +376,11 @@ fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> bo
         let m = pc.margins(soil);
         m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
     });
-    hit || !slice(s, pitch_deg, grid, tol).mobile.is_empty()
+    let none = GridBoundaries::default();
+    hit || !slice_with(s, pitch_deg, grid, tol, Method::GridScan, traction, &none)
+        .0
+        .mobile
+        .is_empty()
 }
 
 /// The horizontal lower limit: the start of the traction interval that overlaps the
@@ -418,6 +438,18 @@ pub fn envelope_grid_scan(s: &Scenario, o: &EnvelopeOptions) -> Result<Envelope,
 
 /// The envelope by `method` (validated first).
 pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<Envelope, ValidationErrors> {
+    envelope_by_traction(s, o, method, method.traction())
+}
+
+/// [`envelope_by`] with the traction summed as `traction` says instead of as the method does
+/// ([`Method::traction`]): the benchmark's grid scan with the closed-form traction, which shows
+/// what the tracing gains apart from the cheaper margins.
+pub fn envelope_by_traction(
+    s: &Scenario,
+    o: &EnvelopeOptions,
+    method: Method,
+    traction: Traction,
+) -> Result<Envelope, ValidationErrors> {
     s.validate()?;
     let grid = StrengthGrid::new(s, o.strength_step);
     let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
@@ -430,7 +462,10 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
     let none = GridBoundaries::default();
     let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
     let mut scratch = traced::Scratch::default();
-    let cases: Vec<PitchCase> = pitch.iter().map(|&p| PitchCase::new(s, p)).collect();
+    let cases: Vec<PitchCase> = pitch
+        .iter()
+        .map(|&p| PitchCase::with_traction(s, p, traction))
+        .collect();
     for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
         let (sl, b) = slice_in(pc, &grid, tol, method, hints, &mut scratch);
@@ -486,10 +521,10 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
     // Extreme pitches, refined by bisection between the last mobile and the first immobile grid pitch.
     // Between grid pitches k and j the traced slice starts from both of their boundaries.
     let mut any = |p: f64, k: usize, j: usize| match method {
-        Method::GridScan => any_mobile(s, p, &grid, tol),
+        Method::GridScan => any_mobile(s, p, &grid, tol, traction),
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
-            let pc = PitchCase::new(s, p);
+            let pc = PitchCase::with_traction(s, p, traction);
             // As the grid scan's `any_mobile`: a mobile grid point answers at once; here first
             // the grid point nearest the middle of each of the neighbouring pitches' mobile
             // intervals (where a shrinking region lasts longest), then the points beside their
@@ -557,7 +592,7 @@ pub fn envelope_by(s: &Scenario, o: &EnvelopeOptions, method: Method) -> Result<
                     (Some(a), None) | (None, Some(a)) => a.clone(),
                     (None, None) => GridBoundaries::default(),
                 };
-                own = slice_with(s, p, &grid, tol, method, &hints).0;
+                own = slice_with(s, p, &grid, tol, method, traction, &hints).0;
                 &own
             }
         };

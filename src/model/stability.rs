@@ -6,7 +6,9 @@ use crate::model::bearing::{self, EffectiveArea};
 use crate::model::loads::{LineLoad, Loads, TrackLoad};
 use crate::model::resistance::{self, ResistanceInput, Resistances};
 use crate::model::shear::SoilState;
-use crate::model::traction::{element_traction, ElementGeometry, ElementTraction, ShearMode};
+use crate::model::traction::{
+    clay_traction_sum, element_traction, ElementGeometry, ElementTraction, PressureSums, ShearMode, TractionSum,
+};
 use crate::scenario::{Scenario, SoilKind};
 use serde::Serialize;
 
@@ -67,6 +69,10 @@ pub struct TrackCase {
     /// Effective area (eq. 4.17/4.18); `None` when e ≥ L/2 or B/2.
     pub area: Option<EffectiveArea>,
     pub elements: Vec<ElementLoad>,
+    /// In clay with grousers: the touching elements by grouser pressure, [peak, residual]
+    /// (the first N_res and the ones behind), for the closed-form traction sum that
+    /// [`PitchCase::margins`] uses; `None` in sand and for a flat belt.
+    pub pressure_sums: Option<[PressureSums; 2]>,
 }
 
 /// Everything at one pitch that does not depend on the soil strength.
@@ -140,9 +146,26 @@ pub(crate) mod counts {
     }
 }
 
+/// How [`PitchCase::margins`] sums a track's traction over its elements; both give the same
+/// traction up to rounding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Traction {
+    /// In clay with grousers, in closed form by shear mode ([`clay_traction_sum`]); element by
+    /// element elsewhere.
+    Summed,
+    /// Element by element ([`element_traction`] for each): the reference the grid scan keeps.
+    ByElement,
+}
+
 impl<'a> PitchCase<'a> {
-    /// Loads, effective areas and element forces at `pitch_deg`.
+    /// Loads, effective areas and element forces at `pitch_deg`, with the traction summed in
+    /// closed form where it can be ([`Traction::Summed`]).
     pub fn new(s: &'a Scenario, pitch_deg: f64) -> PitchCase<'a> {
+        PitchCase::with_traction(s, pitch_deg, Traction::Summed)
+    }
+
+    /// [`PitchCase::new`] with the traction summed as `traction` says.
+    pub fn with_traction(s: &'a Scenario, pitch_deg: f64, traction: Traction) -> PitchCase<'a> {
         #[cfg(test)]
         counts::bump(&counts::PITCH_CASES);
         let t = &s.tracks;
@@ -157,18 +180,20 @@ impl<'a> PitchCase<'a> {
             flat: t.flat_track,
         };
         let tipping = loads.tipping();
+        let residual_from = residual_element(s, le, n);
         let track = |tl: &TrackLoad| {
             if tl.normal_kn <= 0.0 {
                 return TrackCase {
                     load: tl.clone(),
                     area: None,
                     elements: Vec::new(),
+                    pressure_sums: None,
                 };
             }
             let area = bearing::effective_area(t.track_length_m, t.track_width_m, tl.ecc_along_m, tl.ecc_across_m);
             let line = LineLoad::new(tl.normal_kn, tl.ecc_along_m, t.track_length_m);
             let front = 0.5 * t.track_length_m;
-            let elements = (0..n)
+            let elements: Vec<ElementLoad> = (0..n)
                 .map(|j| {
                     let hi = front - j as f64 * le;
                     let lo = hi - le;
@@ -179,10 +204,23 @@ impl<'a> PitchCase<'a> {
                     }
                 })
                 .collect();
+            let summed = traction == Traction::Summed && s.soil.kind == SoilKind::Cohesive && !geometry.is_flat();
+            let pressure_sums = summed.then(|| {
+                let class = |residual: bool| {
+                    let of_class = elements
+                        .iter()
+                        .enumerate()
+                        .filter(|(j, _)| (*j >= residual_from) == residual)
+                        .map(|(_, e)| (e.normal_kn, e.contact));
+                    PressureSums::new(&geometry, of_class)
+                };
+                [class(false), class(true)]
+            });
             TrackCase {
                 load: tl.clone(),
                 area,
                 elements,
+                pressure_sums,
             }
         };
         // Both tracks carry the same load (level, no side loads): the same elements, built once.
@@ -197,7 +235,7 @@ impl<'a> PitchCase<'a> {
         PitchCase {
             scenario: s,
             pitch_deg,
-            residual_element: residual_element(s, le, n),
+            residual_element: residual_from,
             symmetric,
             loads,
             tracks,
@@ -277,12 +315,12 @@ impl<'a> PitchCase<'a> {
         if self.tipping {
             return self.tipping_margins();
         }
-        let a = self.analyse_track(0, soil, |_, _, _| {});
+        let a = self.summed_track(0, soil);
         // Level, no side loads: both tracks carry the same load, so one analysis serves both.
         if self.symmetric {
             return combine(&a, &a);
         }
-        let b = self.analyse_track(1, soil, |_, _, _| {});
+        let b = self.summed_track(1, soil);
         combine(&a, &b)
     }
 
@@ -339,6 +377,26 @@ impl<'a> PitchCase<'a> {
         }
     }
 
+    /// One track's checks as [`PitchCase::analyse_track`] gives them, with the traction of
+    /// clay elements summed in closed form ([`clay_traction_sum`]; the same up to rounding)
+    /// where it holds: what [`PitchCase::margins`] evaluates.
+    pub fn summed_track(&self, i: usize, soil: &SoilState) -> TrackOutcome {
+        let tc = &self.tracks[i];
+        if let Some([peak, residual]) = &tc.pressure_sums {
+            let g = &self.geometry;
+            let sums = clay_traction_sum(g, soil, peak, false).zip(clay_traction_sum(g, soil, residual, true));
+            if let Some((a, b)) = sums {
+                let all = TractionSum {
+                    traction_kn: a.traction_kn + b.traction_kn,
+                    penetrated: a.penetrated + b.penetrated,
+                    touching: a.touching + b.touching,
+                };
+                return self.track_outcome(i, soil, all);
+            }
+        }
+        self.analyse_track(i, soil, |_, _, _| {})
+    }
+
     /// One track's checks; `each` sees every element's load and traction.
     pub fn analyse_track<F: FnMut(usize, &ElementLoad, &ElementTraction)>(
         &self,
@@ -346,10 +404,7 @@ impl<'a> PitchCase<'a> {
         soil: &SoilState,
         mut each: F,
     ) -> TrackOutcome {
-        let s = self.scenario;
         let tc = &self.tracks[i];
-        let n = tc.load.normal_kn;
-        let (q_b, capacity, df) = self.bearing(i, soil);
         // Traction (ch. 5): the sum over the elements.
         let mut traction = 0.0;
         let mut penetrated = 0usize;
@@ -366,6 +421,24 @@ impl<'a> PitchCase<'a> {
             }
             each(j, el, &et);
         }
+        let sum = TractionSum {
+            traction_kn: traction,
+            penetrated,
+            touching,
+        };
+        self.track_outcome(i, soil, sum)
+    }
+
+    /// Track `i`'s bearing, resistances and margins with its traction summed as `sum`.
+    fn track_outcome(&self, i: usize, soil: &SoilState, sum: TractionSum) -> TrackOutcome {
+        let s = self.scenario;
+        let n = self.tracks[i].load.normal_kn;
+        let (q_b, capacity, df) = self.bearing(i, soil);
+        let TractionSum {
+            traction_kn: traction,
+            penetrated,
+            touching,
+        } = sum;
         // Resistances (§4.1.4).
         let t = &s.tracks;
         let res = resistance::resistances(&ResistanceInput {
@@ -576,7 +649,7 @@ impl PitchCase<'_> {
         for (i, side) in ["port", "starboard"].into_iter().enumerate() {
             let tc = &self.tracks[i];
             let mut elements = Vec::with_capacity(tc.elements.len());
-            let o = self.analyse_track(i, soil, |j, el, et| {
+            self.analyse_track(i, soil, |j, el, et| {
                 elements.push(ElementReport {
                     index: j + 1,
                     x_m: el.x_m,
@@ -590,6 +663,10 @@ impl PitchCase<'_> {
                     traction_kn: et.traction_kn,
                 })
             });
+            // The track's figures as the envelope has them (its traction summed in closed form
+            // in clay, equal to the elements' sum up to rounding), so that a point reads the
+            // same on the chart and here.
+            let o = self.summed_track(i, soil);
             let (el, ew, ea) = tc
                 .area
                 .map(|a| (a.length_m, a.width_m, a.area_m2()))
@@ -853,6 +930,69 @@ mod tests {
                 assert_eq!(r.breakdown.tracks[0].elements.len(), n);
             }
         }
+    }
+
+    #[test]
+    fn summed_clay_traction_equals_the_elements_sum() {
+        // The closed form that `margins` uses against `analyse_track`'s element-by-element sum:
+        // the same traction up to rounding and the same counts, over pitches, strengths (the
+        // mode-change knots among them, where elements switch mode), sensitivities, roll and
+        // a side current, and grousers that are always in or never in.
+        let mut cases = Vec::new();
+        for st in [1.0, 2.0, 4.0, 8.0] {
+            for (roll, current) in [(0.0, 0.0), (10.0, 1.0), (-6.0, 2.0)] {
+                let mut s = presets::cohesive();
+                s.soil.sensitivity = st;
+                s.environment.roll_deg = roll;
+                s.environment.current_speed_ms = current;
+                s.environment.current_angle_deg = 90.0;
+                cases.push(s);
+            }
+        }
+        for h in [0.01, 0.5] {
+            let mut s = presets::cohesive();
+            s.tracks.grouser_height_m = h;
+            cases.push(s);
+        }
+        let mut summed = 0;
+        for s in &cases {
+            assert!(s.validate().is_ok());
+            for pitch in [-40.0, -25.0, -7.5, 0.0, 3.0, 12.0, 30.0, 40.0] {
+                let pc = PitchCase::new(s, pitch);
+                let knots = pc.traction_knots();
+                let grid = (0..=60).map(|k| 2.5 * f64::from(k));
+                for x in grid.chain(knots.iter().flat_map(|&k| [k, k * (1.0 + 1e-12), k * (1.0 - 1e-12)])) {
+                    let soil = SoilState::new(s, x);
+                    for i in 0..2 {
+                        let each = pc.analyse_track(i, &soil, |_, _, _| {});
+                        let sum = pc.summed_track(i, &soil);
+                        let tol = 1e-9 * each.traction_kn.abs().max(1.0);
+                        assert!(
+                            (sum.traction_kn - each.traction_kn).abs() <= tol,
+                            "pitch {pitch}, Su {x}, track {i}: {} vs {}",
+                            sum.traction_kn,
+                            each.traction_kn
+                        );
+                        assert_eq!(
+                            (sum.penetrated, sum.touching),
+                            (each.penetrated, each.touching),
+                            "pitch {pitch}, Su {x}"
+                        );
+                        assert_eq!(sum.vertical_margin_kn, each.vertical_margin_kn);
+                        summed += usize::from(pc.tracks[i].pressure_sums.is_some());
+                    }
+                }
+            }
+        }
+        // The closed form was used, not only the fallback.
+        assert!(summed > 10_000, "{summed}");
+        // Sand and a flat belt keep the element-by-element sum.
+        assert!(PitchCase::new(&presets::granular(), 0.0).tracks[0]
+            .pressure_sums
+            .is_none());
+        let mut flat = presets::cohesive();
+        flat.tracks.flat_track = true;
+        assert!(PitchCase::new(&flat, 0.0).tracks[0].pressure_sums.is_none());
     }
 
     #[test]

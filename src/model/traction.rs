@@ -143,6 +143,139 @@ pub fn element_traction(
     }
 }
 
+/// The elements of one track and one strength class (peak, or residual behind the first N_res)
+/// that touch the seabed, sorted by grouser pressure, with prefix sums of their contact
+/// shares: what the clay traction of all of them needs in closed form
+/// ([`clay_traction_sum`]). Built once per pitch; the soil enters only at the sum.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PressureSums {
+    /// Grouser pressures p = F_element/(L_grouser·B) [kPa], ascending (as [`element_traction`]
+    /// computes them).
+    p: Vec<f64>,
+    /// Prefix sums of [contact, contact·p, contact·p²]: entry i sums the first i elements
+    /// (one longer than `p`).
+    prefix: Vec<[f64; 3]>,
+}
+
+impl PressureSums {
+    /// From the elements' (normal force [kN], contact share [-]); the ones that do not touch
+    /// (no force or no contact, [`ShearMode::NoContact`]) are left out.
+    pub fn new(g: &ElementGeometry, elements: impl IntoIterator<Item = (f64, f64)>) -> PressureSums {
+        let mut pc: Vec<(f64, f64)> = elements
+            .into_iter()
+            .filter(|&(n, c)| n > 0.0 && c > 0.0)
+            .map(|(n, c)| (n / (g.grouser_length_m * g.width_m), c))
+            .collect();
+        pc.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut prefix = Vec::with_capacity(pc.len() + 1);
+        let mut sum = [0.0; 3];
+        prefix.push(sum);
+        for &(p, c) in &pc {
+            sum = [sum[0] + c, sum[1] + c * p, sum[2] + c * p * p];
+            prefix.push(sum);
+        }
+        PressureSums {
+            p: pc.into_iter().map(|(p, _)| p).collect(),
+            prefix,
+        }
+    }
+
+    /// The number of touching elements.
+    pub fn len(&self) -> usize {
+        self.p.len()
+    }
+
+    /// Whether no element touches.
+    pub fn is_empty(&self) -> bool {
+        self.p.is_empty()
+    }
+
+    /// Σ contact, Σ contact·p, Σ contact·p² over the sorted elements a..b.
+    fn between(&self, a: usize, b: usize) -> (f64, f64, f64) {
+        let at = |i: usize| self.prefix.get(i).copied().unwrap_or([0.0; 3]);
+        let (lo, hi) = (at(a), at(b));
+        (hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])
+    }
+}
+
+/// The traction of a set of clay elements summed, and how many of them have their grousers in
+/// the soil.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TractionSum {
+    pub traction_kn: f64,
+    /// Elements in mode 1 or 3 (the grouser in the soil).
+    pub penetrated: usize,
+    /// Elements touching the seabed.
+    pub touching: usize,
+}
+
+/// Σ [`element_traction`] over the elements of `sums` in clay (grousers, not a flat belt), at
+/// residual strength when `residual`, in closed form: the same modes, from the same depth
+/// d = (p − c·Nc·Sc)/(γ'·Nq·Sq) of eq. 4.20, and the same terms, equal to the element-by-element
+/// sum up to rounding. By mode, over the elements' contact shares c:
+///
+/// * mode 4 (d ≤ 0), eq. 5.37: L_g·B·αSu · Σc;
+/// * mode 1 (d ≥ h), eq. 5.34: ((L_g·B + 2L_g·h)·αSu + (L_s·B + 2L_s·h)·Su) · Σc;
+/// * mode 3 (0 < d < h), eq. 5.35/5.36 at 45° (see `wedge`), a quadratic in d:
+///   αSu·L_g·B·Σc + (2αSu·L_g + B·Su·(1 + cot²45°))·Σc·d + (Su + ½γ'·B·cot 45°)·Σc·d², where
+///   d is linear in p, so Σc·d and Σc·d² follow from Σc, Σc·p and Σc·p².
+///
+/// The modes split the elements, sorted by p, into three runs found by bisection, so the sum
+/// costs a few operations instead of one [`element_traction`] per element. `None` where the
+/// closed form does not hold: sand, a flat belt, a grouser capacity that does not grow with
+/// depth, or a negative term (the per-element sum clamps each element's traction at zero).
+pub fn clay_traction_sum(
+    g: &ElementGeometry,
+    soil: &SoilState,
+    sums: &PressureSums,
+    residual: bool,
+) -> Option<TractionSum> {
+    if soil.kind != SoilKind::Cohesive || g.is_flat() {
+        return None;
+    }
+    let per_m = soil.strip_capacity_per_m;
+    let cap0 = if residual {
+        soil.residual_strip_capacity0_kpa
+    } else {
+        soil.strip_capacity0_kpa
+    };
+    let (su, adhesion) = soil.acting_su_kpa(residual);
+    let h = g.grouser_height_m;
+    let (lg, b) = (g.grouser_length_m, g.width_m);
+    let ls = g.length_m - lg;
+    // cot 45° (`wedge` divides cos 45° by sin 45°, which is 1 up to rounding).
+    let r = 1.0;
+    let surface = lg * b * adhesion;
+    let block = (lg * b + 2.0 * lg * h) * adhesion + (ls * b + 2.0 * ls * h) * su;
+    let (a0, a1, a2) = (
+        surface,
+        2.0 * adhesion * lg + b * su * (1.0 + r * r),
+        su + 0.5 * soil.gamma * b * r,
+    );
+    let valid = per_m > 0.0 && per_m.is_finite() && cap0.is_finite();
+    if !(valid && [surface, block, a1, a2].iter().all(|t| *t >= 0.0)) {
+        return None;
+    }
+    // The same tests as `element_traction`, monotone in p: d > 0 → mode 3 or 1, d ≥ h → mode 1.
+    let depth = |p: f64| (p - cap0) / per_m;
+    let in_soil = |p: f64| depth(p) > 0.0;
+    let fully_in = |p: f64| depth(p) >= h;
+    let wedge_from = sums.p.partition_point(|&p| !in_soil(p));
+    let block_from = sums.p.partition_point(|&p| !fully_in(p)).max(wedge_from);
+    let n = sums.len();
+    let (c_surface, _, _) = sums.between(0, wedge_from);
+    let (c_block, _, _) = sums.between(block_from, n);
+    let (c, cp, cp2) = sums.between(wedge_from, block_from);
+    // Σc·d and Σc·d² with d = (p − cap0)/per_m.
+    let cd = (cp - cap0 * c) / per_m;
+    let cd2 = ((cp2 - 2.0 * cap0 * cp + cap0 * cap0 * c) / (per_m * per_m)).max(0.0);
+    Some(TractionSum {
+        traction_kn: surface * c_surface + block * c_block + a0 * c + a1 * cd + a2 * cd2,
+        penetrated: n - wedge_from,
+        touching: n,
+    })
+}
+
 /// Mode 1, block failure.
 fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, residual: bool) -> f64 {
     let h = g.grouser_height_m;
