@@ -51,7 +51,13 @@ out = ["<!-- native:start -->", "## Native: criterion", "",
        f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` and `--bench route` (criterion's median and its",
        f"95 % interval, `target/criterion/*/new/estimates.json`) on {os.cpu_count()} × {cpu}, {rustc}, release",
        f"profile, {datetime.date.today().isoformat()}. Within a group the alternatives ran side by side in the same run: the",
-       "ratio to the group's fastest holds from machine to machine; the milliseconds do not.", ""]
+       "ratio to the group's fastest holds from machine to machine; the milliseconds do not.", "",
+       "In `methods/<preset>`: `dense_check_peer` is `check` at every 0.1 kPa / 0.1 % × 1°, the way a script",
+       "would map the envelope; `grid_scan` the reference envelope, both checks at every 1 kPa / 1 % grid point",
+       "with the traction summed element by element (the method as issue 8 found it); `grid_scan_summed` the",
+       "same scan with the clay traction summed in closed form, as the traced envelope sums it (what tracing",
+       "gains apart from the cheaper margin); `traced` the app's envelope. In `parts/<preset>`, `margins_by_element`",
+       "is `margins` with the element-by-element sum (the closed form applies to clay only).", ""]
 for group in sorted(rows):
     items = sorted(rows[group], key=lambda r: r[1])
     fastest = items[0][1]
