@@ -260,8 +260,14 @@ pub fn clay_traction_sum(
     let depth = |p: f64| (p - cap0) / per_m;
     let in_soil = |p: f64| depth(p) > 0.0;
     let fully_in = |p: f64| depth(p) >= h;
-    let wedge_from = sums.p.partition_point(|&p| !in_soil(p));
-    let block_from = sums.p.partition_point(|&p| !fully_in(p)).max(wedge_from);
+    // Bisect on the division-free thresholds, then settle the split with the exact tests
+    // (they differ only by rounding, for a pressure within an ulp or so of the threshold).
+    let (wedge_estimate, block_estimate) = (
+        sums.p.partition_point(|&p| p <= cap0),
+        sums.p.partition_point(|&p| p < cap0 + per_m * h),
+    );
+    let wedge_from = exact_split(&sums.p, wedge_estimate, |p| !in_soil(p));
+    let block_from = exact_split(&sums.p, block_estimate, |p| !fully_in(p)).max(wedge_from);
     let n = sums.len();
     let (c_surface, _, _) = sums.between(0, wedge_from);
     let (c_block, _, _) = sums.between(block_from, n);
@@ -274,6 +280,19 @@ pub fn clay_traction_sum(
         penetrated: n - wedge_from,
         touching: n,
     })
+}
+
+/// The split of ascending `p` where the monotone `prefix` (true, then false) turns false,
+/// starting from an estimate near it.
+fn exact_split(p: &[f64], estimate: usize, prefix: impl Fn(f64) -> bool) -> usize {
+    let mut i = estimate.min(p.len());
+    while i > 0 && p.get(i - 1).is_some_and(|&x| !prefix(x)) {
+        i -= 1;
+    }
+    while p.get(i).is_some_and(|&x| prefix(x)) {
+        i += 1;
+    }
+    i
 }
 
 /// Mode 1, block failure.
