@@ -71,7 +71,8 @@ pub struct TrackCase {
     pub elements: Vec<ElementLoad>,
     /// In clay with grousers: the touching elements by grouser pressure, [peak, residual]
     /// (the first N_res and the ones behind), for the closed-form traction sum that
-    /// [`PitchCase::margins`] uses; `None` in sand and for a flat belt.
+    /// [`PitchCase::margins`] uses. `None` in sand, for a flat belt, for a track that carries
+    /// no load, with [`Traction::ByElement`], and where an element's force is not finite.
     pub pressure_sums: Option<[PressureSums; 2]>,
 }
 
@@ -205,17 +206,19 @@ impl<'a> PitchCase<'a> {
                 })
                 .collect();
             let summed = traction == Traction::Summed && s.soil.kind == SoilKind::Cohesive && !geometry.is_flat();
-            let pressure_sums = summed.then(|| {
-                let class = |residual: bool| {
-                    let of_class = elements
-                        .iter()
-                        .enumerate()
-                        .filter(|(j, _)| (*j >= residual_from) == residual)
-                        .map(|(_, e)| (e.normal_kn, e.contact));
-                    PressureSums::new(&geometry, of_class)
-                };
-                [class(false), class(true)]
-            });
+            let class = |residual: bool| {
+                let of_class = elements
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| (*j >= residual_from) == residual)
+                    .map(|(_, e)| (e.normal_kn, e.contact));
+                PressureSums::new(&geometry, of_class)
+            };
+            let pressure_sums = if summed {
+                class(false).zip(class(true)).map(|(peak, residual)| [peak, residual])
+            } else {
+                None
+            };
             TrackCase {
                 load: tl.clone(),
                 area,
@@ -979,7 +982,13 @@ mod tests {
                             "pitch {pitch}, Su {x}"
                         );
                         assert_eq!(sum.vertical_margin_kn, each.vertical_margin_kn);
-                        summed += usize::from(pc.tracks[i].pressure_sums.is_some());
+                        // The closed form itself answered (not the element-by-element fallback).
+                        if let Some([peak, residual]) = &pc.tracks[i].pressure_sums {
+                            let g = &pc.geometry;
+                            let both = clay_traction_sum(g, &soil, peak, false)
+                                .zip(clay_traction_sum(g, &soil, residual, true));
+                            summed += usize::from(both.is_some());
+                        }
                     }
                 }
             }

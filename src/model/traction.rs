@@ -159,13 +159,22 @@ pub struct PressureSums {
 
 impl PressureSums {
     /// From the elements' (normal force [kN], contact share [-]); the ones that do not touch
-    /// (no force or no contact, [`ShearMode::NoContact`]) are left out.
-    pub fn new(g: &ElementGeometry, elements: impl IntoIterator<Item = (f64, f64)>) -> PressureSums {
-        let mut pc: Vec<(f64, f64)> = elements
-            .into_iter()
-            .filter(|&(n, c)| n > 0.0 && c > 0.0)
-            .map(|(n, c)| (n / (g.grouser_length_m * g.width_m), c))
-            .collect();
+    /// (no force or no contact, [`ShearMode::NoContact`]) are left out. `None` where a force,
+    /// a contact share or a pressure is not finite: then the sum is taken element by element.
+    pub fn new(g: &ElementGeometry, elements: impl IntoIterator<Item = (f64, f64)>) -> Option<PressureSums> {
+        let mut pc = Vec::new();
+        for (n, c) in elements {
+            if !(n.is_finite() && c.is_finite()) {
+                return None;
+            }
+            if n > 0.0 && c > 0.0 {
+                let p = n / (g.grouser_length_m * g.width_m);
+                if !p.is_finite() {
+                    return None;
+                }
+                pc.push((p, c));
+            }
+        }
         pc.sort_by(|a, b| a.0.total_cmp(&b.0));
         let mut prefix = Vec::with_capacity(pc.len() + 1);
         let mut sum = [0.0; 3];
@@ -174,10 +183,10 @@ impl PressureSums {
             sum = [sum[0] + c, sum[1] + c * p, sum[2] + c * p * p];
             prefix.push(sum);
         }
-        PressureSums {
+        Some(PressureSums {
             p: pc.into_iter().map(|(p, _)| p).collect(),
             prefix,
-        }
+        })
     }
 
     /// The number of touching elements.
@@ -252,7 +261,7 @@ pub fn clay_traction_sum(
         2.0 * adhesion * lg + b * su * (1.0 + r * r),
         su + 0.5 * soil.gamma * b * r,
     );
-    let valid = per_m > 0.0 && per_m.is_finite() && cap0.is_finite();
+    let valid = per_m > 0.0 && per_m.is_finite() && cap0.is_finite() && h.is_finite();
     if !(valid && [surface, block, a1, a2].iter().all(|t| *t >= 0.0)) {
         return None;
     }
@@ -273,10 +282,11 @@ pub fn clay_traction_sum(
     let (c_block, _, _) = sums.between(block_from, n);
     let (c, cp, cp2) = sums.between(wedge_from, block_from);
     // Σc·d and Σc·d² with d = (p − cap0)/per_m.
-    let cd = (cp - cap0 * c) / per_m;
+    // Both are ≥ 0 (every d > 0 here); rounding must not take them below.
+    let cd = ((cp - cap0 * c) / per_m).max(0.0);
     let cd2 = ((cp2 - 2.0 * cap0 * cp + cap0 * cap0 * c) / (per_m * per_m)).max(0.0);
     Some(TractionSum {
-        traction_kn: surface * c_surface + block * c_block + a0 * c + a1 * cd + a2 * cd2,
+        traction_kn: (surface * c_surface + block * c_block + a0 * c + a1 * cd + a2 * cd2).max(0.0),
         penetrated: n - wedge_from,
         touching: n,
     })
