@@ -237,8 +237,13 @@ fn holds_traced(pc: &PitchCase, grid: &StrengthGrid, here: &mut GridBoundaries, 
 
 /// Scan one pitch on the full grid (the reference).
 pub fn slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64) -> PitchSlice {
-    let (method, none) = (Method::GridScan, GridBoundaries::default());
-    slice_with(s, pitch_deg, grid, tol, method, method.traction(), &none).0
+    grid_slice(s, pitch_deg, grid, tol, Method::GridScan.traction())
+}
+
+/// Scan one pitch on the full grid with the traction summed as `traction` says.
+pub fn grid_slice(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64, traction: Traction) -> PitchSlice {
+    let none = GridBoundaries::default();
+    slice_with(s, pitch_deg, grid, tol, Method::GridScan, traction, &none).0
 }
 
 /// One pitch by `method`, its traction summed as `traction` says; `hints` are the neighbouring
@@ -376,11 +381,7 @@ fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64, tract
         let m = pc.margins(soil);
         m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
     });
-    let none = GridBoundaries::default();
-    hit || !slice_with(s, pitch_deg, grid, tol, Method::GridScan, traction, &none)
-        .0
-        .mobile
-        .is_empty()
+    hit || !grid_slice(s, pitch_deg, grid, tol, traction).mobile.is_empty()
 }
 
 /// The horizontal lower limit: the start of the traction interval that overlaps the

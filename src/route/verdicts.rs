@@ -6,8 +6,8 @@
 //! soil, sensitivity, roll and current. Consecutive stations with the same inputs and the
 //! same pitch (to the bit) share one `PitchCase`, so the answers are exactly `check`'s.
 //!
-//! The needed-strength window is the envelope's grid-scan slice ([`slice_with`] with
-//! [`Method::GridScan`]: both checks at every grid point, eq. 5.38 per strength, refined by
+//! The needed-strength window is the envelope's grid-scan slice ([`grid_slice`]: both checks
+//! at every grid point, eq. 5.38 per strength, refined by
 //! bisection; the traction summed as `PitchCase::margins` sums it, so the window and the
 //! verdict rest on the same margins) at the station's pitch and roll rounded to 0.1° (and a
 //! route-given sensitivity to 0.01, current to 0.01 m/s and 1°), so that stations share it; it
@@ -15,7 +15,7 @@
 
 use super::stations::StationPoint;
 use super::RouteError;
-use crate::model::envelope::{slice_with, EnvelopeOptions, GridBoundaries, Method, StrengthGrid};
+use crate::model::envelope::{grid_slice, EnvelopeOptions, StrengthGrid};
 use crate::model::shear::SoilState;
 use crate::model::stability::{Failure, Margins, PitchCase, Traction};
 use crate::scenario::{Scenario, SoilKind};
@@ -236,10 +236,7 @@ impl Windows {
             let g = StrengthGrid::new(&s, o.strength_step);
             (s, g)
         });
-        let none = GridBoundaries::default();
-        let mobile = slice_with(s, pitch, grid, o.tolerance, Method::GridScan, Traction::Summed, &none)
-            .0
-            .mobile;
+        let mobile = grid_slice(s, pitch, grid, o.tolerance, Traction::Summed).mobile;
         self.slices.insert((key, tenths), mobile.clone());
         (pitch, mobile)
     }
