@@ -18,6 +18,13 @@
 use crate::scenario::fields::{FieldSpec, FIELDS};
 use crate::scenario::{AdhesionModel, Environment, Scenario, Soil, SoilKind, Tool, Tracks, Trencher};
 
+/// Su₁ [kPa] of the adhesion curve (MODEL-NOTES §4: α = 1 up to Su₁), calibrated with the clay
+/// machine by `examples/calibrate.rs` within 0–30 kPa.
+pub const ADHESION_SU1_KPA: f64 = 0.0;
+/// Exponent n of the adhesion curve (MODEL-NOTES §4: ((110 − Su)/(110 − Su₁))ⁿ), calibrated
+/// with the clay machine within 1–1.5.
+pub const ADHESION_EXPONENT: f64 = 1.25;
+
 /// A named scenario.
 #[derive(Clone, Copy, Debug)]
 pub struct Preset {
@@ -168,13 +175,15 @@ fn soil(kind: SoilKind) -> Soil {
             SoilKind::Cohesive => 6.5, // Table 7.1
             SoilKind::Granular => 8.0, // Table 7.13
         },
-        poisson: 0.3,                  // Tables 7.1 and 7.13
-        kc: 500.0,                     // Table 7.1
-        e_modulus_kpa: 25_000.0,       // Table 7.13
-        sensitivity: 1.0,              // Table 7.1
-        residual_displacement_m: 0.02, // Table 7.1
-        residual_element: 0,           // eq. 2.10 → 1, as Table 7.1
-        adhesion: AdhesionModel::ChenLinear,
+        poisson: 0.3,                       // Tables 7.1 and 7.13
+        kc: 500.0,                          // Table 7.1
+        e_modulus_kpa: 25_000.0,            // Table 7.13
+        sensitivity: 1.0,                   // Table 7.1
+        residual_displacement_m: 0.02,      // Table 7.1
+        residual_element: 0,                // eq. 2.10 → 1, as Table 7.1
+        adhesion: AdhesionModel::ChenCurve, // MODEL-NOTES §4
+        adhesion_su1_kpa: ADHESION_SU1_KPA,
+        adhesion_exponent: ADHESION_EXPONENT,
         d50_m: 0.00025,          // Table 7.13
         d10_m: 0.00025 / 1.5,    // Table 7.13: d50/d10 = 1.5
         e_min: 0.35,             // §2.2.2

@@ -54,13 +54,20 @@ impl SoilKind {
     }
 }
 
-/// The adhesion factor curve α(Su) of eq. 2.2 (a = α·c).
+/// The adhesion factor curve α(Su) of eq. 2.2 (a = α·c). Evaluated by
+/// [`crate::model::shear::adhesion_factor`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum AdhesionModel {
-    /// MODEL-NOTES §4 default standing in for Chen et al. (2019), Fig. 2.4:
-    /// α = max(0, 1 − Su/110), so α·Su peaks at 55 kPa and vanishes at 110 kPa.
+    /// MODEL-NOTES §4 (corrected after the second release), standing in for Chen et al.
+    /// (2019), Fig. 2.4, whose curve the thesis does not print: α = 1 up to Su₁, then
+    /// ((110 − Su)/(110 − Su₁))ⁿ, zero from 110 kPa (§8.1). Su₁ and n are
+    /// [`Soil::adhesion_su1_kpa`] and [`Soil::adhesion_exponent`], calibrated with the clay
+    /// preset against the clay tables' "on ice" upper limits.
     #[default]
+    ChenCurve,
+    /// The first release's straight line α = max(0, 1 − Su/110) (the curve above with
+    /// Su₁ = 0, n = 1): α·Su peaks at 55 kPa. It put the clay upper limits 6–8 kPa high.
     ChenLinear,
     /// API (1974) pile α-method, Fig. 2.5: α = 1 up to Su = 25 kPa, 0.5 from 75 kPa,
     /// linear in between. Gives more adhesion at high Su than Chen's curve.
@@ -68,13 +75,46 @@ pub enum AdhesionModel {
 }
 
 impl AdhesionModel {
+    /// Every curve, in the order a picker lists them.
+    pub const ALL: [AdhesionModel; 3] = [
+        AdhesionModel::ChenCurve,
+        AdhesionModel::ChenLinear,
+        AdhesionModel::Api1974,
+    ];
+
     /// The name used in JSON and on the command line.
     pub fn as_str(self) -> &'static str {
         match self {
+            AdhesionModel::ChenCurve => "chen_curve",
             AdhesionModel::ChenLinear => "chen_linear",
             AdhesionModel::Api1974 => "api_1974",
         }
     }
+
+    /// The curve of that name.
+    pub fn parse(name: &str) -> Option<AdhesionModel> {
+        AdhesionModel::ALL.into_iter().find(|m| m.as_str() == name)
+    }
+
+    /// A short human label.
+    pub fn label(self) -> &'static str {
+        match self {
+            AdhesionModel::ChenCurve => "Chen et al. (2019) as calibrated (MODEL-NOTES §4)",
+            AdhesionModel::ChenLinear => "Chen, straight line 1 − Su/110 (first release)",
+            AdhesionModel::Api1974 => "API (1974) pile α-method",
+        }
+    }
+}
+
+/// The default Su₁ of the adhesion curve [kPa]: the clay preset's calibrated value
+/// (a scenario file that predates the curve gets it).
+pub fn default_adhesion_su1_kpa() -> f64 {
+    crate::presets::ADHESION_SU1_KPA
+}
+
+/// The default exponent n of the adhesion curve [-]: the clay preset's calibrated value.
+pub fn default_adhesion_exponent() -> f64 {
+    crate::presets::ADHESION_EXPONENT
 }
 
 /// Everything the model needs. Units are in the field names; ranges in [`FIELDS`].
@@ -158,6 +198,14 @@ pub struct Soil {
     /// Cohesive: adhesion factor curve α(Su).
     #[serde(default)]
     pub adhesion: AdhesionModel,
+    /// Cohesive: Su₁ [kPa] of the `chen_curve` adhesion curve, up to which α = 1
+    /// (MODEL-NOTES §4: 0–30 kPa, calibrated with the clay preset).
+    #[serde(default = "default_adhesion_su1_kpa")]
+    pub adhesion_su1_kpa: f64,
+    /// Cohesive: exponent n [-] of the `chen_curve` adhesion curve
+    /// α = ((110 − Su)/(110 − Su₁))ⁿ (MODEL-NOTES §4: 1–1.5, calibrated with the clay preset).
+    #[serde(default = "default_adhesion_exponent")]
+    pub adhesion_exponent: f64,
     /// Granular: median particle size d50 [m] (eq. 5.14).
     pub d50_m: f64,
     /// Granular: effective particle size d10 [m] (eq. 2.19, in metres: k in m/s).
@@ -316,14 +364,13 @@ impl Scenario {
                 }
             }
             "adhesion" => {
-                self.soil.adhesion = match value.trim() {
-                    "chen_linear" => AdhesionModel::ChenLinear,
-                    "api_1974" => AdhesionModel::Api1974,
-                    _ => {
+                self.soil.adhesion = match AdhesionModel::parse(value.trim()) {
+                    Some(m) => m,
+                    None => {
                         return Err(SetError::BadValue {
                             key: key.into(),
                             value: value.into(),
-                            expected: "chen_linear or api_1974".into(),
+                            expected: "chen_curve, chen_linear or api_1974".into(),
                         })
                     }
                 }

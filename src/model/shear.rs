@@ -3,28 +3,53 @@
 //! models. Built once per strength and shared over all pitches.
 
 use crate::model::bearing::{self, BearingFactors};
-use crate::scenario::{AdhesionModel, Scenario, SoilKind};
+use crate::scenario::{AdhesionModel, Scenario, Soil, SoilKind};
 use std::f64::consts::PI;
 
 /// Gravity [m/s²].
 pub const G: f64 = 9.81;
 
-/// Adhesion factor α(Su) [-] of eq. 2.2 for the chosen curve.
+/// Adhesion factor α(Su) [-] of eq. 2.2 (a = α·Su) for the scenario's curve.
 ///
-/// Chen (MODEL-NOTES §4): α = max(0, 1 − Su/110). API 1974 (Fig. 2.5): 1 up to 25 kPa,
-/// 0.5 from 75 kPa, linear between.
-pub fn adhesion_factor(model: AdhesionModel, su_kpa: f64) -> f64 {
-    match model {
-        AdhesionModel::ChenLinear => (1.0 - su_kpa / 110.0).clamp(0.0, 1.0),
-        AdhesionModel::Api1974 => {
-            if su_kpa <= 25.0 {
-                1.0
-            } else if su_kpa >= 75.0 {
-                0.5
-            } else {
-                1.0 - 0.5 * (su_kpa - 25.0) / 50.0
-            }
-        }
+/// * `ChenCurve` (MODEL-NOTES §4, corrected after the second release): the thesis takes α from
+///   Chen et al. (2019, Fig. 2.4), which it does not print. What the text fixes: α·Su vanishes
+///   at 110 kPa (§8.1) and α falls lower than the pile curves. The shape is an estimate pinned
+///   by the clay tables' "on ice" upper limits: [`chen_curve`] with the soil's Su₁ and n.
+/// * `ChenLinear`: the straight line α = max(0, 1 − Su/110), `chen_curve(su, 0, 1)`.
+/// * `Api1974` (Fig. 2.5): 1 up to 25 kPa, 0.5 from 75 kPa, linear between.
+pub fn adhesion_factor(soil: &Soil, su_kpa: f64) -> f64 {
+    match soil.adhesion {
+        AdhesionModel::ChenCurve => chen_curve(su_kpa, soil.adhesion_su1_kpa, soil.adhesion_exponent),
+        AdhesionModel::ChenLinear => chen_curve(su_kpa, 0.0, 1.0),
+        AdhesionModel::Api1974 => api_1974(su_kpa),
+    }
+}
+
+/// The Su [kPa] from which no track–soil adhesion is left (thesis §8.1).
+pub const ADHESION_ZERO_SU_KPA: f64 = 110.0;
+
+/// MODEL-NOTES §4: α = 1 for Su ≤ Su₁, α = ((110 − Su)/(110 − Su₁))ⁿ for Su₁ < Su < 110,
+/// α = 0 from 110 kPa. `su1_kpa` below 110 (the field allows 0–30).
+pub fn chen_curve(su_kpa: f64, su1_kpa: f64, exponent: f64) -> f64 {
+    if su_kpa <= su1_kpa {
+        1.0
+    } else if su_kpa >= ADHESION_ZERO_SU_KPA {
+        0.0
+    } else {
+        ((ADHESION_ZERO_SU_KPA - su_kpa) / (ADHESION_ZERO_SU_KPA - su1_kpa))
+            .clamp(0.0, 1.0)
+            .powf(exponent)
+    }
+}
+
+/// API (1974) pile α-method (thesis Fig. 2.5): 1 up to 25 kPa, 0.5 from 75 kPa, linear between.
+pub fn api_1974(su_kpa: f64) -> f64 {
+    if su_kpa <= 25.0 {
+        1.0
+    } else if su_kpa >= 75.0 {
+        0.5
+    } else {
+        1.0 - 0.5 * (su_kpa - 25.0) / 50.0
     }
 }
 
@@ -157,12 +182,12 @@ impl SoilState {
         let (cohesion, residual, alpha, phi) = match s.kind {
             SoilKind::Cohesive => {
                 let su = strength;
-                (su, su / s.sensitivity.max(1.0), adhesion_factor(s.adhesion, su), 0.0)
+                (su, su / s.sensitivity.max(1.0), adhesion_factor(s, su), 0.0)
             }
             SoilKind::Granular => (0.0, 0.0, 0.0, friction_angle_deg(strength).to_radians()),
         };
         let residual_alpha = match s.kind {
-            SoilKind::Cohesive => adhesion_factor(s.adhesion, residual),
+            SoilKind::Cohesive => adhesion_factor(s, residual),
             SoilKind::Granular => 0.0,
         };
         let tan_phi = phi.tan();
@@ -272,13 +297,39 @@ mod tests {
 
     #[test]
     fn adhesion_curves() {
-        // Chen default: α·Su = 55·0.5 = 27.5 kPa at its peak, 0 at 110 kPa.
-        assert!((adhesion_factor(AdhesionModel::ChenLinear, 55.0) - 0.5).abs() < 1e-12);
-        assert_eq!(adhesion_factor(AdhesionModel::ChenLinear, 110.0), 0.0);
-        assert_eq!(adhesion_factor(AdhesionModel::ChenLinear, 0.0), 1.0);
+        let mut soil = presets::cohesive().soil;
+        // Straight line: α·Su = 55·0.5 = 27.5 kPa at its peak, 0 at 110 kPa.
+        soil.adhesion = AdhesionModel::ChenLinear;
+        assert!((adhesion_factor(&soil, 55.0) - 0.5).abs() < 1e-12);
+        assert_eq!(adhesion_factor(&soil, 110.0), 0.0);
+        assert_eq!(adhesion_factor(&soil, 0.0), 1.0);
         // API 1974: 50 kPa is halfway between 25 (α=1) and 75 (α=0.5) → 0.75.
-        assert!((adhesion_factor(AdhesionModel::Api1974, 50.0) - 0.75).abs() < 1e-12);
-        assert_eq!(adhesion_factor(AdhesionModel::Api1974, 100.0), 0.5);
+        soil.adhesion = AdhesionModel::Api1974;
+        assert!((adhesion_factor(&soil, 50.0) - 0.75).abs() < 1e-12);
+        assert_eq!(adhesion_factor(&soil, 100.0), 0.5);
+    }
+
+    #[test]
+    fn chen_curve_model_notes_4() {
+        // Su₁ = 20 kPa, n = 1.25, worked by hand:
+        // at Su₁ and below α = 1;
+        assert_eq!(chen_curve(20.0, 20.0, 1.25), 1.0);
+        assert_eq!(chen_curve(5.0, 20.0, 1.25), 1.0);
+        // at 65 kPa, (110 − 65)/(110 − 20) = 0.5 and 0.5^1.25 = 0.420448;
+        assert!((chen_curve(65.0, 20.0, 1.25) - 0.420_448_2).abs() < 1e-6);
+        // at 92 kPa, 18/90 = 0.2 and 0.2^1.25 = exp(1.25·ln 0.2) = 0.133748;
+        assert!((chen_curve(92.0, 20.0, 1.25) - 0.133_748_1).abs() < 1e-6);
+        // at and beyond 110 kPa nothing is left (§8.1).
+        assert_eq!(chen_curve(110.0, 20.0, 1.25), 0.0);
+        assert_eq!(chen_curve(150.0, 20.0, 1.25), 0.0);
+        // Su₁ = 0, n = 1 is the straight line.
+        assert!((chen_curve(33.0, 0.0, 1.0) - (1.0 - 33.0 / 110.0)).abs() < 1e-15);
+        // The scenario's curve reads the soil's Su₁ and n.
+        let mut soil = presets::cohesive().soil;
+        soil.adhesion = AdhesionModel::ChenCurve;
+        soil.adhesion_su1_kpa = 20.0;
+        soil.adhesion_exponent = 1.25;
+        assert!((adhesion_factor(&soil, 65.0) - 0.420_448_2).abs() < 1e-6);
     }
 
     #[test]

@@ -810,8 +810,10 @@ mod tests {
     fn residual_strength_starts_behind_the_first_n_res_elements() {
         // N_res = 1 (Table 7.9's n_e = 1): element 1 keeps the peak, elements 2… are residual.
         // Level, tool off, S_t = 4, Su 60 on the CS4 elements: the front element's traction is
-        // A_g·α(60)·60·contact and the second's A_g·α(15)·15 (MODEL-NOTES §4).
+        // A_g·α(60)·60·contact and the second's A_g·α(15)·15 (MODEL-NOTES §4), here with the
+        // straight-line α = 1 − Su/110.
         let mut s = presets::cohesive();
+        s.soil.adhesion = crate::scenario::AdhesionModel::ChenLinear;
         s.soil.sensitivity = 4.0;
         s.soil.residual_element = 1;
         s.tool.active = false;

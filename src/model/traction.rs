@@ -321,15 +321,22 @@ fn block(g: &ElementGeometry, soil: &SoilState, normal: f64, contact: f64, resid
         }
         SoilKind::Granular => {
             // GS1, eq. 5.10–5.13: N_A + N_S = F with equal pressure (eq. 5.11/5.12);
-            // F = N_A·tanδ + 2·(½K_p·N_A·tanδ) + N_S·tanφ + 2·(½K_p·N_S·tanφ) + w_b + 2·w_s.
+            // F = N_A·tanδ + 2·(½K_p·N'_A·tanδ) + N_S·tanφ + 2·(½K_p·N'_S·tanφ) + w_b + 2·w_s.
+            // MODEL-NOTES §4 (corrected after the second release): eq. 5.13's coefficients stay,
+            // but the N of each side term is the normal force on that side plane, σ_v × the
+            // side plane's own area (the text before eq. 5.8; eq. 5.9 integrates over the side
+            // areas, as the clay modes do): over the grouser's sides σ_v = N_A/(L_g·B) on
+            // L_g·h, so N'_A = N_A·h/B; over the soil block's sides σ_v = N_S/((L_e − L_g)·B) on
+            // (L_e − L_g)·h, so N'_S = N_S·h/B. The side terms total K_p·N·(h/B)·tan.
             // The pore pressure terms w = δP·A·tanφ (eq. 5.21) add to the normal force on each
             // soil–soil plane, never below zero effective stress (MODEL-NOTES §4).
+            let h_b = h / g.width_m;
             let n_a = normal * lg / g.length_m;
             let n_s = normal * ls / g.length_m;
-            let track_soil = n_a * soil.tan_delta * (1.0 + soil.kp);
+            let track_soil = n_a * soil.tan_delta * (1.0 + soil.kp * h_b);
             let (dp_b, dp_s) = soil.block_pore_pressure_kpa;
             let bottom = (n_s + dp_b * ls * g.width_m).max(0.0) * soil.tan_phi;
-            let side = 2.0 * (0.5 * soil.kp * n_s + dp_s * ls * h).max(0.0) * soil.tan_phi;
+            let side = 2.0 * (0.5 * soil.kp * n_s * h_b + dp_s * ls * h).max(0.0) * soil.tan_phi;
             track_soil + bottom + side
         }
     }
@@ -360,10 +367,15 @@ fn wedge(g: &ElementGeometry, soil: &SoilState, normal: f64, d: f64, contact: f6
             // (major principal plane); eq. 5.23/5.24 resolve it from the horizontal, so they are
             // used with θ = 45° − φ/2. (With θ = 45° + φ/2 from the horizontal, eq. 5.23's
             // cos θ − tan φ·sin θ vanishes at φ = 30° and N_s goes to infinity.)
+            // MODEL-NOTES §4 (corrected after the second release), as in GS1 with the
+            // penetrated depth d: the grouser's side planes carry σ_v = N_A/(L_g·B) on L_g·d
+            // (the two total K_p·N_A·(d/B)·tanδ); the wedge's side triangles (½·d²/tanθ each)
+            // carry σ_v = N_s/((L_e − L_g)·B), N_s the wedge's normal force (eq. 5.23).
             let (st, ct, tt) = (soil.wedge_sin, soil.wedge_cos, soil.wedge_tan);
-            let track_soil = normal * soil.tan_delta * (1.0 + soil.kp);
+            let track_soil = normal * soil.tan_delta * (1.0 + soil.kp * d / b);
             let plane = b * d / st;
             let tri = 0.5 * d * d / tt;
+            let side_share = tri / ((g.length_m - lg) * b); // A_side / ((L_e − L_g)·B)
             let w = 0.5 * soil.gamma * b * d * d / tt;
             let (lb, lside) = flow_lengths_m(d, b, true);
             let u = soil.pore_pressure_per_m * lb * plane; // δP_b·A on the plane [kN]
@@ -376,7 +388,7 @@ fn wedge(g: &ElementGeometry, soil: &SoilState, normal: f64, d: f64, contact: f6
                 n_s = w / ct;
                 s_b = 0.0;
             }
-            let sides = 2.0 * (0.5 * soil.kp * n_s + dp_s * tri).max(0.0) * soil.tan_phi;
+            let sides = 2.0 * (0.5 * soil.kp * n_s * side_share + dp_s * tri).max(0.0) * soil.tan_phi;
             // Eq. 5.24: F = 2A_s + A_B + 2S_s + 2w_s + (S_B + w_b)·cosθ + N_s·sinθ.
             track_soil + sides + s_b * ct + n_s * st
         }
@@ -415,6 +427,8 @@ mod tests {
         s.tracks.grouser_length_m = 0.13;
         s.tracks.grouser_height_m = 0.1;
         s.soil.sensitivity = st;
+        // The hand-worked numbers below use the straight-line α = 1 − Su/110.
+        s.soil.adhesion = crate::scenario::AdhesionModel::ChenLinear;
         SoilState::new(&s, su)
     }
 
@@ -509,12 +523,33 @@ mod tests {
     #[test]
     fn gs1_eq_5_13_drained() {
         // RD 50, v = 0 (drained): φ = 37.5°, tanφ = 0.767327, δ = 25°, tanδ = 0.466308,
-        // K_p = tan²(63.75°) = 4.111970. F = 30 kN: N_A = 30·0.13/0.2 = 19.5, N_S = 10.5.
-        // track–soil 19.5·0.466308·5.111970 = 46.4831; bottom 10.5·0.767327 = 8.05693;
-        // sides 2·(½·4.111970·10.5)·0.767327 = 33.1299 → 87.6699 kN.
+        // K_p = tan²(63.75°) = 4.111970. F = 30 kN: N_A = 30·0.13/0.2 = 19.5, N_S = 10.5;
+        // h = 0.1, B = 1.5, so h/B = 0.0666667 (MODEL-NOTES §4: each side plane carries
+        // ½K_p·σ_v·A_side·tan, σ_v = N_A/(L_g·B) on L_g·h, σ_v = N_S/((L_e − L_g)·B) on
+        // (L_e − L_g)·h).
+        // track–soil 19.5·0.466308·(1 + 4.111970·0.0666667) = 9.093000·1.274131 = 11.58568;
+        // bottom 10.5·0.767327 = 8.05693; sides 2·(½·4.111970·10.5·0.0666667)·0.767327 = 2.20866
+        // → 21.85127 kN (the bottom-force reading gave 87.6699 kN, 2.9·N).
         let st = sand(50.0, 0.0);
         let t = block(&geom(), &st, 30.0, 1.0, false);
-        assert!((t - 87.6699).abs() < 1e-3, "{t}");
+        assert!((t - 21.851_27).abs() < 1e-4, "{t}");
+    }
+
+    #[test]
+    fn gs3_side_planes_model_notes_4() {
+        // RD 50, drained: φ = 37.5°, tanφ = 0.767327, tanδ = 0.466308, K_p = 4.111970;
+        // θ = 45° − φ/2 = 26.25°: sinθ = 0.442289, cosθ = 0.896873, tanθ = 0.493145.
+        // F = 20 kN, d = 0.05 m, B = 1.5 m, γ' = 8 kN/m³.
+        // Grouser: 20·0.466308·(1 + 4.111970·0.05/1.5) = 9.326153·1.137066 = 10.60445 kN.
+        // Wedge: W = ½·8·1.5·0.05²/tanθ = 0.0304170; N_s = W/(cosθ − tanφ·sinθ) = 0.0545603;
+        // S_b = N_s·tanφ = 0.0418656. Side triangle ½·0.05²/tanθ = 0.00253475 m² over
+        // (L_e − L_g)·B = 0.105 m² → 0.0241405; sides 2·(½·4.111970·0.0545603·0.0241405)·0.767327
+        // = 0.00415579. F = 10.60445 + 0.00415579 + 0.0418656·0.896873 + 0.0545603·0.442289
+        // = 10.67028 kN.
+        let st = sand(50.0, 0.0);
+        assert!(st.pore_pressure_per_m == 0.0);
+        let t = wedge(&geom(), &st, 20.0, 0.05, 1.0, false);
+        assert!((t - 10.670_28).abs() < 1e-4, "{t}");
     }
 
     #[test]
@@ -533,13 +568,14 @@ mod tests {
         let ls = g.length_m - g.grouser_length_m;
         let n_s = 30.0 * ls / g.length_m;
         let (_, lside) = flow_lengths_m(g.grouser_height_m, g.width_m, false);
-        // Precondition: the side planes' overpressure force beats ½K_p·N_S.
-        assert!(st.pore_pressure_per_m * lside * ls * g.grouser_height_m < -0.5 * st.kp * n_s);
+        let h_b = g.grouser_height_m / g.width_m;
+        // Precondition: the side planes' overpressure force beats ½K_p·N_S·h/B.
+        assert!(st.pore_pressure_per_m * lside * ls * g.grouser_height_m < -0.5 * st.kp * n_s * h_b);
         let b = block(&g, &st, 30.0, 1.0, false);
         let n_a = 30.0 * g.grouser_length_m / g.length_m;
-        assert!((b - n_a * st.tan_delta * (1.0 + st.kp)).abs() < 1e-9, "{b}");
+        assert!((b - n_a * st.tan_delta * (1.0 + st.kp * h_b)).abs() < 1e-9, "{b}");
         let w = wedge(&g, &st, 30.0, 0.03, 1.0, false);
-        assert!(w.is_finite() && w >= 30.0 * st.tan_delta * (1.0 + st.kp) - 1e-9);
+        assert!(w.is_finite() && w >= 30.0 * st.tan_delta * (1.0 + st.kp * 0.03 / g.width_m) - 1e-9);
     }
 
     #[test]
