@@ -202,3 +202,107 @@ fn validate_prints_both_tables() {
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("Table 7.2") && text.contains("Table 7.14"));
 }
+
+/// `mobility route` on the route files of issue 20 (tests/route-files/): depth or elevation,
+/// and values no survey has.
+#[test]
+fn route_files_depth_or_elevation_and_values_no_survey_has() {
+    let file = |name: &str| format!("{}/tests/route-files/{name}", env!("CARGO_MANIFEST_DIR"));
+    let route = |name: &str, extra: &[&str]| {
+        let f = file(name);
+        let mut args = vec!["route", "--preset", "cbt2400-cohesive", "--route", f.as_str()];
+        args.extend_from_slice(extra);
+        mobility(&args)
+    };
+    // Refused: status 2, the line, the column and what was expected.
+    let refused: [(&str, &[&str]); 7] = [
+        (
+            "elevations-in-depth-column.csv",
+            &["column `depth_m`", "every depth_m is negative", "`elevation_m`"],
+        ),
+        (
+            "depth-negative.csv",
+            &["line 4, column `depth_m`", "lines 4, 6", "0 … 11,000 m"],
+        ),
+        ("depths-in-elevation-column.csv", &["column `elevation_m`", "`depth_m`"]),
+        ("depth-and-elevation.csv", &["line 1", "exactly one"]),
+        ("kp-huge.csv", &["line 4, column `kp_km`", "1e308 km", "100,000 km"]),
+        (
+            "depth-too-deep.csv",
+            &["line 3, column `depth_m`", "12000 m", "0 … 11,000 m"],
+        ),
+        ("depth-negative.csv", &["a file of elevations", "`elevation_m`"]),
+    ];
+    for (name, words) in refused {
+        let out = route(name, &[]);
+        assert_eq!(out.status.code(), Some(2), "{name}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        for w in words {
+            assert!(err.contains(w), "{name}: {err} lacks {w}");
+        }
+        assert!(out.stdout.is_empty() && !err.contains("panicked"), "{name}: {err}");
+    }
+    // Elevation: read as it is, said in the summary and the CSV, the verdicts of depth.csv.
+    let out = route("elevation.csv", &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("Seabed from `elevation_m` (seabed elevation, positive up, negative below sea level)")
+            && table.contains("where the elevation increases in the direction of travel"),
+        "{table}"
+    );
+    let depth_table = String::from_utf8_lossy(&route("depth.csv", &[]).stdout).to_string();
+    assert!(depth_table.contains("Seabed from `depth_m` (water depth, positive down)"));
+    let body = |t: &str| t.split("\nAt the interpreted strength").nth(1).map(str::to_string);
+    assert_eq!(body(&table), body(&depth_table), "the same verdicts and stretches");
+    for dir in ["forward", "reverse"] {
+        let e = route("elevation.csv", &["--format", "csv", "--direction", dir]);
+        let d = route("depth.csv", &["--format", "csv", "--direction", dir]);
+        let (e, d) = (String::from_utf8_lossy(&e.stdout), String::from_utf8_lossy(&d.stdout));
+        assert!(e.starts_with("kp_km,elevation_m,pitch_deg,"), "{e}");
+        assert!(d.starts_with("kp_km,depth_m,pitch_deg,"), "{d}");
+        let rest = |t: &str| {
+            t.lines()
+                .skip(1)
+                .map(|l| l.splitn(3, ',').nth(2).unwrap_or("").to_string())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(rest(&e), rest(&d), "{dir}");
+        assert_eq!(e.lines().count(), 13);
+    }
+    let v = json(&route("elevation.csv", &["--format", "json"]));
+    assert_eq!(v["summary"]["seabed"]["column"], "elevation_m");
+    // Steep: reported with its KPs and lines, the stations on it not assessed, no tipping.
+    let out = route("steep.csv", &[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("the seabed between KP 0.1 and 0.100001 km falls 90.0° (lines 4 and 5): check the file"),
+        "{table}"
+    );
+    assert!(table.contains("not_assessed") && !table.contains("tipping"), "{table}");
+    let v = json(&route("steep.csv", &["--format", "json"]));
+    let verdicts: Vec<&str> = v["stations"]
+        .as_array()
+        .expect("stations")
+        .iter()
+        .map(|s| s["verdict"].as_str().unwrap_or(""))
+        .collect();
+    assert_eq!(
+        verdicts,
+        ["mobile", "mobile", "not_assessed", "not_assessed", "mobile", "mobile"]
+    );
+    let csv = String::from_utf8_lossy(&route("steep.csv", &["--format", "csv"]).stdout).to_string();
+    assert_eq!(csv.matches(",not_assessed,,,").count(), 2, "{csv}");
+    // Gaps: listed with their KPs, length and lines.
+    let out = route("gap.csv", &[]);
+    let table = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        table.contains("Gaps between soundings over 60 m (10 track lengths), where the slope is a guess: 1"),
+        "{table}"
+    );
+    assert!(table.contains("1000  4–5"), "{table}");
+    let v = json(&route("gap.csv", &["--format", "json"]));
+    assert_eq!(v["summary"]["seabed"]["gaps"][0]["from_line"], 4);
+    assert_eq!(v["summary"]["seabed"]["gap_threshold_m"], 60.0);
+}

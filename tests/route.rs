@@ -477,3 +477,286 @@ fn r_len(path: &str) -> usize {
     let text = std::fs::read(path).expect("read");
     route::read(&text).expect("route").points.len()
 }
+
+// --- Issue 20: depth or elevation, and values no survey has (the files in tests/route-files/) ---
+
+fn route_file(name: &str) -> Vec<u8> {
+    let p = format!("{}/tests/route-files/{name}", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{p}: {e}"))
+}
+
+#[test]
+fn elevation_m_gives_the_verdicts_of_the_equivalent_depth_file() {
+    let s = presets::cohesive();
+    for direction in [Direction::Forward, Direction::Reverse] {
+        let o = RouteOptions {
+            direction,
+            step_m: None,
+        };
+        let d = route::read(&route_file("depth.csv")).expect("depth.csv");
+        let e = route::read(&route_file("elevation.csv")).expect("elevation.csv");
+        assert_eq!(d.seabed, route::SeabedColumn::Depth);
+        assert_eq!(e.seabed, route::SeabedColumn::Elevation);
+        let (ad, ae) = (
+            route::assess(&s, &d, &o).expect("depth"),
+            route::assess(&s, &e, &o).expect("elevation"),
+        );
+        assert!(ad.stations == ae.stations, "{direction:?}: the stations differ");
+        assert!(
+            ad.stations.iter().any(|x| x.verdict != Verdict::Mobile),
+            "a verdict at risk"
+        );
+        assert_eq!(ae.summary.seabed.column, route::SeabedColumn::Elevation);
+        assert_eq!(ad.summary.nominal, ae.summary.nominal);
+        // The table says which column was read and how the slope's sign follows.
+        let t = route::output::table(&ae);
+        assert!(
+            t.contains("Seabed from `elevation_m`")
+                && t.contains("pitch is > 0 (uphill) where the elevation increases"),
+            "{t}"
+        );
+        // The results CSV gives the seabed as the file did.
+        let (cd, ce) = (
+            route::output::csv(&ad).expect("csv"),
+            route::output::csv(&ae).expect("csv"),
+        );
+        assert!(ce.starts_with("kp_km,elevation_m,pitch_deg"), "{ce}");
+        assert!(cd.starts_with("kp_km,depth_m,pitch_deg"), "{cd}");
+        assert!(
+            ce.lines().nth(1).is_some_and(|l| l.starts_with("0.0000,-45.00,")),
+            "{ce}"
+        );
+        for (a, b) in cd.lines().zip(ce.lines()).skip(1) {
+            let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+            assert_eq!(a[2..], b[2..], "same pitch, verdicts and margins");
+        }
+    }
+    // The example route as elevations: the same stations, forward and reverse.
+    let text = String::from_utf8(route_file("../../assets/example-route.csv")).expect("utf-8");
+    let mut elevations = String::new();
+    let mut rdr = csv::Reader::from_reader(text.as_bytes());
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let head: Vec<String> = rdr
+        .headers()
+        .expect("header")
+        .iter()
+        .map(|h| {
+            if h == "depth_m" {
+                "elevation_m".into()
+            } else {
+                h.to_string()
+            }
+        })
+        .collect();
+    let col = head.iter().position(|h| h == "elevation_m").expect("depth column");
+    w.write_record(&head).expect("write");
+    for r in rdr.records() {
+        let r = r.expect("record");
+        let cells: Vec<String> = r
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if i == col && !c.is_empty() {
+                    format!("-{c}")
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        w.write_record(&cells).expect("write");
+    }
+    elevations.push_str(std::str::from_utf8(&w.into_inner().expect("bytes")).expect("utf-8"));
+    let g = presets::granular();
+    let d = route::read(text.as_bytes()).expect("example");
+    let e = route::read(elevations.as_bytes()).expect("example as elevations");
+    for direction in [Direction::Forward, Direction::Reverse] {
+        let o = RouteOptions {
+            direction,
+            step_m: None,
+        };
+        let (ad, ae) = (
+            route::assess(&g, &d, &o).expect("depth"),
+            route::assess(&g, &e, &o).expect("elevation"),
+        );
+        assert!(
+            ad.stations == ae.stations,
+            "{direction:?}: the example's stations differ"
+        );
+    }
+}
+
+#[test]
+fn a_depth_column_of_elevations_or_a_negative_depth_is_refused() {
+    // Every depth negative: the elevations of elevation.csv in a depth_m column.
+    let e = refused(&route_file("elevations-in-depth-column.csv"));
+    assert_eq!(e.column.as_deref(), Some("depth_m"), "{e}");
+    assert!(
+        e.message.contains("every depth_m is negative") && e.message.contains("`elevation_m`"),
+        "{e}"
+    );
+    // One or two negative among positive depths: their lines.
+    let e = refused(&route_file("depth-negative.csv"));
+    assert_eq!((e.line, e.column.as_deref()), (Some(4), Some("depth_m")), "{e}");
+    assert!(
+        e.message.contains("negative on lines 4, 6") && e.message.contains("0 … 11,000 m"),
+        "{e}"
+    );
+    // The mirror: depths in an elevation_m column.
+    let e = refused(&route_file("depths-in-elevation-column.csv"));
+    assert_eq!(e.column.as_deref(), Some("elevation_m"), "{e}");
+    assert!(
+        e.message.contains("above sea level") && e.message.contains("`depth_m`"),
+        "{e}"
+    );
+    // Both columns, or neither.
+    let e = refused(&route_file("depth-and-elevation.csv"));
+    assert_eq!(e.line, Some(1), "{e}");
+    assert!(e.message.contains("exactly one"), "{e}");
+    let e = refused(b"kp_km,soil,strength\n0,cohesive,30\n");
+    assert!(
+        e.message.contains("`depth_m`") && e.message.contains("`elevation_m`"),
+        "{e}"
+    );
+    // A depth of 0 (and an elevation of 0) is a seabed at sea level: accepted.
+    route::read(b"kp_km,depth_m,soil,strength\n0,0,cohesive,30\n0.05,1,cohesive,30\n").expect("depth 0");
+    route::read(b"kp_km,elevation_m,soil,strength\n0,0,cohesive,30\n0.05,-1,cohesive,30\n").expect("elevation 0");
+}
+
+#[test]
+fn kp_and_depth_outside_what_a_survey_has_are_refused_with_line_column_unit_and_range() {
+    let e = refused(&route_file("kp-huge.csv"));
+    assert_eq!((e.line, e.column.as_deref()), (Some(4), Some("kp_km")), "{e}");
+    assert!(
+        e.message.contains("1e308 km") && e.message.contains("−100,000 … 100,000 km"),
+        "{e}"
+    );
+    let e = refused(b"kp_km,depth_m,soil,strength\n-100001,45,cohesive,30\n0,45,cohesive,30\n");
+    assert_eq!((e.line, e.column.as_deref()), (Some(2), Some("kp_km")), "{e}");
+    assert!(e.message.contains("−100,000 … 100,000 km"), "{e}");
+    let e = refused(&route_file("depth-too-deep.csv"));
+    assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("depth_m")), "{e}");
+    assert!(
+        e.message.contains("12000 m") && e.message.contains("0 … 11,000 m"),
+        "{e}"
+    );
+    let e = refused(b"kp_km,elevation_m,soil,strength\n0,-45,cohesive,30\n0.1,-11001,cohesive,30\n");
+    assert_eq!((e.line, e.column.as_deref()), (Some(3), Some("elevation_m")), "{e}");
+    assert!(e.message.contains("−11,000 … 0 m"), "{e}");
+    // The ends of the ranges are accepted, and a KP below 0 (a shore end's).
+    route::read(b"kp_km,depth_m,soil,strength\n-100000,11000,cohesive,30\n100000,11000,cohesive,30\n")
+        .expect("the ends");
+    route::read(b"kp_km,depth_m,soil,strength\n-0.5,2,cohesive,30\n0,5,cohesive,30\n").expect("KP below 0");
+}
+
+#[test]
+fn a_slope_beyond_the_pitch_range_is_reported_and_its_stations_not_assessed() {
+    // Two soundings a millimetre apart with 490 m between their depths.
+    let r = route::read(&route_file("steep.csv")).expect("steep.csv is read");
+    let s = presets::cohesive();
+    let a = route::assess(&s, &r, &RouteOptions::default()).expect("assess");
+    let sb = &a.summary.seabed;
+    assert_eq!(sb.steep.len(), 1, "{sb:?}");
+    let t = &sb.steep[0];
+    assert_eq!((t.from_line, t.to_line), (4, 5));
+    assert!(t.rise_deg < -89.9, "{t:?}");
+    assert_eq!(
+        t.message,
+        "the seabed between KP 0.1 and 0.100001 km falls 90.0° (lines 4 and 5): check the file"
+    );
+    // The stations on it carry no verdict (no tipping) and no margins; the others are assessed.
+    assert!(
+        a.stations.iter().all(|x| x.verdict != Verdict::Tipping),
+        "{:?}",
+        a.stations
+    );
+    let not: Vec<f64> = a
+        .stations
+        .iter()
+        .filter(|x| x.verdict == Verdict::NotAssessed)
+        .map(|x| x.kp_km)
+        .collect();
+    assert_eq!(not, vec![0.1, 0.100001]);
+    for x in a.stations.iter().filter(|x| x.verdict == Verdict::NotAssessed) {
+        assert!(x.vertical_margin_kn.is_nan() && x.needed.is_none() && x.low.is_none());
+    }
+    assert!(a.summary.nominal.stretches.is_empty(), "not a stretch at risk");
+    assert!(a
+        .summary
+        .nominal
+        .by_verdict
+        .iter()
+        .any(|v| v.verdict == Verdict::NotAssessed && v.stations == 2));
+    // Reverse: the same slope rises.
+    let b = route::assess(
+        &s,
+        &r,
+        &RouteOptions {
+            direction: Direction::Reverse,
+            step_m: None,
+        },
+    )
+    .expect("reverse");
+    assert!(b.summary.seabed.steep[0]
+        .message
+        .contains("between KP 0.100001 and 0.1 km rises 90.0°"));
+    // The table, the CSV and the JSON say so.
+    let table = route::output::table(&a);
+    assert!(
+        table.contains("not assessed") && table.contains("check the file"),
+        "{table}"
+    );
+    let csv = route::output::csv(&a).expect("csv");
+    let row = csv.lines().find(|l| l.starts_with("0.1000,")).expect("row");
+    assert!(row.contains(",not_assessed,,,"), "{row}");
+    let json: serde_json::Value = serde_json::from_str(&route::output::json(&a).expect("json")).expect("parse");
+    assert_eq!(json["stations"][3]["verdict"], "not_assessed");
+    assert!(json["stations"][3]["vertical_margin_kn"].is_null());
+    assert_eq!(json["summary"]["seabed"]["steep"][0]["message"], t.message.as_str());
+    // Resampled, the stations within half a track length of the slope are not assessed.
+    let every = route::assess(
+        &s,
+        &r,
+        &RouteOptions {
+            direction: Direction::Forward,
+            step_m: Some(1.0),
+        },
+    )
+    .expect("resampled");
+    for x in &every.stations {
+        // The track length (6 m) centred on the station overlaps the slope (0.1 … 0.100001 km).
+        let near = x.kp_km > 0.097 + 1e-9 && x.kp_km < 0.103001 - 1e-9;
+        assert_eq!(x.verdict == Verdict::NotAssessed, near, "KP {}", x.kp_km);
+    }
+}
+
+#[test]
+fn soundings_further_apart_than_ten_track_lengths_are_listed_as_gaps() {
+    let r = route::read(&route_file("gap.csv")).expect("gap.csv");
+    let s = presets::cohesive();
+    let a = route::assess(&s, &r, &RouteOptions::default()).expect("assess");
+    let sb = &a.summary.seabed;
+    assert_eq!(sb.gap_threshold_m, route::GAP_TRACK_LENGTHS * s.tracks.track_length_m);
+    assert_eq!(sb.gaps.len(), 1, "{sb:?}");
+    let g = &sb.gaps[0];
+    assert_eq!((g.from_line, g.to_line), (4, 5));
+    assert!((g.length_m - 1000.0).abs() < 1e-6, "{g:?}");
+    let table = route::output::table(&a);
+    assert!(
+        table.contains("Gaps between soundings over 60 m (10 track lengths)"),
+        "{table}"
+    );
+    // A shorter track: a shorter threshold, and the file's 50 m spacings are gaps too.
+    let mut short = s.clone();
+    short.tracks.track_length_m = 4.0;
+    let b = route::assess(&short, &r, &RouteOptions::default()).expect("assess");
+    assert_eq!(b.summary.seabed.gap_threshold_m, 40.0);
+    assert_eq!(b.summary.seabed.gaps.len(), 4, "{:?}", b.summary.seabed);
+    // Rows without a depth between two soundings do not close a gap: a CPT row is no sounding.
+    let t = b"kp_km,depth_m,soil,strength\n0,40,cohesive,30\n0.5,,cohesive,30\n1,41,cohesive,30\n";
+    let a = route::assess(&s, &route::read(t).expect("route"), &RouteOptions::default()).expect("assess");
+    assert_eq!(a.summary.seabed.gaps.len(), 1, "{:?}", a.summary.seabed);
+    // The example route has none (soundings every 50 m).
+    let ex = route::read(&route_file("../../assets/example-route.csv")).expect("example");
+    let a = route::assess(&presets::granular(), &ex, &RouteOptions::default()).expect("assess");
+    assert!(a.summary.seabed.gaps.is_empty() && a.summary.seabed.steep.is_empty());
+}

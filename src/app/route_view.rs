@@ -123,6 +123,8 @@ pub struct RouteState {
 /// A running assessment, sliced over frames.
 struct Job {
     generation: u64,
+    /// The route assessed (its seabed report goes into the summary).
+    loaded: Arc<LoadedRoute>,
     scenario: Scenario,
     direction: Direction,
     points: Vec<StationPoint>,
@@ -196,6 +198,7 @@ fn start(rs: RouteState, state: AppState) {
     };
     let job = Job {
         generation: WANTED.with(|w| w.get()),
+        loaded,
         scenario,
         direction,
         done: Vec::with_capacity(points.len()),
@@ -265,7 +268,11 @@ fn slice(rs: RouteState, state: AppState) {
         None => request_animation_frame(move || slice(rs, state)),
         Some(job) => {
             let t1 = io::now_ms();
-            let summary = summary::summarise(&job.done);
+            let seabed = job
+                .loaded
+                .route
+                .seabed_report(job.scenario.tracks.track_length_m, job.direction);
+            let summary = summary::summarise(&job.done, seabed);
             let assessment = Assessment {
                 scenario: job.scenario.name.clone(),
                 direction: job.direction,
@@ -413,11 +420,20 @@ fn verdict_words(v: Verdict) -> &'static str {
         Verdict::DiggingIn => "digging in",
         Verdict::SlippingOnSurface => "slipping on the surface",
         Verdict::Tipping => "tipping",
+        Verdict::NotAssessed => "not assessed",
     }
 }
 
 /// What the pointer reads at a station.
 pub fn station_text(s: &Station) -> String {
+    if s.verdict == Verdict::NotAssessed {
+        return format!(
+            "KP {:.3} km · pitch {:+.1}° · not assessed: the seabed here is steeper than the model's pitch range (±{}°); check the file",
+            s.kp_km,
+            s.pitch_deg,
+            route::MAX_SEABED_SLOPE_DEG
+        );
+    }
     let (name, unit) = (s.soil.strength_name(), s.soil.strength_unit());
     let range = match (s.strength_low, s.strength_high) {
         (None, None) => String::new(),
@@ -458,7 +474,8 @@ fn station_under(rs: RouteState, ev: &web_sys::MouseEvent) -> Option<usize> {
 }
 
 /// Explain a station with the breakdown: its soil on screen (the machine stays), its pitch and
-/// strength as the explained point, its own roll, current and sensitivity.
+/// strength as the explained point, its own roll, current and sensitivity. A station not
+/// assessed (a seabed beyond the model's pitch range) has nothing to explain.
 fn explain_station(rs: RouteState, state: AppState, i: usize) {
     let Some(p) = rs
         .assessed
@@ -466,6 +483,9 @@ fn explain_station(rs: RouteState, state: AppState, i: usize) {
     else {
         return;
     };
+    if p.steep {
+        return;
+    }
     let inputs = StationInputs::of(&p);
     if state.scenario.with_untracked(|s| s.soil.kind != p.soil) {
         state.scenario.update(|s| s.soil.kind = p.soil);
@@ -530,7 +550,58 @@ fn summary_view(a: &Assessment) -> impl IntoView {
         _ => None,
     };
     let none = s.nominal.stretches.is_empty();
+    let sb = &s.seabed;
+    let gaps_title = if sb.gaps.is_empty() {
+        format!(
+            "No gap between soundings over {:.0} m ({:.0} track lengths).",
+            sb.gap_threshold_m,
+            route::GAP_TRACK_LENGTHS
+        )
+    } else {
+        format!(
+            "Gaps between soundings over {:.0} m ({:.0} track lengths), where the slope is a guess ({}):",
+            sb.gap_threshold_m,
+            route::GAP_TRACK_LENGTHS,
+            sb.gaps.len()
+        )
+    };
+    let gaps = sb
+        .gaps
+        .iter()
+        .map(|g| {
+            view! {
+                <li>
+                    {format!(
+                        "KP {:.3}–{:.3} km: {:.0} m without a sounding (lines {}–{})",
+                        g.from_kp_km, g.to_kp_km, g.length_m, g.from_line, g.to_line
+                    )}
+                </li>
+            }
+        })
+        .collect_view();
+    let steep_title = (!sb.steep.is_empty()).then(|| {
+        let n = s
+            .nominal
+            .by_verdict
+            .iter()
+            .find(|v| v.verdict == Verdict::NotAssessed)
+            .map_or(0, |v| v.stations);
+        format!(
+            "Seabed steeper than the model's pitch range (±{:.0}°): {n} stations not assessed (grey on the ribbon).",
+            sb.max_slope_deg
+        )
+    });
+    let steep = sb
+        .steep
+        .iter()
+        .map(|t| view! { <li>{t.message.clone()}</li> })
+        .collect_view();
     view! {
+        <p class="route-seabed" id="route-seabed">{sb.column.sentence()}</p>
+        <p class="route-gaps-title">{gaps_title}</p>
+        <ul class="route-gaps" id="route-gaps">{gaps}</ul>
+        {steep_title.map(|t| view! { <p class="route-steep-title" id="route-steep-title">{t}</p> })}
+        <ul class="route-steep" id="route-steep">{steep}</ul>
         <p class="route-shares">{format!("{:.2} km, {} stations, driven {}: ", s.length_km, s.stations, a.direction.as_str())}{shares}</p>
         <h4>{format!("Stretches at risk ({})", s.nominal.stretches.len())}</h4>
         {none.then(|| view! { <p>"None: mobile all along at the interpreted strengths."</p> })}
@@ -685,7 +756,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 <button id="route-png" disabled=move || !has_route() on:click=download_png>"Chart (PNG)"</button>
             </div>
             <p class="route-help">
-                "A CSV with "<code>"kp_km"</code>", "<code>"depth_m"</code>", "<code>"soil"</code>" (cohesive | granular) and "<code>"strength"</code>
+                "A CSV with "<code>"kp_km"</code>", "<code>"depth_m"</code>" (water depth, positive down) or "<code>"elevation_m"</code>
+                " (positive up, negative below sea level), "<code>"soil"</code>" (cohesive | granular) and "<code>"strength"</code>
                 " (Su kPa or RD %), optionally "<code>"strength_low"</code>", "<code>"strength_high"</code>", "<code>"sensitivity"</code>", "
                 <code>"cross_slope_deg"</code>", "<code>"current_speed_ms"</code>", "<code>"current_angle_deg"</code>", "<code>"note"</code>
                 ". Drop it here or upload it. The machine, the tool and every other input come from the case on screen."

@@ -65,8 +65,9 @@ mod cli {
         Route {
             #[command(flatten)]
             input: Input,
-            /// The route CSV: kp_km, depth_m, soil, strength (and optionally strength_low,
-            /// strength_high, sensitivity, cross_slope_deg, current_speed_ms,
+            /// The route CSV: kp_km, depth_m (water depth, positive down) or elevation_m
+            /// (positive up, negative below sea level), soil, strength (and optionally
+            /// strength_low, strength_high, sensitivity, cross_slope_deg, current_speed_ms,
             /// current_angle_deg, note).
             #[arg(long)]
             route: PathBuf,

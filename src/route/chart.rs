@@ -3,8 +3,8 @@
 //! the seabed profile; the pitch in the direction of travel; the strength present (with its
 //! CPT range) against the needed window, the envelope's mobile strengths at the station's
 //! pitch; and the risk ribbon in the envelope's colours (yellow sinking, blue digging in,
-//! green slipping on the surface), for the range's low end, the interpreted value and the
-//! high end.
+//! green slipping on the surface; grey where a seabed beyond the model's pitch range leaves a
+//! station not assessed), for the range's low end, the interpreted value and the high end.
 
 use super::verdicts::{Station, Verdict};
 use super::Assessment;
@@ -16,6 +16,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 /// Colour of tipping (not on the envelope chart: no strength helps there).
 pub const TIPPING: RGBColor = RGBColor(170, 30, 30);
 
+/// Colour of a station not assessed (a seabed beyond the model's pitch range).
+pub const NOT_ASSESSED: RGBColor = RGBColor(150, 150, 150);
+
 /// The colour of a verdict on the ribbon.
 pub fn verdict_color(v: Verdict) -> RGBColor {
     match v {
@@ -24,6 +27,7 @@ pub fn verdict_color(v: Verdict) -> RGBColor {
         Verdict::DiggingIn => HORIZONTAL_LOWER,
         Verdict::SlippingOnSurface => HORIZONTAL_UPPER,
         Verdict::Tipping => TIPPING,
+        Verdict::NotAssessed => NOT_ASSESSED,
     }
 }
 
@@ -234,7 +238,11 @@ pub fn draw<DB: DrawingBackend>(
         .x_label_area_size(px(4.0))
         .build_cartesian_2d(kp0..kp1, dmin..dmax)
         .map_err(err)?;
-    mesh(&mut c, "−depth [m]", None)?;
+    let seabed_desc = match a.summary.seabed.column {
+        super::SeabedColumn::Depth => "−depth [m]",
+        super::SeabedColumn::Elevation => "elevation [m]",
+    };
+    mesh(&mut c, seabed_desc, None)?;
     let top_px = c.plotting_area().get_pixel_range().1.start;
     let profile = thin(st.iter().map(|s| (s.kp_km, -s.depth_m)), kp0, kp1, columns);
     c.draw_series(AreaSeries::new(
@@ -399,7 +407,9 @@ pub fn draw<DB: DrawingBackend>(
     )
     .map_err(err)?;
     let mut x = lx;
-    for v in Verdict::ALL.iter().rev() {
+    // "not assessed" only where a station is.
+    let shown = |v: &&Verdict| **v != Verdict::NotAssessed || st.iter().any(|s| s.verdict == Verdict::NotAssessed);
+    for v in Verdict::ALL.iter().rev().filter(shown) {
         let label = v.as_str().replace('_', " ");
         let tw = root
             .estimate_text_size(&label, &font(10.5).into())

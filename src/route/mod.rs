@@ -8,11 +8,15 @@
 //! 4. the model run over the route: [`verdicts`] evaluates each station with the same code as
 //!    `mobility check` ([`PitchCase::margins`](crate::model::stability::PitchCase::margins)),
 //!    [`summary`] finds the stretches at risk, [`output`] prints them and [`chart`] draws
-//!    the strip chart.
+//!    the strip chart;
+//! 5. what no survey has: [`seabed`] reads `depth_m` or `elevation_m`, and reports the gaps
+//!    between soundings and the slopes beyond the model's pitch range (those stations are not
+//!    assessed).
 
 pub mod chart;
 pub mod output;
 pub mod parse;
+pub mod seabed;
 pub mod stations;
 pub mod summary;
 pub mod verdicts;
@@ -22,6 +26,7 @@ use serde::Serialize;
 use std::fmt;
 
 pub use parse::MAX_ROUTE_BYTES;
+pub use seabed::{Gap, SeabedColumn, SeabedReport, SteepSlope, GAP_TRACK_LENGTHS, MAX_SEABED_SLOPE_DEG};
 pub use stations::{Direction, Route, RoutePoint};
 pub use summary::{RangeSummary, Stretch, Summary, VerdictShare};
 pub use verdicts::{EndResult, Station, Verdict};
@@ -96,7 +101,10 @@ pub fn read(bytes: &[u8]) -> Result<Route, RouteError> {
 pub fn assess(scenario: &Scenario, route: &Route, options: &RouteOptions) -> Result<Assessment, RouteError> {
     let points = route.stations(scenario.tracks.track_length_m, options)?;
     let stations = verdicts::evaluate(scenario, &points)?;
-    let summary = summary::summarise(&stations);
+    let summary = summary::summarise(
+        &stations,
+        route.seabed_report(scenario.tracks.track_length_m, options.direction),
+    );
     Ok(Assessment {
         scenario: scenario.name.clone(),
         direction: options.direction,

@@ -1,20 +1,33 @@
 //! The assessment as text: a table (summary and stretches), CSV (one row per station) and JSON.
+//!
+//! The CSV's seabed column is the file's: `depth_m` (positive down) or `elevation_m` (positive
+//! up), with its values in that convention; `pitch_deg` is > 0 uphill in the direction of
+//! travel either way. A station on a seabed beyond the model's pitch range has the verdict
+//! `not_assessed` and empty margins.
 
 use super::summary::RangeSummary;
 use super::Assessment;
+use crate::scenario::fields::fmt_num;
 use std::fmt::Write;
 
 fn opt(v: Option<f64>, decimals: usize) -> String {
     v.map(|x| format!("{x:.decimals$}")).unwrap_or_default()
 }
 
-/// One row per station, with a header (the columns of [`super::Station`]).
+/// A number, empty where there is none (NaN: a station not assessed).
+fn num(x: f64, decimals: usize) -> String {
+    opt(x.is_finite().then_some(x), decimals)
+}
+
+/// One row per station, with a header (the columns of [`super::Station`], the seabed as the
+/// file gave it).
 pub fn csv(a: &Assessment) -> Result<String, String> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let e = |e: csv::Error| format!("CSV: {e}");
+    let column = a.summary.seabed.column;
     w.write_record([
         "kp_km",
-        "depth_m",
+        column.as_str(),
         "pitch_deg",
         "roll_deg",
         "soil",
@@ -37,7 +50,7 @@ pub fn csv(a: &Assessment) -> Result<String, String> {
     for s in &a.stations {
         w.write_record([
             format!("{:.4}", s.kp_km),
-            format!("{:.2}", s.depth_m),
+            format!("{:.2}", column.value_of_depth(s.depth_m)),
             format!("{:.2}", s.pitch_deg),
             format!("{:.2}", s.roll_deg),
             s.soil.as_str().to_string(),
@@ -45,8 +58,8 @@ pub fn csv(a: &Assessment) -> Result<String, String> {
             opt(s.strength_low, 2),
             opt(s.strength_high, 2),
             s.verdict.as_str().to_string(),
-            format!("{:.2}", s.vertical_margin_kn),
-            format!("{:.2}", s.horizontal_margin_kn),
+            num(s.vertical_margin_kn, 2),
+            num(s.horizontal_margin_kn, 2),
             s.low.map(|l| l.verdict.as_str().to_string()).unwrap_or_default(),
             s.high.map(|h| h.verdict.as_str().to_string()).unwrap_or_default(),
             s.mobile_over_range.map(|b| b.to_string()).unwrap_or_default(),
@@ -133,6 +146,52 @@ pub fn table(a: &Assessment) -> String {
     );
     if let Some(step) = a.step_m {
         let _ = writeln!(out, "Resampled every {step} m.");
+    }
+    let sb = &s.seabed;
+    let _ = writeln!(out, "{}", sb.column.sentence());
+    if sb.gaps.is_empty() {
+        let _ = writeln!(
+            out,
+            "No gap between soundings over {} m ({} track lengths).",
+            fmt_num(sb.gap_threshold_m),
+            fmt_num(super::GAP_TRACK_LENGTHS)
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "Gaps between soundings over {} m ({} track lengths), where the slope is a guess: {}\n  {:>10} {:>10} {:>9}  lines",
+            fmt_num(sb.gap_threshold_m),
+            fmt_num(super::GAP_TRACK_LENGTHS),
+            sb.gaps.len(),
+            "from KP",
+            "to KP",
+            "length m"
+        );
+        for g in &sb.gaps {
+            let _ = writeln!(
+                out,
+                "  {:>10.3} {:>10.3} {:>9.0}  {}–{}",
+                g.from_kp_km, g.to_kp_km, g.length_m, g.from_line, g.to_line
+            );
+        }
+    }
+    if !sb.steep.is_empty() {
+        let n = a
+            .stations
+            .iter()
+            .filter(|x| x.verdict == super::Verdict::NotAssessed)
+            .count();
+        let _ = writeln!(
+            out,
+            "Seabed steeper than the model's pitch range (±{}°) between soundings at {} place{}: {n} station{} on it not assessed (verdict not_assessed):",
+            fmt_num(sb.max_slope_deg),
+            sb.steep.len(),
+            if sb.steep.len() == 1 { "" } else { "s" },
+            if n == 1 { "" } else { "s" }
+        );
+        for t in &sb.steep {
+            let _ = writeln!(out, "  {}", t.message);
+        }
     }
     let above = a.stations.iter().filter(|x| x.above_chart).count();
     if above > 0 {

@@ -3,7 +3,15 @@
 //!
 //! The whole file is refused at the first bad cell, with its line, its column and what was
 //! expected; nothing here panics. A UTF-8 byte order mark and CRLF line endings are accepted.
+//!
+//! The seabed is either `depth_m` (water depth, positive down) or `elevation_m` (positive up,
+//! negative below sea level), exactly one of them ([`super::seabed`]); the rows keep the water
+//! depth. What no survey has is refused: a KP outside −100,000 … 100,000 km (a shore end may
+//! have KPs below 0), a depth outside
+//! 0 … 11,000 m (an elevation outside −11,000 … 0 m); a `depth_m` column of negative values
+//! only is refused as the elevations it holds, with the message naming `elevation_m`.
 
+use super::seabed::{SeabedColumn, MAX_DEPTH_M, MAX_KP_KM};
 use super::RouteError;
 use crate::scenario::{fields, SoilKind};
 use serde::Deserialize;
@@ -11,8 +19,10 @@ use serde::Deserialize;
 /// Largest route file accepted [bytes]: 20 MB.
 pub const MAX_ROUTE_BYTES: usize = 20_000_000;
 
-/// The columns a route may have, required first.
-pub const REQUIRED: [&str; 4] = ["kp_km", "depth_m", "soil", "strength"];
+/// The columns a route must have, besides the seabed.
+pub const REQUIRED: [&str; 3] = ["kp_km", "soil", "strength"];
+/// The seabed's columns: a route has exactly one of them.
+pub const SEABED: [&str; 2] = ["depth_m", "elevation_m"];
 /// The optional columns.
 pub const OPTIONAL: [&str; 7] = [
     "strength_low",
@@ -28,7 +38,10 @@ pub const OPTIONAL: [&str; 7] = [
 #[derive(Clone, Debug, Default, PartialEq, Deserialize)]
 pub struct RawRow {
     pub kp_km: Option<f64>,
+    #[serde(default)]
     pub depth_m: Option<f64>,
+    #[serde(default)]
+    pub elevation_m: Option<f64>,
     pub soil: Option<String>,
     pub strength: Option<f64>,
     #[serde(default)]
@@ -53,6 +66,7 @@ pub struct Row {
     /// Line of the file (1 = the header).
     pub line: usize,
     pub kp_km: f64,
+    /// Water depth, positive down (from `depth_m`, or −`elevation_m`).
     pub depth_m: Option<f64>,
     pub soil: Option<SoilKind>,
     pub strength: Option<f64>,
@@ -67,9 +81,10 @@ pub struct Row {
     pub has: Columns,
 }
 
-/// Which optional columns the header names.
+/// Which seabed column and which optional columns the header names.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Columns {
+    pub seabed: SeabedColumn,
     pub strength_low: bool,
     pub strength_high: bool,
     pub sensitivity: bool,
@@ -82,8 +97,9 @@ pub struct Columns {
 /// What a numeric column holds, for messages.
 pub fn expected(column: &str) -> &'static str {
     match column {
-        "kp_km" => "a number in km",
-        "depth_m" => "a number in m (water depth, positive down)",
+        "kp_km" => "a number in km (−100,000 … 100,000 km)",
+        "depth_m" => "a number in m (water depth, positive down, 0 … 11,000 m)",
+        "elevation_m" => "a number in m (seabed elevation, positive up, negative below sea level, −11,000 … 0 m)",
         "strength" | "strength_low" | "strength_high" => "a number: Su in kPa (cohesive) or RD in % (granular)",
         "sensitivity" => "a number (S_t, 1 … 100)",
         "cross_slope_deg" => "a number in ° (−30 … 30)",
@@ -118,7 +134,7 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(RouteError::whole(format!(
             "the file is empty; expected a header row naming the columns {} and one row per station",
-            REQUIRED.join(", ")
+            column_list()
         )));
     }
     let mut reader = csv::ReaderBuilder::new()
@@ -129,13 +145,13 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
     let headers = reader.headers().map_err(|e| csv_error(bytes, e))?.clone();
     let names: Vec<String> = headers.iter().map(|h| h.trim().to_ascii_lowercase()).collect();
     for (i, n) in names.iter().enumerate() {
-        if !REQUIRED.contains(&n.as_str()) && !OPTIONAL.contains(&n.as_str()) {
+        if !REQUIRED.contains(&n.as_str()) && !SEABED.contains(&n.as_str()) && !OPTIONAL.contains(&n.as_str()) {
             return Err(at(
                 1,
                 n,
                 format!(
                     "unknown column `{n}`; expected the columns {} and optionally {}",
-                    REQUIRED.join(", "),
+                    column_list(),
                     OPTIONAL.join(", ")
                 ),
             ));
@@ -150,7 +166,26 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
         }
     }
     let has = |c: &str| names.iter().any(|n| n == c);
+    let seabed = match (has("depth_m"), has("elevation_m")) {
+        (true, false) => SeabedColumn::Depth,
+        (false, true) => SeabedColumn::Elevation,
+        (true, true) => {
+            return Err(at(
+                1,
+                "elevation_m",
+                "the file has both `depth_m` and `elevation_m`; expected exactly one: `depth_m` (water depth, positive down) or `elevation_m` (positive up, negative below sea level)",
+            ))
+        }
+        (false, false) => {
+            return Err(at(
+                1,
+                "depth_m",
+                "missing the seabed: expected a column `depth_m` (water depth in m, positive down) or `elevation_m` (seabed elevation in m, positive up, negative below sea level)",
+            ))
+        }
+    };
     let cols = Columns {
+        seabed,
         strength_low: has("strength_low"),
         strength_high: has("strength_high"),
         sensitivity: has("sensitivity"),
@@ -203,7 +238,83 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
             message: "the file has a header but no rows; expected one row per station".into(),
         });
     }
+    seabed_signs(&rows, seabed)?;
     Ok(rows)
+}
+
+/// The columns a route file has, for messages.
+fn column_list() -> String {
+    format!(
+        "{}, {} or {}, {}",
+        REQUIRED[0],
+        SEABED[0],
+        SEABED[1],
+        REQUIRED[1..].join(", ")
+    )
+}
+
+/// Lines as a list, the first few of many.
+fn line_list(lines: &[usize]) -> String {
+    const SHOWN: usize = 8;
+    let list = lines
+        .iter()
+        .take(SHOWN)
+        .map(|l| l.to_string())
+        .collect::<Vec<_>>()
+        .join(", ");
+    if lines.len() > SHOWN {
+        format!("{list}, … ({} lines in all)", lines.len())
+    } else {
+        list
+    }
+}
+
+/// The seabed's sign over the whole file: a `depth_m` column holds no negative value (an
+/// `elevation_m` column no positive one); when every value has the wrong sign the file holds
+/// the other convention, and the message names the other column.
+fn seabed_signs(rows: &[Row], seabed: SeabedColumn) -> Result<(), RouteError> {
+    // Rows keep the depth: a negative depth is a negative `depth_m` or a positive `elevation_m`.
+    let given: Vec<&Row> = rows.iter().filter(|r| r.depth_m.is_some()).collect();
+    let wrong: Vec<&Row> = given
+        .iter()
+        .copied()
+        .filter(|r| r.depth_m.is_some_and(|d| d < 0.0))
+        .collect();
+    let Some(first) = wrong.first() else {
+        return Ok(());
+    };
+    let lines: Vec<usize> = wrong.iter().map(|r| r.line).collect();
+    let values: Vec<f64> = wrong
+        .iter()
+        .map(|r| seabed.value_of_depth(r.depth_m.unwrap_or(0.0)))
+        .collect();
+    let (lo, hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let span = if lo == hi {
+        format!("{} m", fields::fmt_num(lo))
+    } else {
+        format!("{} … {} m", fields::fmt_num(lo), fields::fmt_num(hi))
+    };
+    let message = match (seabed, wrong.len() == given.len()) {
+        (SeabedColumn::Depth, true) => format!(
+            "every depth_m is negative ({span}): depth_m is the water depth, positive down; a seabed given as an elevation (positive up, negative below sea level) goes in a column named `elevation_m`, which the route reads as it is"
+        ),
+        (SeabedColumn::Depth, false) => format!(
+            "depth_m is negative on line{} {} ({span}); expected a water depth in m, positive down, 0 … 11,000 m (a file of elevations, negative below sea level, names its column `elevation_m`)",
+            if lines.len() > 1 { "s" } else { "" },
+            line_list(&lines)
+        ),
+        (SeabedColumn::Elevation, true) => format!(
+            "every elevation_m is above sea level ({span}): elevation_m is positive up, negative below sea level; water depths (positive down) go in a column named `depth_m`"
+        ),
+        (SeabedColumn::Elevation, false) => format!(
+            "elevation_m is above sea level on line{} {} ({span}); expected a seabed elevation in m, positive up, negative below sea level, −11,000 … 0 m (a file of water depths names its column `depth_m`)",
+            if lines.len() > 1 { "s" } else { "" },
+            line_list(&lines)
+        ),
+    };
+    Err(at(first.line, seabed.as_str(), message))
 }
 
 /// Line numbers of byte offsets, counted forward (offsets come in increasing order).
@@ -276,6 +387,39 @@ fn check_row(line: usize, raw: RawRow, has: Columns, prev: Option<&Row>) -> Resu
             ));
         }
     }
+    if !(-MAX_KP_KM..=MAX_KP_KM).contains(&kp) {
+        return Err(at(
+            line,
+            "kp_km",
+            format!(
+                "KP = {} km is outside −100,000 … 100,000 km; expected a kilometre point along the route in km",
+                fields::fmt_num(kp)
+            ),
+        ));
+    }
+    // The seabed as the water depth; the sign is checked over the whole file (`seabed_signs`),
+    // the depth of the deepest ocean here.
+    let depth_m = match has.seabed {
+        SeabedColumn::Depth => finite("depth_m", raw.depth_m)?,
+        SeabedColumn::Elevation => finite("elevation_m", raw.elevation_m)?.map(|e| 0.0 - e),
+    };
+    if let Some(d) = depth_m.filter(|&d| d > MAX_DEPTH_M) {
+        let c = has.seabed.as_str();
+        return Err(at(
+            line,
+            c,
+            match has.seabed {
+                SeabedColumn::Depth => format!(
+                    "depth_m = {} m is deeper than any sea; expected a water depth in m, positive down, 0 … 11,000 m",
+                    fields::fmt_num(d)
+                ),
+                SeabedColumn::Elevation => format!(
+                    "elevation_m = {} m is deeper than any sea; expected a seabed elevation in m, positive up, −11,000 … 0 m",
+                    fields::fmt_num(0.0 - d)
+                ),
+            },
+        ));
+    }
     let soil = match raw.soil.as_deref().map(str::trim) {
         None | Some("") => None,
         Some(s) => Some(match s.to_ascii_lowercase().as_str() {
@@ -338,7 +482,7 @@ fn check_row(line: usize, raw: RawRow, has: Columns, prev: Option<&Row>) -> Resu
     Ok(Row {
         line,
         kp_km: kp,
-        depth_m: finite("depth_m", raw.depth_m)?,
+        depth_m,
         soil,
         strength,
         strength_low,

@@ -11,9 +11,13 @@
 //!   the whole route.
 //! * The pitch at a station is the seabed slope over one track length centred on it (cut to
 //!   the route at its ends): atan((depth behind − depth ahead) / track length), > 0 uphill in
-//!   the direction of travel.
+//!   the direction of travel, whether the file gives `depth_m` or `elevation_m`.
+//! * A station whose track length lies on a slope between two soundings steeper than the
+//!   model's pitch range is marked [`StationPoint::steep`]: it is not assessed (see
+//!   [`super::seabed`]).
 
 use super::parse::{self, Row};
+use super::seabed::{self, SeabedColumn, Sounding, SteepSlope};
 use super::RouteError;
 use crate::scenario::{fields, SoilKind};
 use serde::Serialize;
@@ -63,6 +67,12 @@ pub struct RoutePoint {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Route {
     pub points: Vec<RoutePoint>,
+    /// The column the seabed came from (the points keep the water depth either way).
+    pub seabed: SeabedColumn,
+    /// The rows that give the seabed, in KP order.
+    pub soundings: Vec<Sounding>,
+    /// Neighbouring soundings with a slope beyond the model's pitch range, forward.
+    pub steep: Vec<SteepSlope>,
 }
 
 /// One place along the route where the model runs, seen in the direction of travel.
@@ -88,6 +98,9 @@ pub struct StationPoint {
     /// Line of the nearest row of the file, and its note.
     pub line: usize,
     pub note: String,
+    /// The track length centred on the station lies on a slope between two soundings beyond
+    /// the model's pitch range ([`seabed::MAX_SEABED_SLOPE_DEG`]): not assessed.
+    pub steep: bool,
 }
 
 /// Most stations a route may be resampled to.
@@ -192,12 +205,24 @@ impl Route {
             fill(&mut sens, &kp, start..end);
             start = end;
         }
+        let seabed_column = rows.first().map(|r| r.has.seabed).unwrap_or_default();
         let mut depth = col(|r| r.depth_m);
+        let soundings: Vec<Sounding> = rows
+            .iter()
+            .filter_map(|r| {
+                r.depth_m.map(|d| Sounding {
+                    kp_km: r.kp_km,
+                    depth_m: d,
+                    line: r.line,
+                })
+            })
+            .collect();
         if !fill(&mut depth, &kp, 0..n) {
+            let c = seabed_column.as_str();
             return Err(RouteError {
                 line: None,
-                column: Some("depth_m".into()),
-                message: format!("no row gives a depth; expected {}", parse::expected("depth_m")),
+                column: Some(c.into()),
+                message: format!("no row gives the seabed; expected in `{c}` {}", parse::expected(c)),
             });
         }
         let mut roll = col(|r| r.cross_slope_deg);
@@ -242,7 +267,52 @@ impl Route {
                 note: r.note,
             });
         }
-        Ok(Route { points })
+        let steep = seabed::steep_slopes(&soundings);
+        Ok(Route {
+            points,
+            seabed: seabed_column,
+            soundings,
+            steep,
+        })
+    }
+
+    /// What the summary says about the seabed for a machine of track length `track_m` driven
+    /// in `direction`: the column read, the gaps between soundings, the steep slopes.
+    pub fn seabed_report(&self, track_m: f64, direction: Direction) -> seabed::SeabedReport {
+        let threshold_m = seabed::GAP_TRACK_LENGTHS * track_m;
+        let end = |p: Option<&RoutePoint>| p.map_or((0.0, 0), |p| (p.kp_km, p.line));
+        seabed::SeabedReport {
+            column: self.seabed,
+            gap_threshold_m: threshold_m,
+            max_slope_deg: seabed::MAX_SEABED_SLOPE_DEG,
+            gaps: seabed::gaps(
+                &self.soundings,
+                end(self.points.first()),
+                end(self.points.last()),
+                threshold_m,
+            ),
+            steep: self.steep.iter().map(|s| s.driven(direction)).collect(),
+        }
+    }
+
+    /// The track length around `kp` (`forward_pitch_deg`'s span) lies on a steep slope.
+    fn on_steep(&self, kp: f64, track_m: f64) -> bool {
+        if self.steep.is_empty() {
+            return false;
+        }
+        let (Some(first), Some(last)) = (self.points.first(), self.points.last()) else {
+            return false;
+        };
+        let half = 0.5 * track_m / 1000.0;
+        let a = (kp - half).max(first.kp_km);
+        let b = (kp + half).min(last.kp_km);
+        if b <= a {
+            return false;
+        }
+        // The slopes are in KP order and do not overlap: the first ending beyond `a` is the
+        // only one that can start before `b`.
+        let i = self.steep.partition_point(|s| s.to_kp_km <= a);
+        self.steep.get(i).is_some_and(|s| s.from_kp_km < b)
     }
 
     /// Route length [km].
@@ -396,6 +466,7 @@ impl Route {
                 current_angle_deg: p.current_angle_deg.map(|a| if reverse { turn_around(a) } else { a }),
                 line: p.line,
                 note: p.note.clone(),
+                steep: self.on_steep(p.kp_km, track_m),
             });
         }
         Ok(out)

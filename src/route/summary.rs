@@ -1,7 +1,9 @@
 //! The route's summary: length and share per verdict, and the contiguous stretches at risk
 //! (thesis §8.3: "find the risky locations before the trencher gets there"), for the
-//! interpreted strength and for the ends of the CPT range.
+//! interpreted strength and for the ends of the CPT range; and what the file's seabed says
+//! (the column read, the gaps between soundings, the slopes beyond the model's pitch range).
 
+use super::seabed::SeabedReport;
 use super::verdicts::{Station, Verdict};
 use serde::Serialize;
 
@@ -50,6 +52,9 @@ pub struct Summary {
     pub high: Option<RangeSummary>,
     /// Stations with a range that are mobile at one end and not at the other.
     pub range_changes_verdict: usize,
+    /// The seabed column read, the gaps between soundings and the steep slopes (whose
+    /// stations are [`Verdict::NotAssessed`]).
+    pub seabed: SeabedReport,
 }
 
 fn range_summary(stations: &[Station], at: impl Fn(&Station) -> (Verdict, f64, f64)) -> RangeSummary {
@@ -75,7 +80,7 @@ fn range_summary(stations: &[Station], at: impl Fn(&Station) -> (Verdict, f64, f
         let (v, vm, hm) = at(s);
         let margin = v.governing_margin(vm, hm);
         let (lo, hi) = (s.from_kp_km, s.to_kp_km);
-        if v == Verdict::Mobile {
+        if !v.at_risk() {
             prev = None;
             continue;
         }
@@ -102,8 +107,9 @@ fn range_summary(stations: &[Station], at: impl Fn(&Station) -> (Verdict, f64, f
     RangeSummary { by_verdict, stretches }
 }
 
-/// Summarise evaluated stations (in KP order).
-pub fn summarise(stations: &[Station]) -> Summary {
+/// Summarise evaluated stations (in KP order), with the route's seabed report
+/// ([`Route::seabed_report`](super::Route::seabed_report)).
+pub fn summarise(stations: &[Station], seabed: SeabedReport) -> Summary {
     let nominal = range_summary(stations, |s| (s.verdict, s.vertical_margin_kn, s.horizontal_margin_kn));
     let ranged = stations.iter().any(|s| s.low.is_some());
     let end_of = |pick: fn(&Station) -> Option<super::EndResult>| {
@@ -130,5 +136,6 @@ pub fn summarise(stations: &[Station]) -> Summary {
                 matches!((s.low, s.high), (Some(l), Some(h)) if (l.verdict == Verdict::Mobile) != (h.verdict == Verdict::Mobile))
             })
             .count(),
+        seabed,
     }
 }

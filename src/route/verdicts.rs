@@ -12,6 +12,10 @@
 //! verdict rest on the same margins) at the station's pitch and roll rounded to 0.1° (and a
 //! route-given sensitivity to 0.01, current to 0.01 m/s and 1°), so that stations share it; it
 //! is what the chart shows, the verdict does not use it.
+//!
+//! A station on a seabed steeper than the model's pitch range ([`StationPoint::steep`]) is not
+//! run through the model: it is [`Verdict::NotAssessed`], without margins (NaN: `null` in JSON,
+//! empty in the CSV) or window, a question about the file rather than a verdict.
 
 use super::stations::StationPoint;
 use super::RouteError;
@@ -31,16 +35,20 @@ pub enum Verdict {
     DiggingIn,
     SlippingOnSurface,
     Tipping,
+    /// No verdict: the seabed at the station is steeper than the model's pitch range (a slope
+    /// between two soundings beyond ±40°, see [`super::seabed`]); the file is to be checked.
+    NotAssessed,
 }
 
 impl Verdict {
-    /// Every verdict, mobile first.
-    pub const ALL: [Verdict; 5] = [
+    /// Every verdict, mobile first, not assessed last.
+    pub const ALL: [Verdict; 6] = [
         Verdict::Mobile,
         Verdict::Sinking,
         Verdict::DiggingIn,
         Verdict::SlippingOnSurface,
         Verdict::Tipping,
+        Verdict::NotAssessed,
     ];
 
     pub fn as_str(self) -> &'static str {
@@ -50,16 +58,23 @@ impl Verdict {
             Verdict::DiggingIn => "digging_in",
             Verdict::SlippingOnSurface => "slipping_on_surface",
             Verdict::Tipping => "tipping",
+            Verdict::NotAssessed => "not_assessed",
         }
     }
 
+    /// A verdict at risk: the model says the trencher fails (not mobile, and assessed).
+    pub fn at_risk(self) -> bool {
+        !matches!(self, Verdict::Mobile | Verdict::NotAssessed)
+    }
+
     /// The margin that fails in this mode [kN]: vertical for sinking, horizontal for digging
-    /// in and slipping, the smaller for tipping and mobile.
+    /// in and slipping, the smaller for tipping and mobile; NaN where not assessed.
     pub fn governing_margin(self, vertical_kn: f64, horizontal_kn: f64) -> f64 {
         match self {
             Verdict::Sinking => vertical_kn,
             Verdict::DiggingIn | Verdict::SlippingOnSurface => horizontal_kn,
             Verdict::Tipping | Verdict::Mobile => vertical_kn.min(horizontal_kn),
+            Verdict::NotAssessed => f64::NAN,
         }
     }
 }
@@ -214,6 +229,40 @@ fn invalid(p: &StationPoint, e: crate::scenario::ValidationErrors) -> RouteError
     }
 }
 
+/// A station on a seabed beyond the model's pitch range: its inputs, no verdict, no margins.
+fn not_assessed(p: &StationPoint, inp: &Inputs) -> Station {
+    Station {
+        kp_km: p.kp_km,
+        from_kp_km: p.from_kp_km,
+        to_kp_km: p.to_kp_km,
+        depth_m: p.depth_m,
+        pitch_deg: p.pitch_deg,
+        roll_deg: inp.roll,
+        soil: p.soil,
+        strength: p.strength,
+        strength_low: p.strength_low,
+        strength_high: p.strength_high,
+        sensitivity: inp.sensitivity,
+        current_speed_ms: inp.speed,
+        current_angle_deg: inp.angle,
+        verdict: Verdict::NotAssessed,
+        vertical_margin_kn: f64::NAN,
+        horizontal_margin_kn: f64::NAN,
+        low: None,
+        high: None,
+        mobile_over_range: None,
+        needed: None,
+        needed_intervals: Vec::new(),
+        window_pitch_deg: p.pitch_deg,
+        above_chart: [Some(p.strength), p.strength_high]
+            .iter()
+            .flatten()
+            .any(|&x| x > p.soil.strength_max()),
+        line: p.line,
+        note: p.note.clone(),
+    }
+}
+
 /// Windows computed so far, per rounded inputs and pitch in tenths of a degree.
 #[derive(Default)]
 struct Windows {
@@ -287,6 +336,10 @@ pub fn evaluate_with(
         s.validate().map_err(|e| invalid(&points[k], e))?;
         let mut cached: Option<PitchCase<'_>> = None;
         for p in &points[k..end_run] {
+            if p.steep {
+                out.push(not_assessed(p, &inp));
+                continue;
+            }
             let pc = match cached.take() {
                 Some(pc) if pc.pitch_deg.to_bits() == p.pitch_deg.to_bits() => pc,
                 _ => PitchCase::new(&s, p.pitch_deg),
