@@ -157,6 +157,99 @@ async fn a_bad_file_is_refused_with_line_and_column_and_the_route_stays() {
     assert!(text(&host, "#route-name").contains("ok.csv"));
 }
 
+/// The first text of `sel` that is not empty, waited for.
+async fn message(host: &Element, sel: &str) -> String {
+    for _ in 0..100 {
+        pause(20).await;
+        let m = text(host, sel);
+        if !m.is_empty() {
+            return m;
+        }
+    }
+    String::new()
+}
+
+#[wasm_bindgen_test]
+async fn issue_20_depth_or_elevation_and_what_no_survey_has() {
+    let (host, _h) = mount();
+    pause(50).await;
+    load_example(&host).await;
+    let before = text(&host, "#route-summary");
+    // Refused with their messages; the previous route stays.
+    for (name, content, words) in [
+        (
+            "elevations-in-depth-column.csv",
+            include_str!("route-files/elevations-in-depth-column.csv"),
+            &["depth_m", "every depth_m is negative", "elevation_m"][..],
+        ),
+        (
+            "depth-negative.csv",
+            include_str!("route-files/depth-negative.csv"),
+            &["line 4", "lines 4, 6"][..],
+        ),
+        (
+            "kp-huge.csv",
+            include_str!("route-files/kp-huge.csv"),
+            &["line 4", "kp_km", "100,000 km"][..],
+        ),
+        (
+            "depth-too-deep.csv",
+            include_str!("route-files/depth-too-deep.csv"),
+            &["line 3", "11,000 m"][..],
+        ),
+    ] {
+        upload(&host, name, content);
+        let msg = message(&host, "#route-error").await;
+        assert!(msg.contains("refused") && msg.contains(name), "{name}: {msg}");
+        for w in words {
+            assert!(msg.contains(w), "{name}: {msg} lacks {w}");
+        }
+        assert!(msg.contains("previous route stays"), "{msg}");
+        assert_eq!(text(&host, "#route-summary"), before, "{name}");
+        let dismiss: web_sys::HtmlElement = q(&host, "#route-error button").unchecked_into();
+        dismiss.click();
+        pause(20).await;
+    }
+    // Elevation: taken, said, and the verdicts of the depth file.
+    let mut shares = Vec::new();
+    for (name, content, said) in [
+        (
+            "elevation.csv",
+            include_str!("route-files/elevation.csv"),
+            "`elevation_m`",
+        ),
+        ("depth.csv", include_str!("route-files/depth.csv"), "`depth_m`"),
+    ] {
+        let n = draws(&host);
+        upload(&host, name, content);
+        assert!(drawn_after(&host, n).await, "{name}");
+        assert!(text(&host, "#route-name").contains(name));
+        assert!(text(&host, "#route-seabed").contains(said), "{name}");
+        shares.push((text(&host, ".route-shares"), text(&host, "#route-stretches")));
+    }
+    assert_eq!(shares[0], shares[1]);
+    // A slope beyond ±40°: reported, its stations not assessed.
+    let n = draws(&host);
+    upload(&host, "steep.csv", include_str!("route-files/steep.csv"));
+    assert!(drawn_after(&host, n).await);
+    let steep = text(&host, "#route-steep");
+    assert!(
+        steep.contains("the seabed between KP 0.1 and 0.100001 km falls 90.0°") && steep.contains("check the file"),
+        "{steep}"
+    );
+    let summary = text(&host, "#route-summary");
+    assert!(
+        summary.contains("not assessed") && !summary.contains("tipping"),
+        "{summary}"
+    );
+    // A gap between soundings.
+    let n = draws(&host);
+    upload(&host, "gap.csv", include_str!("route-files/gap.csv"));
+    assert!(drawn_after(&host, n).await);
+    let gaps = text(&host, "#route-gaps");
+    assert!(gaps.contains("KP 0.100–1.100 km: 1000 m"), "{gaps}");
+}
+
 #[wasm_bindgen_test]
 async fn a_thesis_case_shows_the_thesis_column_with_its_figures() {
     let (host, _h) = mount();

@@ -1,9 +1,12 @@
 // End-to-end test of the Route view and the thesis cases (issues 7 and 6) against the release
 // build (dist/), served on 127.0.0.1, in headless Chromium: loads the example route and an
 // uploaded one, moves a slider and sees the route redraw, hovers and clicks a station (the
-// breakdown follows), switches the direction, uploads each bad file of issue 7 (written into
-// a temporary directory, never into the repository) and sees its message while the previous
-// route stays, accepts a BOM and CRLF file, picks a thesis case and sees the "Thesis" column,
+// breakdown follows), switches the direction, uploads each bad file of issue 7 and of issue 20
+// (tests/route-files/: elevations in a depth_m column, negative depths, absurd KP and depth;
+// written into a temporary directory, never into the repository) and sees its message while
+// the previous route stays, accepts a BOM and CRLF file, reads an elevation_m file as the
+// equivalent depth_m file, reports a slope beyond ±40° and a gap between soundings, picks a
+// thesis case and sees the "Thesis" column,
 // and reads the machine note. Times route reassessments (the app's own record,
 // window.__mobilityRouteTimings) on the example route and on a 10,000-station route: written
 // under target/e2e/route-timings.json, never asserted.
@@ -60,6 +63,7 @@ function pct(xs, p) {
 }
 
 const header = 'kp_km,depth_m,soil,strength\n';
+const routeFile = (name) => fs.readFileSync(path.join(root, 'tests', 'route-files', name), 'utf8');
 const badFiles = [
   ['missing-column.csv', 'kp_km,depth_m,soil\n0,40,cohesive\n0.1,41,cohesive\n', ['strength']],
   ['unknown-soil.csv', `${header}0,40,cohesive,30\n0.1,41,peat,30\n`, ['line 3', 'soil', 'peat']],
@@ -71,6 +75,13 @@ const badFiles = [
   ['negative-su.csv', `${header}0,40,cohesive,30\n0.1,41,cohesive,-5\n`, ['line 3', 'strength']],
   ['empty.csv', '', ['empty']],
   ['header-only.csv', header, ['header']],
+  // Issue 20: the seabed's convention and what no survey has.
+  ['elevations-in-depth-column.csv', routeFile('elevations-in-depth-column.csv'), ['depth_m', 'every depth_m is negative', 'elevation_m']],
+  ['depth-negative.csv', routeFile('depth-negative.csv'), ['line 4', 'depth_m', 'lines 4, 6', '11,000 m']],
+  ['depths-in-elevation-column.csv', routeFile('depths-in-elevation-column.csv'), ['elevation_m', 'depth_m']],
+  ['depth-and-elevation.csv', routeFile('depth-and-elevation.csv'), ['line 1', 'exactly one']],
+  ['kp-huge.csv', routeFile('kp-huge.csv'), ['line 4', 'kp_km', '1e308 km', '100,000 km']],
+  ['depth-too-deep.csv', routeFile('depth-too-deep.csv'), ['line 3', 'depth_m', '12000 m', '11,000 m']],
 ];
 
 try {
@@ -177,6 +188,40 @@ try {
     await upload('bom-crlf.csv', '\ufeffkp_km,depth_m,soil,strength\r\n0,40,granular,40\r\n0.5,41,granular,45\r\n1.0,40,granular,50\r\n');
     await routeSettled(t0);
     check('a BOM and CRLF route is taken', (await text('#route-name')).includes('bom-crlf.csv') && !(await page.$('#route-error')));
+  }
+
+  // --- Issue 20: elevation_m read as it is, a steep slope reported, a gap listed ---
+  {
+    t0 = await timings();
+    await upload('elevation.csv', routeFile('elevation.csv'));
+    await routeSettled(t0);
+    const seabed = await text('#route-seabed');
+    check('an elevation_m route is taken', (await text('#route-name')).includes('elevation.csv') && !(await page.$('#route-error')));
+    check('the summary says elevation_m was read and how the slope follows',
+      seabed.includes('`elevation_m`') && seabed.includes('where the elevation increases'), seabed);
+    const elevation = { shares: await text('.route-shares'), stretches: await text('#route-stretches') };
+    t0 = await timings();
+    await upload('depth.csv', routeFile('depth.csv'));
+    await routeSettled(t0);
+    check('the summary says depth_m was read', (await text('#route-seabed')).includes('`depth_m` (water depth, positive down)'));
+    check('elevation.csv gives the verdicts of the equivalent depth.csv',
+      (await text('.route-shares')) === elevation.shares && (await text('#route-stretches')) === elevation.stretches
+      && elevation.stretches.length > 0, `${elevation.shares} | ${elevation.stretches}`);
+    t0 = await timings();
+    await upload('steep.csv', routeFile('steep.csv'));
+    await routeSettled(t0);
+    const steep = await text('#route-steep');
+    check('a slope beyond ±40° is reported as a question about the file',
+      steep.includes('the seabed between KP 0.1 and 0.100001 km falls 90.0°') && steep.includes('check the file'), steep);
+    const summary = await text('#route-summary');
+    check('its stations are not assessed, not given a verdict',
+      (await text('#route-steep-title')).includes('2 stations not assessed') && summary.includes('not assessed') && !summary.includes('tipping'), summary);
+    t0 = await timings();
+    await upload('gap.csv', routeFile('gap.csv'));
+    await routeSettled(t0);
+    const gaps = await text('#route-gaps');
+    check('a gap between soundings over 10 track lengths is listed', gaps.includes('KP 0.100–1.100 km: 1000 m without a sounding (lines 4–5)'), gaps);
+    check('the gap threshold is stated', (await text('#route-summary')).includes('over 60 m (10 track lengths)'));
   }
 
   // --- A 10,000-station route: reassessment time on slider steps (measured, not asserted) ---
