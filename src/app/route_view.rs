@@ -587,8 +587,9 @@ fn summary_view(a: &Assessment) -> impl IntoView {
             .find(|v| v.verdict == Verdict::NotAssessed)
             .map_or(0, |v| v.stations);
         format!(
-            "Seabed steeper than the model's pitch range (±{:.0}°): {n} stations not assessed (grey on the ribbon).",
-            sb.max_slope_deg
+            "Seabed steeper than the model's pitch range (±{:.0}°): {n} station{} not assessed (grey on the ribbon).",
+            sb.max_slope_deg,
+            if n == 1 { "" } else { "s" }
         )
     });
     let steep = sb
