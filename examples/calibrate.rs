@@ -20,9 +20,12 @@ use trencher_mobility::{presets, Scenario};
 /// widest valid: a submerged weight for a machine of this footprint, a centre of gravity within
 /// the track length and 1–3.5 m up on a body 3–6 m tall, a body 6–12 m long, track spacing
 /// (centre to centre) 2.5–5.5 m with the body as wide as the tracks' outer edges, grousers
-/// 3–20 cm, the sword 3–6.5 m behind the contact centre, a tool force up to 500 kN and a
-/// vertical factor within ±0.5.
-const PARAMS: [(&str, f64, f64); 10] = [
+/// 3–20 cm, the sword 3–6.5 m behind the contact centre, a tool force up to 500 kN (MODEL-NOTES
+/// §8: the sand tables' steep-pitch limits need a demand of about W·sin 25° + 0.17·W, so the
+/// sand machine's tool force must be free to reach a sixth of its weight) and a vertical factor
+/// within ±0.5; and the adhesion curve's Su₁ (0–30 kPa) and n (1–1.5) of MODEL-NOTES §4, which
+/// only the clay cases read (fixed for sand).
+const PARAMS: [(&str, f64, f64); 12] = [
     ("submerged_weight_t", 30.0, 250.0),
     ("cog_x_m", -2.5, 1.5),
     ("cog_z_m", 1.0, 3.5),
@@ -33,6 +36,8 @@ const PARAMS: [(&str, f64, f64); 10] = [
     ("tool_x_m", -6.5, -3.0),
     ("cutting_force_kn", 0.0, 500.0),
     ("cutting_vertical_factor", -0.5, 0.5),
+    ("adhesion_su1_kpa", 0.0, 30.0),
+    ("adhesion_exponent", 1.0, 1.5),
 ];
 const N: usize = PARAMS.len();
 
@@ -49,6 +54,8 @@ fn apply(base: &Scenario, x: &[f64; N]) -> Scenario {
     s.tool.tool_x_m = x[7];
     s.tool.cutting_force_kn = x[8];
     s.tool.cutting_vertical_factor = x[9];
+    s.soil.adhesion_su1_kpa = x[10];
+    s.soil.adhesion_exponent = x[11];
     s
 }
 
@@ -64,6 +71,8 @@ fn read(s: &Scenario) -> [f64; N] {
         s.tool.tool_x_m,
         s.tool.cutting_force_kn,
         s.tool.cutting_vertical_factor,
+        s.soil.adhesion_su1_kpa,
+        s.soil.adhesion_exponent,
     ]
 }
 
@@ -225,9 +234,13 @@ fn main() {
     let mut rng = Rng(seed | 1);
     // CAL_FIXED=6,… keeps those inputs (by index in PARAMS) where they start, e.g. an estimate
     // the two presets share.
-    let fixed: Vec<usize> = std::env::var("CAL_FIXED")
+    let mut fixed: Vec<usize> = std::env::var("CAL_FIXED")
         .map(|v| v.split(',').filter_map(|k| k.trim().parse().ok()).collect())
         .unwrap_or_default();
+    if soil == "granular" {
+        // The adhesion curve is read only in clay: the sand search leaves it alone.
+        fixed.extend([10, 11]);
+    }
 
     let mut best = read(&base);
     if let Ok(start) = std::env::var("CAL_START") {

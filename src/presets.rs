@@ -20,10 +20,10 @@ use crate::scenario::{AdhesionModel, Environment, Scenario, Soil, SoilKind, Tool
 
 /// Su₁ [kPa] of the adhesion curve (MODEL-NOTES §4: α = 1 up to Su₁), calibrated with the clay
 /// machine by `examples/calibrate.rs` within 0–30 kPa.
-pub const ADHESION_SU1_KPA: f64 = 0.0;
+pub const ADHESION_SU1_KPA: f64 = 1.486;
 /// Exponent n of the adhesion curve (MODEL-NOTES §4: ((110 − Su)/(110 − Su₁))ⁿ), calibrated
 /// with the clay machine within 1–1.5.
-pub const ADHESION_EXPONENT: f64 = 1.25;
+pub const ADHESION_EXPONENT: f64 = 1.203;
 
 /// A named scenario.
 #[derive(Clone, Copy, Debug)]
@@ -49,13 +49,13 @@ static PRESETS: [Preset; 2] = [
     Preset {
         id: "cbt2400-cohesive",
         title: "CBT2400, cohesive base case",
-        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current. Machine as estimated for the clay chapter (97.3 t submerged).",
+        description: "Thesis Table 7.1: clay, γ' 6.5 kN/m³, kc 500, S_t 1, jetting at 3.3 m, no roll, no current. Machine as estimated for the clay chapter (87.0 t submerged, tool force 160 kN).",
         make: cohesive,
     },
     Preset {
         id: "cbt2400-granular",
         title: "CBT2400, granular base case",
-        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s. Machine as estimated for the sand chapter (184.2 t submerged).",
+        description: "Thesis Table 7.13: sand, γ' 8 kN/m³, d50 0.25 mm, d50/d10 1.5, E' 25 MPa, 0.27 m/s. Machine as estimated for the sand chapter (195.6 t submerged, tool force 500 kN).",
         make: granular,
     },
 ];
@@ -84,25 +84,26 @@ fn tracks(track_spacing_m: f64) -> Tracks {
 
 /// The CBT2400 as the clay chapter (§7.1.1, Tables 7.2–7.10, 7.25) implies. Every value is an
 /// estimate calibrated by `examples/calibrate.rs` within the plausible bounds stated there (its
-/// last stage: `CAL_FIXED=6 … calibrate -- cohesive 1200 71`, see docs/validation.md).
+/// last stage after the MODEL-NOTES §4 corrections: `CAL_FIXED=6 … calibrate -- cohesive 1500 71`,
+/// see docs/validation.md).
 fn clay_machine() -> (Trencher, Tracks, Tool) {
     let spacing = 5.5; // centre to centre; at the top of its 2.5–5.5 m range (roll barely matters in clay, §7.1.1)
     (
         Trencher {
             // The "on ice" limits of Table 7.2 (Su 70 at +5°, 85 at 0°, 95 at −5°) with CS4
             // adhesion α·Su·L_g·B on every element set W·sin 5° per track: W ≈ 85–100 t.
-            submerged_weight_t: 97.3,
+            submerged_weight_t: 86.99,
             // A little behind the middle and low: the sword's moment (177 kN at 3.3 m depth)
             // brings the load to about the middle on level ground, so the vertical limit
             // governs between −20° and 0° with Su ≈ 10 kPa (Table 7.2).
-            cog_x_m: -0.907,
+            cog_x_m: -1.033,
             cog_y_m: 0.0,
-            cog_z_m: 1.466,
-            // The body the current sees: 10.7 m long, as wide as the tracks' outer edges
-            // (spacing + width), 6 m tall (the top of the 3–6 m range).
-            body_length_m: 10.7,
+            cog_z_m: 1.658,
+            // The body the current sees: 10.5 m long, as wide as the tracks' outer edges
+            // (spacing + width), 5.9 m tall (near the top of the 3–6 m range).
+            body_length_m: 10.507,
             body_width_m: spacing + 1.5,
-            body_height_m: 6.0,
+            body_height_m: 5.901,
             drag_coefficient: 2.0, // Table 7.1
         },
         tracks(spacing),
@@ -110,31 +111,31 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
             active: true,
             trench_depth_m: 3.3, // Table 7.1
             // In clay the sword acts like a knife (§3.2): the cutting force is large and lifts
-            // the machine a little (f_vert 0.21); it sets the "on ice" limit at 0°.
-            cutting_force_kn: 176.7,
-            cutting_vertical_factor: 0.21,
+            // the machine a little (f_vert 0.19); it sets the "on ice" limit at 0°.
+            cutting_force_kn: 160.01,
+            cutting_vertical_factor: 0.192,
             extra_force_kn: 0.0,
-            tool_x_m: -4.26,
+            tool_x_m: -4.98,
         },
     )
 }
 
 /// The CBT2400 as the sand chapter (§7.1.2, Tables 7.14–7.18, 7.26) implies. Every value is an
-/// estimate calibrated by `examples/calibrate.rs` (its last stage: `CAL_FIXED=6 … calibrate -- granular 1200 31`,
+/// estimate calibrated by `examples/calibrate.rs` (its last stage: `CAL_FIXED=6 CAL_WEIGHTS=2,2.5,2.5 … calibrate -- granular 1500 43`,
 /// see docs/validation.md).
 fn sand_machine() -> (Trencher, Tracks, Tool) {
-    let spacing = 2.97;
+    let spacing = 2.585;
     (
         Trencher {
             // RD ≈ 20 % near −6° on the full track area needs N ≈ 1.8 MN (MODEL-NOTES §8):
-            // with the tool's small vertical force that is about 185 t submerged.
-            submerged_weight_t: 184.2,
-            // Nearly centred and high: the load is over the middle near −6°, where the vertical
-            // limit has its minimum, and moves back uphill, so RD 20–25 % is needed at −5° … +5°
-            // (Table 7.14).
-            cog_x_m: -0.426,
+            // with the tool's lift (f_vert 0.16 of 500 kN) that is about 196 t submerged.
+            submerged_weight_t: 195.6,
+            // Behind the middle: the large tool force at 3.3 m depth brings the load forward,
+            // the centre of gravity 1.2 m back returns it to the middle near −6°, where the
+            // vertical limit has its minimum (Table 7.14, §7.1.2).
+            cog_x_m: -1.21,
             cog_y_m: 0.0,
-            cog_z_m: 3.115,
+            cog_z_m: 1.634,
             // The body the current sees, at the top of the plausible ranges (12 m long, 6 m
             // tall): the sand cases respond to currents (Tables 7.16–7.18), and the drag of a
             // body of this size is still a tenth of the weight at 2 m/s.
@@ -147,11 +148,15 @@ fn sand_machine() -> (Trencher, Tracks, Tool) {
         Tool {
             active: true,
             trench_depth_m: 3.3, // Table 7.13
-            // Jetting forces are limited in sand (§3.2).
-            cutting_force_kn: 42.6,
-            cutting_vertical_factor: -0.02,
+            // MODEL-NOTES §8: the sand tables' steep-pitch limits (maximum pitch 25°, 20° flat,
+            // 40° with 5 cm grousers) are drawn by traction and need a demand at 25° of about
+            // W·sin 25° + 0.17·W. The calibration ends at the top of its 0–500 kN range (26 % of
+            // the weight): a finding, reported in docs/validation.md, not a measured force. The
+            // thesis applies one maximum tool force in both soils (§8.1); see `tool_force_note`.
+            cutting_force_kn: 500.0,
+            cutting_vertical_factor: 0.161,
             extra_force_kn: 0.0,
-            tool_x_m: -5.74,
+            tool_x_m: -3.834,
         },
     )
 }
@@ -241,6 +246,28 @@ pub fn differences() -> Vec<Difference> {
                 .then_some(Difference { field: f, values })
         })
         .collect()
+}
+
+/// What the two presets' tool forces say (issue 15, MODEL-NOTES §8, thesis §8.1): the thesis
+/// applies one maximum tool force in both soils, the two calibrated machines do not. Built from
+/// the presets' own values.
+pub fn tool_force_note() -> String {
+    let (c, g) = (cohesive(), granular());
+    let share =
+        |s: &Scenario| 100.0 * s.tool.cutting_force_kn / (s.trencher.submerged_weight_t * crate::model::shear::G);
+    format!(
+        "The thesis applies one maximum tool force in both soils (§8.1); these two calibrated machines differ: \
+         {:.1} kN on the clay machine ({:.0} % of its {:.1} t submerged weight) and {:.1} kN on the sand machine \
+         ({:.0} % of its {:.1} t), {:.1} times as much. The sand tables' steep-pitch limits need a demand of about \
+         W·sin 25° + 0.17·W (MODEL-NOTES §8), which only a large tool force gives.",
+        c.tool.cutting_force_kn,
+        share(&c),
+        c.trencher.submerged_weight_t,
+        g.tool.cutting_force_kn,
+        share(&g),
+        g.trencher.submerged_weight_t,
+        g.tool.cutting_force_kn / c.tool.cutting_force_kn.max(f64::MIN_POSITIVE),
+    )
 }
 
 #[cfg(test)]

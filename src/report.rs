@@ -193,6 +193,7 @@ pub fn presets_text() -> String {
         }
         out.push('\n');
     }
+    let _ = writeln!(out, "\n{}", crate::presets::tool_force_note());
     out
 }
 

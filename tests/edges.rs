@@ -34,7 +34,14 @@ fn sensitivity_one_equals_no_residual_element() {
     b.soil.residual_element = 1000;
     for (p, su) in [(0.0, 15.0), (5.0, 40.0), (-10.0, 80.0)] {
         let (ra, rb) = (check(&a, p, su).unwrap(), check(&b, p, su).unwrap());
-        assert_eq!(ra.horizontal_margin_kn, rb.horizontal_margin_kn);
+        // Equal to rounding: the closed-form clay sum adds the peak and the residual elements
+        // as separate runs, so the order of the additions differs.
+        assert!(
+            (ra.horizontal_margin_kn - rb.horizontal_margin_kn).abs() < 1e-9,
+            "{} against {}",
+            ra.horizontal_margin_kn,
+            rb.horizontal_margin_kn
+        );
     }
 }
 

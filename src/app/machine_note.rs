@@ -105,6 +105,7 @@ pub fn MachineNote(state: AppState) -> impl IntoView {
             <details id="preset-differences">
                 <summary>{format!("What differs between the two presets ({count})")}</summary>
                 <p class="muted">"The thesis does not publish these values; each preset estimates them for its own soil chapter (MODEL-NOTES §8)."</p>
+                <p class="muted" id="tool-force-note">{presets::tool_force_note()}</p>
                 <table>
                     <thead><tr><th scope="col">"Input"</th>{heads}<th scope="col">"Now"</th></tr></thead>
                     <tbody>{rows}</tbody>

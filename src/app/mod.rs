@@ -106,7 +106,7 @@ pub fn App() -> impl IntoView {
                 <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
                 <route_view::RouteView state=state/>
-                <trust::Trust/>
+                <trust::Trust state=state/>
                 <print::InputsTable state=state/>
                 <teach::Teach/>
             </section>

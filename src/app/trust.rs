@@ -4,6 +4,9 @@
 //! is the document's opening up to its second section, plus each later section's one-line
 //! verdict ("… within the aim"); the whole document follows one click away.
 
+use crate::app::AppState;
+use crate::chart::adhesion::{adhesion_series, PlotBox, ADHESION_MAX_KPA, SU_MAX_KPA, ZERO_SU_KPA};
+use crate::scenario::AdhesionModel;
 use leptos::prelude::*;
 
 /// docs/validation.md as it was when the app was built.
@@ -156,14 +159,79 @@ fn render(blocks: Vec<Block>) -> impl IntoView {
         .collect_view()
 }
 
+/// The adhesion curve in use beside the API pile curve (MODEL-NOTES §4), α·Su against Su, with
+/// the picker of the curve: where α·Su falls, the grousers that no longer penetrate (CS4,
+/// eq. 5.37) slide, and that is the "on ice" upper limit of the clay envelope.
 #[component]
-pub fn Trust() -> impl IntoView {
+pub fn AdhesionPlot(state: AppState) -> impl IntoView {
+    const PLOT: PlotBox = PlotBox {
+        width: 340.0,
+        height: 190.0,
+        left: 38.0,
+        right: 10.0,
+        top: 10.0,
+        bottom: 34.0,
+    };
+    let soil = Memo::new(move |_| state.scenario.with(|s| s.soil.clone()));
+    let series = Memo::new(move |_| soil.with(adhesion_series));
+    let pick = move |ev: web_sys::Event| {
+        if let Some(m) = AdhesionModel::parse(&event_target_value(&ev)) {
+            state.scenario.update(|s| s.soil.adhesion = m);
+        }
+    };
+    let su_ticks = [0.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0];
+    let a_ticks = [0.0, 20.0, 40.0, 60.0];
+    view! {
+        <figure class="adhesion-plot" id="adhesion-plot">
+            <figcaption>
+                "Track–soil adhesion α·Su (eq. 2.2) against Su: it sets the CS4 traction of grousers that no longer penetrate, and so the \"on ice\" upper limit in clay. The thesis's curve (Chen et al. 2019) is not printed; the calibrated one is an estimate (MODEL-NOTES §4)."
+            </figcaption>
+            <div class="field">
+                <label for="adhesion-model">"Adhesion curve"</label>
+                <select id="adhesion-model" on:change=pick>
+                    {AdhesionModel::ALL.into_iter().map(|m| view! {
+                        <option value=m.as_str() prop:selected=move || soil.with(|s| s.adhesion == m)>{m.label()}</option>
+                    }).collect_view()}
+                </select>
+            </div>
+            <svg viewBox=format!("0 0 {} {}", PLOT.width, PLOT.height) role="img" aria-label="Adhesion α·Su against Su" class="adhesion-svg">
+                {su_ticks.into_iter().map(|su| view! {
+                    <line class="grid" x1=PLOT.x(su) x2=PLOT.x(su) y1=PLOT.y(0.0) y2=PLOT.y(ADHESION_MAX_KPA)/>
+                    <text class="tick" x=PLOT.x(su) y=PLOT.y(0.0) + 13.0 text-anchor="middle">{format!("{su:.0}")}</text>
+                }).collect_view()}
+                {a_ticks.into_iter().map(|a| view! {
+                    <line class="grid" x1=PLOT.x(0.0) x2=PLOT.x(SU_MAX_KPA) y1=PLOT.y(a) y2=PLOT.y(a)/>
+                    <text class="tick" x=PLOT.x(0.0) - 4.0 y=PLOT.y(a) + 4.0 text-anchor="end">{format!("{a:.0}")}</text>
+                }).collect_view()}
+                <text class="axis" x=PLOT.x(SU_MAX_KPA / 2.0) y=PLOT.height - 4.0 text-anchor="middle">"Su [kPa]"</text>
+                <text class="axis" x=10.0 y=PLOT.y(ADHESION_MAX_KPA / 2.0) text-anchor="middle"
+                    transform=format!("rotate(-90 10 {})", PLOT.y(ADHESION_MAX_KPA / 2.0))>"α·Su [kPa]"</text>
+                <line class="cut" x1=PLOT.x(ZERO_SU_KPA) x2=PLOT.x(ZERO_SU_KPA) y1=PLOT.y(0.0) y2=PLOT.y(ADHESION_MAX_KPA)/>
+                {move || series.get().into_iter().map(|s| {
+                    let class = if s.in_use { "curve in-use" } else { "curve other" };
+                    view! { <polyline class=class data-model=s.model.as_str() points=PLOT.polyline(&s)/> }
+                }).collect_view()}
+            </svg>
+            <ul class="adhesion-legend">
+                {move || series.get().into_iter().map(|s| {
+                    let class = if s.in_use { "in-use" } else { "other" };
+                    let word = if s.in_use { "in use: " } else { "for comparison: " };
+                    view! { <li class=class>{word}{s.label}</li> }
+                }).collect_view()}
+            </ul>
+        </figure>
+    }
+}
+
+#[component]
+pub fn Trust(state: AppState) -> impl IntoView {
     let blocks = parse(VALIDATION_MD);
     let short = summary(&blocks);
     view! {
         <section class="trust" id="trust" aria-label="How far to trust it">
             <h2>"How far to trust it"</h2>
             <div class="trust-summary" id="trust-summary">{render(short)}</div>
+            <AdhesionPlot state=state/>
             <details class="trust-all no-print">
                 <summary>"Every figure beside the thesis's, and why"</summary>
                 {render(blocks)}
