@@ -6,7 +6,7 @@
 //! `valgrind --tool=callgrind target/release/examples/envelopes 20 asym` (or `perf record`).
 //!
 //! Cases: `base` (the cohesive preset), `asym` (the e2e's asymmetric case: roll 10°, current
-//! 1 m/s from the side, 90°), `granular` (the granular preset). Prints the mean wall time per
+//! 1 m/s from the side, 90°), `granular` (the granular preset), or a scenario JSON file. Prints the mean wall time per
 //! envelope, which is only a rough figure (benches/envelope.rs times it properly).
 
 use std::time::Instant;
@@ -31,8 +31,14 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
     let name = args.next().unwrap_or_else(|| "base".into());
-    let Some(s) = case(&name) else {
-        eprintln!("usage: envelopes [N] [base|asym|granular]");
+    // A scenario JSON file stands in for a case: two builds then time the same inputs (their
+    // presets may differ).
+    let from_file = || {
+        let text = std::fs::read_to_string(&name).ok()?;
+        serde_json::from_str::<trencher_mobility::Scenario>(&text).ok()
+    };
+    let Some(s) = case(&name).or_else(from_file) else {
+        eprintln!("usage: envelopes [N] [base|asym|granular|SCENARIO.json]");
         std::process::exit(2);
     };
     let t = Instant::now();
