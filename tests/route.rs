@@ -760,3 +760,31 @@ fn soundings_further_apart_than_ten_track_lengths_are_listed_as_gaps() {
     let a = route::assess(&presets::granular(), &ex, &RouteOptions::default()).expect("assess");
     assert!(a.summary.seabed.gaps.is_empty() && a.summary.seabed.steep.is_empty());
 }
+
+/// Issue 16, item 9: the strip chart's SVG draws each verdict in the palette of
+/// `route::chart::verdict_color` (Okabe–Ito), and no longer the dark green of "slipping on the
+/// surface" beside mobile's light green.
+#[test]
+fn the_strip_chart_svg_draws_the_verdicts_in_the_colour_blind_safe_palette() {
+    use trencher_mobility::route::chart::{css_color, svg, verdict_color, StripExtras};
+    let text = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
+    let r = route::read(&text).expect("example route");
+    let steep = route::read(&route_file("steep.csv")).expect("steep");
+    for (scenario, r) in [
+        (presets::granular(), &r),
+        (presets::cohesive(), &r),
+        (presets::cohesive(), &steep),
+    ] {
+        let a = route::assess(&scenario, r, &RouteOptions::default()).expect("assess");
+        let doc = svg(&a, 1200, 700, &StripExtras::default()).expect("svg");
+        for v in Verdict::ALL {
+            let fill = format!("fill=\"{}\"", css_color(verdict_color(v)));
+            let present = a.stations.iter().any(|s| s.verdict == v);
+            if present {
+                assert!(doc.contains(&fill), "{v:?}: {fill} missing");
+            }
+        }
+        // The old slipping green (30, 150, 60) and mobile green (110, 190, 140) are gone.
+        assert!(!doc.contains("#1E963C") && !doc.contains("#6EBE8C"), "old greens");
+    }
+}

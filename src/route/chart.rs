@@ -2,33 +2,53 @@
 //! in the browser), in four panels sharing the KP axis:
 //! the seabed profile; the pitch in the direction of travel; the strength present (with its
 //! CPT range) against the needed window, the envelope's mobile strengths at the station's
-//! pitch; and the risk ribbon in the envelope's colours (yellow sinking, blue digging in,
-//! green slipping on the surface; grey where a seabed beyond the model's pitch range leaves a
-//! station not assessed), for the range's low end, the interpreted value and the high end.
+//! pitch; and the risk ribbon, for the range's low end, the interpreted value and the high end,
+//! in Okabe & Ito's colours, which colour-blind readers tell apart: bluish green mobile (the
+//! only green), orange sinking, blue digging in, sky blue slipping on the surface, black
+//! tipping, grey where a seabed beyond the model's pitch range leaves a station not assessed.
 
 use super::verdicts::{Station, Verdict};
 use super::Assessment;
-use crate::chart::{HORIZONTAL_LOWER, HORIZONTAL_UPPER, MOBILE, VERTICAL};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-/// Colour of tipping (not on the envelope chart: no strength helps there).
-pub const TIPPING: RGBColor = RGBColor(170, 30, 30);
+/// The smallest CIE76 colour difference between any two verdicts' colours, seen normally, with
+/// deuteranopia and with protanopia (Machado et al. 2009, severity 1); the palette below keeps
+/// at least this (its closest pair, orange sinking and grey not assessed seen by a
+/// protanope, is 23 apart).
+pub const MIN_VERDICT_DELTA_E: f64 = 20.0;
 
-/// Colour of a station not assessed (a seabed beyond the model's pitch range).
-pub const NOT_ASSESSED: RGBColor = RGBColor(150, 150, 150);
+/// Mobile on the ribbon and in the needed window: Okabe–Ito bluish green, the only green.
+pub const MOBILE: RGBColor = RGBColor(0, 158, 115);
+/// Sinking (the vertical limit): Okabe–Ito orange, near the envelope's amber.
+pub const SINKING: RGBColor = RGBColor(230, 159, 0);
+/// Digging in (the lower horizontal limit): Okabe–Ito blue.
+pub const DIGGING_IN: RGBColor = RGBColor(0, 114, 178);
+/// Slipping on the surface (the upper horizontal limit): Okabe–Ito sky blue, a light blue
+/// beside digging in's dark one (the envelope chart's green would sit beside mobile's).
+pub const SLIPPING: RGBColor = RGBColor(86, 180, 233);
+/// Tipping (not on the envelope chart: no strength helps there): Okabe–Ito black.
+pub const TIPPING: RGBColor = RGBColor(0, 0, 0);
+/// A station not assessed (a seabed beyond the model's pitch range): a neutral grey.
+pub const NOT_ASSESSED: RGBColor = RGBColor(200, 200, 200);
 
-/// The colour of a verdict on the ribbon.
+/// The colour of a verdict on the ribbon (Okabe & Ito's palette for colour-blind readers, see
+/// [`MIN_VERDICT_DELTA_E`]).
 pub fn verdict_color(v: Verdict) -> RGBColor {
     match v {
         Verdict::Mobile => MOBILE,
-        Verdict::Sinking => VERTICAL,
-        Verdict::DiggingIn => HORIZONTAL_LOWER,
-        Verdict::SlippingOnSurface => HORIZONTAL_UPPER,
+        Verdict::Sinking => SINKING,
+        Verdict::DiggingIn => DIGGING_IN,
+        Verdict::SlippingOnSurface => SLIPPING,
         Verdict::Tipping => TIPPING,
         Verdict::NotAssessed => NOT_ASSESSED,
     }
+}
+
+/// The colour as CSS `#RRGGBB` (the app's legend swatches).
+pub fn css_color(c: RGBColor) -> String {
+    format!("#{:02X}{:02X}{:02X}", c.0, c.1, c.2)
 }
 
 /// Where the panels landed, to map a pointer back to a KP and a station.
@@ -455,6 +475,122 @@ pub fn svg(a: &Assessment, width: u32, height: u32, extras: &StripExtras) -> Res
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// sRGB channel to linear light.
+    fn linear(c: u8) -> f64 {
+        let c = f64::from(c) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    }
+
+    /// Linear light to an sRGB channel (clamped).
+    fn encode(c: f64) -> f64 {
+        let c = c.clamp(0.0, 1.0);
+        255.0
+            * if c <= 0.003_130_8 {
+                12.92 * c
+            } else {
+                1.055 * c.powf(1.0 / 2.4) - 0.055
+            }
+    }
+
+    /// A colour as seen with a colour-vision deficiency: Machado, Oliveira & Fernandes (2009),
+    /// severity 1, applied in linear RGB; `None` is normal vision.
+    fn seen(c: RGBColor, m: Option<[[f64; 3]; 3]>) -> [f64; 3] {
+        let l = [linear(c.0), linear(c.1), linear(c.2)];
+        match m {
+            None => [f64::from(c.0), f64::from(c.1), f64::from(c.2)],
+            Some(m) => [0, 1, 2].map(|i| encode(m[i][0] * l[0] + m[i][1] * l[1] + m[i][2] * l[2])),
+        }
+    }
+
+    /// CIE L*a*b* (D65) of sRGB values 0…255.
+    fn lab(rgb: [f64; 3]) -> [f64; 3] {
+        let l = rgb.map(|c| {
+            let c = c / 255.0;
+            if c <= 0.04045 {
+                c / 12.92
+            } else {
+                ((c + 0.055) / 1.055).powf(2.4)
+            }
+        });
+        let x = (0.4124 * l[0] + 0.3576 * l[1] + 0.1805 * l[2]) / 0.950_47;
+        let y = 0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2];
+        let z = (0.0193 * l[0] + 0.1192 * l[1] + 0.9505 * l[2]) / 1.088_83;
+        let f = |t: f64| {
+            if t > 0.008_856 {
+                t.cbrt()
+            } else {
+                7.787 * t + 16.0 / 116.0
+            }
+        };
+        [116.0 * f(y) - 16.0, 500.0 * (f(x) - f(y)), 200.0 * (f(y) - f(z))]
+    }
+
+    fn delta_e(a: [f64; 3], b: [f64; 3]) -> f64 {
+        let (a, b) = (lab(a), lab(b));
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    }
+
+    /// Issue 16, item 9: every verdict's colour on the ribbon is told apart from mobile's and
+    /// from every other's, also by deuteranopes and protanopes: CIE76 ΔE of at least
+    /// [`MIN_VERDICT_DELTA_E`] between every pair, seen normally and through the Machado 2009
+    /// simulations; no failure mode (nor "not assessed") is green; the colours are Okabe–Ito's.
+    #[test]
+    fn verdict_colours_stay_apart_for_colour_blind_readers() {
+        const DEUTERANOPIA: [[f64; 3]; 3] = [
+            [0.367_322, 0.860_646, -0.227_968],
+            [0.280_085, 0.672_501, 0.047_413],
+            [-0.011_820, 0.042_940, 0.968_881],
+        ];
+        const PROTANOPIA: [[f64; 3]; 3] = [
+            [0.152_286, 1.052_583, -0.204_868],
+            [0.114_503, 0.786_281, 0.099_216],
+            [-0.003_882, -0.048_116, 1.051_998],
+        ];
+        for v in Verdict::ALL {
+            let c = verdict_color(v);
+            let green = c.1 > c.0 && c.1 > c.2;
+            assert_eq!(green, v == Verdict::Mobile, "{v:?} {c:?}: only mobile is green");
+        }
+        for (i, &a) in Verdict::ALL.iter().enumerate() {
+            for &b in &Verdict::ALL[i + 1..] {
+                for (vision, m) in [
+                    ("normal", None),
+                    ("deuteranopia", Some(DEUTERANOPIA)),
+                    ("protanopia", Some(PROTANOPIA)),
+                ] {
+                    let d = delta_e(seen(verdict_color(a), m), seen(verdict_color(b), m));
+                    assert!(
+                        d >= MIN_VERDICT_DELTA_E,
+                        "{a:?} and {b:?} are ΔE {d:.1} apart with {vision} (at least {MIN_VERDICT_DELTA_E})"
+                    );
+                }
+            }
+        }
+        // Okabe & Ito (2008), by value; "not assessed" a neutral grey.
+        let okabe_ito = [
+            RGBColor(0, 0, 0),
+            RGBColor(230, 159, 0),
+            RGBColor(86, 180, 233),
+            RGBColor(0, 158, 115),
+            RGBColor(240, 228, 66),
+            RGBColor(0, 114, 178),
+            RGBColor(213, 94, 0),
+            RGBColor(204, 121, 167),
+        ];
+        for v in Verdict::ALL {
+            let c = verdict_color(v);
+            if v == Verdict::NotAssessed {
+                assert!(c.0 == c.1 && c.1 == c.2, "{c:?}");
+            } else {
+                assert!(okabe_ito.contains(&c), "{v:?} {c:?} is not an Okabe–Ito colour");
+            }
+        }
+    }
 
     #[test]
     fn thin_keeps_extremes_per_column() {
