@@ -2,12 +2,12 @@
 //! inclined at the roll, the two tracks with their normal forces (eq. 4.13), their effective
 //! widths B′ = B − 2·|e_B| against the width B (eq. 4.18), and which track governs.
 
-use super::scene::{self, arrow_length, draw_arrow, label, Mapper};
+use super::scene::{self, arrow_length, Mapper};
+pub use super::scene::{boxes_intersect, Align, Kind, Label, Picture, Shape, CHAR_EM};
 use crate::model::stability::PointReport;
 use crate::scenario::Scenario;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 /// One track as the front view draws it.
 #[derive(Clone, Debug, PartialEq)]
@@ -97,9 +97,20 @@ impl FrontScene {
 
 /// Draw the front view on `root`, filling it.
 pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, scale: f64) -> Result<(), String> {
-    let k = if scale > 0.0 { scale } else { 1.0 };
     let (w, h) = root.dim_in_pixel();
-    root.fill(&RGBColor(235, 244, 250)).map_err(scene::err)?;
+    scene::render(root, &picture(sc, f64::from(w), f64::from(h), scale))
+}
+
+/// Colour of the soil and of the seabed line.
+pub const SOIL: RGBColor = RGBColor(214, 196, 160);
+const SOIL_EDGE: RGBColor = RGBColor(140, 110, 70);
+
+/// Everything the front view draws on a `w` × `h` device-pixel canvas: the shapes [`draw`]
+/// renders. Each track is a polygon tagged "track", its underside first.
+pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
+    let k = if scale > 0.0 { scale } else { 1.0 };
+    let mut pic = Picture::new(w, h, RGBColor(235, 244, 250));
+    let tr = |p: (f64, f64)| scene::truncate(p, w, h);
     let half = 0.5 * sc.body_width_m;
     let reach = 0.45 * sc.body_height_m.max(1.0);
     let top = sc.body_height_m + reach + 0.6;
@@ -112,59 +123,87 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, 
     let caption_h = 24.0 * k;
     let m = Mapper::fit(
         scene::bounds(pts.iter().map(|p| sc.to_world(*p))),
-        f64::from(w),
-        f64::from(h) - caption_h,
+        w,
+        h - caption_h,
         12.0 * k,
     );
+    pic.scale = m.scale;
     let map = |p: (f64, f64)| {
-        let (x, y) = m.px(sc.to_world(p));
-        (x, y + caption_h as i32)
+        let (x, y) = m.pxf(sc.to_world(p));
+        (x, y + caption_h.trunc())
     };
+    let mp = |p: (f64, f64)| tr(map(p));
     let ext = 4.0 * sc.body_width_m + 20.0;
-    root.draw(&Polygon::new(
-        vec![map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))],
-        RGBColor(214, 196, 160).filled(),
-    ))
-    .map_err(scene::err)?;
+    pic.push(
+        "soil",
+        "",
+        Kind::Polygon {
+            points: vec![mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))],
+            color: SOIL.to_rgba(),
+        },
+    );
+    pic.push(
+        "seabed",
+        "",
+        Kind::Path {
+            points: vec![mp((-ext, 0.0)), mp((ext, 0.0))],
+            color: SOIL_EDGE,
+            width: k.round().max(1.0),
+        },
+    );
     let body = vec![
-        map((-half, sc.band_m)),
-        map((half, sc.band_m)),
-        map((half, sc.body_height_m)),
-        map((-half, sc.body_height_m)),
+        mp((-half, sc.band_m)),
+        mp((half, sc.band_m)),
+        mp((half, sc.body_height_m)),
+        mp((-half, sc.body_height_m)),
     ];
-    root.draw(&Polygon::new(body, RGBColor(250, 200, 60).mix(0.8).filled()))
-        .map_err(scene::err)?;
+    pic.push(
+        "body",
+        "",
+        Kind::Polygon {
+            points: body,
+            color: RGBColor(250, 200, 60).mix(0.8),
+        },
+    );
     let max_n = sc.tracks.iter().map(|t| t.normal_kn.abs()).fold(0.0, f64::max);
-    let px = |v: f64| (v * k).round().max(1.0) as u32;
+    let px = |v: f64| (v * k).round().max(1.0);
+    let mut labels: Vec<(&'static str, Label)> = Vec::new();
     for t in &sc.tracks {
         let (y0, y1) = (t.y_m - 0.5 * t.width_m, t.y_m + 0.5 * t.width_m);
         let lifted = t.normal_kn <= 0.0;
-        let lift = if lifted { 0.15 } else { 0.0 };
+        let lift = if lifted { LIFT_M } else { 0.0 };
         let track = vec![
-            map((y0, lift)),
-            map((y1, lift)),
-            map((y1, sc.band_m + lift)),
-            map((y0, sc.band_m + lift)),
+            mp((y0, lift)),
+            mp((y1, lift)),
+            mp((y1, sc.band_m + lift)),
+            mp((y0, sc.band_m + lift)),
         ];
         let colour = if t.governs {
             RGBColor(30, 30, 36)
         } else {
             RGBColor(95, 95, 105)
         };
-        root.draw(&Polygon::new(track, colour.filled())).map_err(scene::err)?;
+        pic.push(
+            "track",
+            t.side,
+            Kind::Polygon {
+                points: track,
+                color: colour.to_rgba(),
+            },
+        );
         // B (thin, the whole width) and B′ (thick, centred on the load) just below the seabed.
-        let line = |a: f64, b: f64, z: f64, c: RGBColor, wpx: f64| {
-            root.draw(&PathElement::new(
-                vec![map((a, z)), map((b, z))],
-                ShapeStyle {
-                    color: c.to_rgba(),
-                    filled: false,
-                    stroke_width: px(wpx),
+        let mut line = |a: f64, b: f64, z: f64, c: RGBColor, wpx: f64| {
+            pic.push(
+                "width",
+                t.side,
+                Kind::Path {
+                    points: vec![mp((a, z)), mp((b, z))],
+                    color: c,
+                    width: px(wpx),
                 },
-            ))
-            .map_err(scene::err)
+            )
         };
-        line(y0, y1, -0.18, RGBColor(90, 90, 90), 1.0)?;
+        line(y0, y1, -0.18, RGBColor(90, 90, 90), 1.0);
         if t.effective_width_m > 0.0 {
             let c = t.y_m + t.ecc_across_m;
             line(
@@ -173,24 +212,37 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, 
                 -0.35,
                 RGBColor(225, 110, 40),
                 5.0,
-            )?;
+            );
         }
         let below = map((t.y_m, -0.45));
-        label(
-            root,
-            &format!("{}: B′ {:.2} / B {:.2} m", t.side, t.effective_width_m, t.width_m),
-            below,
-            10.5 * k,
-            RGBColor(120, 50, 10),
-            HPos::Center,
-            VPos::Top,
-        )?;
+        labels.push((
+            t.side,
+            Label::new(
+                format!("{}: B′ {:.2} / B {:.2} m", t.side, t.effective_width_m, t.width_m),
+                below,
+                10.5 * k,
+                RGBColor(120, 50, 10),
+                Align::Middle,
+                Align::Start,
+            ),
+        ));
         // The normal force on the track, pressing down on it.
         let len = arrow_length(t.normal_kn, max_n, reach);
         let tip = (t.y_m + t.ecc_across_m, sc.band_m + lift + 0.05);
         let tail = (tip.0, tip.1 + len);
         if !lifted {
-            draw_arrow(root, map(tail), map(tip), RGBColor(20, 20, 20), px(2.5), 9.0 * k, false)?;
+            pic.push(
+                "arrow",
+                t.side,
+                Kind::Arrow {
+                    from: mp(tail),
+                    to: mp(tip),
+                    color: RGBColor(20, 20, 20),
+                    width: px(2.5),
+                    head: 9.0 * k,
+                    dashed: false,
+                },
+            );
         }
         let text = if lifted {
             format!("{}: lifts off", t.side)
@@ -203,32 +255,42 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, 
             )
         };
         let at = map((t.y_m, tail.1 + 0.05));
-        label(
-            root,
-            &text,
-            at,
-            11.0 * k,
-            if t.governs {
-                RGBColor(180, 30, 20)
-            } else {
-                RGBColor(30, 30, 30)
-            },
-            HPos::Center,
-            VPos::Bottom,
-        )?;
+        labels.push((
+            t.side,
+            Label::new(
+                text,
+                at,
+                11.0 * k,
+                if t.governs {
+                    RGBColor(180, 30, 20)
+                } else {
+                    RGBColor(30, 30, 30)
+                },
+                Align::Middle,
+                Align::End,
+            ),
+        ));
     }
-    label(
-        root,
-        &sc.caption,
-        ((8.0 * k) as i32, (5.0 * k) as i32),
-        12.0 * k,
-        RGBColor(20, 30, 40),
-        HPos::Left,
-        VPos::Top,
-    )?;
-    root.present().map_err(scene::err)?;
-    Ok(())
+    for (name, l) in labels {
+        pic.push("label", name, Kind::Text(l));
+    }
+    pic.push(
+        "label",
+        "caption",
+        Kind::Text(Label::new(
+            sc.caption.clone(),
+            ((8.0 * k).trunc(), (5.0 * k).trunc()),
+            12.0 * k,
+            RGBColor(20, 30, 40),
+            Align::Start,
+            Align::Start,
+        )),
+    );
+    pic
 }
+
+/// How far a track that lifts off is drawn above the seabed [m].
+pub const LIFT_M: f64 = 0.15;
 
 #[cfg(test)]
 mod tests {

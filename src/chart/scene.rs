@@ -90,10 +90,12 @@ impl Mapper {
         }
     }
 
-    pub fn px(&self, p: (f64, f64)) -> (i32, i32) {
-        let x = self.ox + (p.0 - self.x0) * self.scale;
-        let y = self.oy + (self.y0 - p.1) * self.scale;
-        (x.round() as i32, y.round() as i32)
+    /// Metres → device pixels, not rounded.
+    pub fn pxf(&self, p: (f64, f64)) -> (f64, f64) {
+        (
+            self.ox + (p.0 - self.x0) * self.scale,
+            self.oy + (self.y0 - p.1) * self.scale,
+        )
     }
 }
 
@@ -178,6 +180,237 @@ pub fn label<DB: DrawingBackend>(
     root.draw_text(text, &font, at).map_err(err)
 }
 
+/// How a label sits on its anchor point, along one axis: the anchor at the text's start
+/// (left / top), middle or end (right / bottom).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Align {
+    Start,
+    Middle,
+    End,
+}
+
+impl Align {
+    fn frac(self) -> f64 {
+        match self {
+            Align::Start => 0.0,
+            Align::Middle => 0.5,
+            Align::End => 1.0,
+        }
+    }
+}
+
+/// Conservative width of one character of the views' sans-serif type, in ems. Plotters
+/// without a font engine cannot measure text (and the canvas would need a layout to), so
+/// label boxes use an estimate: Arial / DejaVu Sans average about 0.5–0.55 em over the
+/// views' texts ("W 955 kN" is 4.4 em in Arial: 0.55 em per character); 0.6 em per
+/// character leaves a margin on every one of them.
+pub const CHAR_EM: f64 = 0.6;
+/// Height of a label's box, in ems (ascender to descender with a margin).
+pub const LINE_EM: f64 = 1.2;
+
+/// A text as drawn: anchor point [device px], font size [device px], alignment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    pub text: String,
+    pub at: (f64, f64),
+    pub size: f64,
+    pub color: RGBColor,
+    pub h: Align,
+    pub v: Align,
+}
+
+impl Label {
+    pub fn new(text: impl Into<String>, at: (f64, f64), size: f64, color: RGBColor, h: Align, v: Align) -> Label {
+        Label {
+            text: text.into(),
+            at,
+            size,
+            color,
+            h,
+            v,
+        }
+    }
+
+    /// The estimated box [x0, y0, x1, y1] in device px ([`CHAR_EM`] per character).
+    pub fn bbox(&self) -> [f64; 4] {
+        let w = text_width(&self.text, self.size);
+        let h = LINE_EM * self.size;
+        let x0 = self.at.0 - self.h.frac() * w;
+        let y0 = self.at.1 - self.v.frac() * h;
+        [x0, y0, x0 + w, y0 + h]
+    }
+}
+
+/// Estimated width [px] of `text` at font size `size` [px]: [`CHAR_EM`] per character.
+pub fn text_width(text: &str, size: f64) -> f64 {
+    CHAR_EM * size * text.chars().count() as f64
+}
+
+/// Whether two boxes [x0, y0, x1, y1] overlap (touching edges do not).
+pub fn boxes_intersect(a: [f64; 4], b: [f64; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+/// One drawn primitive, in device pixels (y down), as it is handed to plotters.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Kind {
+    Polygon {
+        points: Vec<(f64, f64)>,
+        color: RGBAColor,
+    },
+    Path {
+        points: Vec<(f64, f64)>,
+        color: RGBColor,
+        width: f64,
+    },
+    Arrow {
+        from: (f64, f64),
+        to: (f64, f64),
+        color: RGBColor,
+        width: f64,
+        head: f64,
+        dashed: bool,
+    },
+    Circle {
+        at: (f64, f64),
+        r: f64,
+        color: RGBColor,
+    },
+    Rect {
+        a: (f64, f64),
+        b: (f64, f64),
+        color: RGBColor,
+    },
+    Text(Label),
+}
+
+/// A primitive with what it shows ("seabed", "soil", "track", "grouser", "arrow", "label", …).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Shape {
+    pub tag: &'static str,
+    /// The arrow's or the track's name, when it has one.
+    pub name: &'static str,
+    pub kind: Kind,
+}
+
+/// Everything a view draws on a canvas of `width` × `height` device pixels: the seam between
+/// the scene (metres) and plotters. The drawing renders exactly these shapes, so the tests
+/// measure what is drawn.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Picture {
+    pub width: f64,
+    pub height: f64,
+    /// Device pixels per metre of the scene, the same on both axes.
+    pub scale: f64,
+    pub background: RGBColor,
+    pub shapes: Vec<Shape>,
+}
+
+impl Picture {
+    pub fn new(width: f64, height: f64, background: RGBColor) -> Picture {
+        Picture {
+            width,
+            height,
+            scale: 0.0,
+            background,
+            shapes: Vec::new(),
+        }
+    }
+
+    pub fn push(&mut self, tag: &'static str, name: &'static str, kind: Kind) {
+        self.shapes.push(Shape { tag, name, kind });
+    }
+
+    /// The shapes with tag `tag`.
+    pub fn tagged<'a>(&'a self, tag: &'a str) -> impl Iterator<Item = &'a Shape> + 'a {
+        self.shapes.iter().filter(move |s| s.tag == tag)
+    }
+
+    /// Every label drawn.
+    pub fn labels(&self) -> impl Iterator<Item = &Label> + '_ {
+        self.shapes.iter().filter_map(|s| match &s.kind {
+            Kind::Text(l) => Some(l),
+            _ => None,
+        })
+    }
+}
+
+/// A point clamped to the canvas, as plotters clamps every point of an element.
+pub fn truncate(p: (f64, f64), w: f64, h: f64) -> (f64, f64) {
+    (p.0.clamp(0.0, w), p.1.clamp(0.0, h))
+}
+
+fn round(p: (f64, f64)) -> (i32, i32) {
+    (p.0.round() as i32, p.1.round() as i32)
+}
+
+/// Draw a picture on `root` (of the picture's size).
+pub fn render<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, pic: &Picture) -> Result<(), String> {
+    root.fill(&pic.background).map_err(err)?;
+    for s in &pic.shapes {
+        match &s.kind {
+            Kind::Polygon { points, color } => {
+                root.draw(&Polygon::new(
+                    points.iter().map(|p| round(*p)).collect::<Vec<_>>(),
+                    color.filled(),
+                ))
+                .map_err(err)?;
+            }
+            Kind::Path { points, color, width } => {
+                let style = ShapeStyle {
+                    color: color.to_rgba(),
+                    filled: false,
+                    stroke_width: width.round().max(1.0) as u32,
+                };
+                root.draw(&PathElement::new(
+                    points.iter().map(|p| round(*p)).collect::<Vec<_>>(),
+                    style,
+                ))
+                .map_err(err)?;
+            }
+            Kind::Arrow {
+                from,
+                to,
+                color,
+                width,
+                head,
+                dashed,
+            } => draw_arrow(
+                root,
+                round(*from),
+                round(*to),
+                *color,
+                width.round().max(1.0) as u32,
+                *head,
+                *dashed,
+            )?,
+            Kind::Circle { at, r, color } => {
+                root.draw(&Circle::new(round(*at), r.round() as i32, color.filled()))
+                    .map_err(err)?;
+            }
+            Kind::Rect { a, b, color } => {
+                root.draw(&Rectangle::new([round(*a), round(*b)], color.filled()))
+                    .map_err(err)?;
+            }
+            Kind::Text(l) => {
+                let h = match l.h {
+                    Align::Start => HPos::Left,
+                    Align::Middle => HPos::Center,
+                    Align::End => HPos::Right,
+                };
+                let v = match l.v {
+                    Align::Start => VPos::Top,
+                    Align::Middle => VPos::Center,
+                    Align::End => VPos::Bottom,
+                };
+                label(root, &l.text, round(l.at), l.size, l.color, h, v)?;
+            }
+        }
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -186,10 +419,10 @@ mod tests {
     fn mapper_keeps_one_scale_and_flips_y() {
         let m = Mapper::fit((0.0, 10.0, 0.0, 2.0), 500.0, 500.0, 0.0);
         assert!((m.scale - 50.0).abs() < 1e-12);
-        assert_eq!(m.px((0.0, 2.0)).0, 0);
-        let (_, top) = m.px((0.0, 2.0));
-        let (_, bottom) = m.px((0.0, 0.0));
-        assert_eq!(bottom - top, 100);
+        assert_eq!(m.pxf((0.0, 2.0)).0, 0.0);
+        let (_, top) = m.pxf((0.0, 2.0));
+        let (_, bottom) = m.pxf((0.0, 0.0));
+        assert_eq!(bottom - top, 100.0);
     }
 
     #[test]

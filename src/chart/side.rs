@@ -8,14 +8,14 @@
 //! integrals are the element normal forces of the breakdown), and the tests check that the
 //! drawn outline carries the track's normal force at its eccentricity.
 
-use super::scene::{self, arrow_length, draw_arrow, label, Arrow, Mapper};
+use super::scene::{self, arrow_length, Arrow, Mapper};
+pub use super::scene::{boxes_intersect, Align, Kind, Label, Picture, Shape, CHAR_EM};
 use crate::model::loads::LineLoad;
 use crate::model::stability::{Failure, PointReport, TrackReport};
 use crate::model::traction::ShearMode;
 use crate::scenario::Scenario;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::text_anchor::{HPos, VPos};
 
 /// One grouser as drawn: in the track's frame (x forward from the track's middle, z up from
 /// the seabed surface) [m].
@@ -381,9 +381,16 @@ fn arrow_colour(name: &str) -> RGBColor {
 /// Draw the side view on `root`, filling it; `scale` multiplies line widths and type (the
 /// device pixel ratio in the browser).
 pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, scale: f64) -> Result<(), String> {
-    let k = if scale > 0.0 { scale } else { 1.0 };
     let (w, h) = root.dim_in_pixel();
-    root.fill(&WATER).map_err(scene::err)?;
+    scene::render(root, &picture(sc, f64::from(w), f64::from(h), scale))
+}
+
+/// Everything the side view draws on a `w` × `h` device-pixel canvas, `scale` the type and
+/// line scale (device pixel ratio): the shapes [`draw`] renders.
+pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
+    let k = if scale > 0.0 { scale } else { 1.0 };
+    let mut pic = Picture::new(w, h, WATER);
+    let tr = |p: (f64, f64)| scene::truncate(p, w, h);
     let l = sc.track_length_m;
     let ps = sc.pressure_scale();
     let depth = sc.pressure.peak_kpa * ps;
@@ -406,188 +413,262 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
     }
     let world: Vec<(f64, f64)> = pts.iter().map(|p| sc.to_world(*p)).collect();
     let caption_h = 40.0 * k;
-    let m = Mapper::fit(scene::bounds(world), f64::from(w), f64::from(h) - caption_h, 30.0 * k);
+    let m = Mapper::fit(scene::bounds(world), w, h - caption_h, 30.0 * k);
+    pic.scale = m.scale;
     let map = |p: (f64, f64)| {
-        let (x, y) = m.px(sc.to_world(p));
-        (x, y + caption_h as i32)
+        let (x, y) = m.pxf(sc.to_world(p));
+        (x, y + caption_h.trunc())
     };
+    let mp = |p: (f64, f64)| tr(map(p));
     // Soil: a deep polygon below the seabed line.
     let ext = 3.0 * l.max(sc.body_length_m) + 20.0;
-    let soil = vec![map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))];
-    root.draw(&Polygon::new(soil, SOIL.filled())).map_err(scene::err)?;
-    root.draw(&PathElement::new(
-        vec![map((-ext, 0.0)), map((ext, 0.0))],
-        ShapeStyle {
-            color: SOIL_EDGE.to_rgba(),
-            filled: false,
-            stroke_width: (1.5 * k).round().max(1.0) as u32,
+    let soil = vec![mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))];
+    pic.push(
+        "soil",
+        "",
+        Kind::Polygon {
+            points: soil,
+            color: SOIL.to_rgba(),
         },
-    ))
-    .map_err(scene::err)?;
+    );
+    pic.push(
+        "seabed",
+        "",
+        Kind::Path {
+            points: vec![mp((-ext, 0.0)), mp((ext, 0.0))],
+            color: SOIL_EDGE,
+            width: (1.5 * k).round().max(1.0),
+        },
+    );
+    let mut labels: Vec<(&'static str, Label)> = Vec::new();
     // Ground pressure, drawn into the soil below the track.
     if sc.pressure.outline.len() >= 2 {
-        let mut poly: Vec<(i32, i32)> = sc.pressure.outline.iter().map(|&(x, p)| map((x, -p * ps))).collect();
+        let mut poly: Vec<(f64, f64)> = sc.pressure.outline.iter().map(|&(x, p)| mp((x, -p * ps))).collect();
         if let (Some(first), Some(last)) = (sc.pressure.outline.first(), sc.pressure.outline.last()) {
-            poly.push(map((last.0, 0.0)));
-            poly.push(map((first.0, 0.0)));
+            poly.push(mp((last.0, 0.0)));
+            poly.push(mp((first.0, 0.0)));
         }
-        root.draw(&Polygon::new(poly, PRESSURE.mix(0.45).filled()))
-            .map_err(scene::err)?;
-        let at = map((sc.pressure.peak_x_m, -sc.pressure.peak_kpa * ps));
-        label(
-            root,
-            &format!("p max {:.1} kPa", sc.pressure.peak_kpa),
-            (at.0, at.1 + (4.0 * k) as i32),
-            11.0 * k,
-            RGBColor(150, 60, 10),
-            if sc.pressure.peak_x_m >= 0.0 {
-                HPos::Right
-            } else {
-                HPos::Left
+        pic.push(
+            "pressure",
+            "",
+            Kind::Polygon {
+                points: poly,
+                color: PRESSURE.mix(0.45),
             },
-            VPos::Top,
-        )?;
+        );
+        let at = map((sc.pressure.peak_x_m, -sc.pressure.peak_kpa * ps));
+        labels.push((
+            "pressure",
+            Label::new(
+                format!("p max {:.1} kPa", sc.pressure.peak_kpa),
+                (at.0, at.1 + (4.0 * k).trunc()),
+                11.0 * k,
+                RGBColor(150, 60, 10),
+                if sc.pressure.peak_x_m >= 0.0 {
+                    Align::End
+                } else {
+                    Align::Start
+                },
+                Align::Start,
+            ),
+        ));
     }
     // The belt at h − depth above the seabed under each element, the rollers above it.
     let belt: Vec<(f64, f64)> = sc.grousers.iter().map(|g| (g.x_m, g.height_m - g.depth_m)).collect();
     let top = belt.iter().map(|p| p.1).fold(0.0, f64::max) + sc.band_m;
-    let mut band: Vec<(i32, i32)> = Vec::new();
-    band.push(map((-0.5 * l, top)));
-    band.push(map((-0.5 * l, belt.last().map(|p| p.1).unwrap_or(0.0))));
-    band.extend(belt.iter().rev().map(|p| map(*p)));
-    band.push(map((0.5 * l, belt.first().map(|p| p.1).unwrap_or(0.0))));
-    band.push(map((0.5 * l, top)));
+    let mut band: Vec<(f64, f64)> = Vec::new();
+    band.push(mp((-0.5 * l, top)));
+    band.push(mp((-0.5 * l, belt.last().map(|p| p.1).unwrap_or(0.0))));
+    band.extend(belt.iter().rev().map(|p| mp(*p)));
+    band.push(mp((0.5 * l, belt.first().map(|p| p.1).unwrap_or(0.0))));
+    band.push(mp((0.5 * l, top)));
     // Body above the track.
     let body = vec![
-        map((-0.5 * sc.body_length_m, top)),
-        map((0.5 * sc.body_length_m, top)),
-        map((0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
-        map((-0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
+        mp((-0.5 * sc.body_length_m, top)),
+        mp((0.5 * sc.body_length_m, top)),
+        mp((0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
+        mp((-0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
     ];
-    root.draw(&Polygon::new(body, BODY.mix(0.8).filled()))
-        .map_err(scene::err)?;
-    root.draw(&Polygon::new(band, TRACK.filled())).map_err(scene::err)?;
-    // Grousers at their penetration, coloured by shear mode.
+    pic.push(
+        "body",
+        "",
+        Kind::Polygon {
+            points: body,
+            color: BODY.mix(0.8),
+        },
+    );
+    pic.push(
+        "track",
+        sc.track_side,
+        Kind::Polygon {
+            points: band,
+            color: TRACK.to_rgba(),
+        },
+    );
+    // Grousers at their penetration, coloured by shear mode: tip (in the soil) first.
     for g in &sc.grousers {
         let c = super::mode_colour(g.mode);
         let half = 0.5 * g.length_m.max(0.01);
-        let r = [
-            map((g.x_m - half, -g.depth_m)),
-            map((g.x_m + half, -g.depth_m)),
-            map((g.x_m + half, g.height_m - g.depth_m)),
-            map((g.x_m - half, g.height_m - g.depth_m)),
+        let r = vec![
+            mp((g.x_m - half, -g.depth_m)),
+            mp((g.x_m + half, -g.depth_m)),
+            mp((g.x_m + half, g.height_m - g.depth_m)),
+            mp((g.x_m - half, g.height_m - g.depth_m)),
         ];
-        root.draw(&Polygon::new(r.to_vec(), c.filled())).map_err(scene::err)?;
+        pic.push(
+            "grouser",
+            "",
+            Kind::Polygon {
+                points: r,
+                color: c.to_rgba(),
+            },
+        );
     }
     if let Some(sw) = sc.sword {
-        root.draw(&PathElement::new(
-            vec![map(sw[0]), map(sw[1])],
-            ShapeStyle {
-                color: RGBColor(100, 100, 110).to_rgba(),
-                filled: false,
-                stroke_width: (4.0 * k).round().max(1.0) as u32,
+        pic.push(
+            "sword",
+            "",
+            Kind::Path {
+                points: vec![mp(sw[0]), mp(sw[1])],
+                color: RGBColor(100, 100, 110),
+                width: (4.0 * k).round().max(1.0),
             },
-        ))
-        .map_err(scene::err)?;
+        );
     }
     let nose = map((0.5 * l, -0.12 * l));
-    label(
-        root,
-        "front →",
-        nose,
-        10.0 * k,
-        RGBColor(90, 70, 40),
-        HPos::Left,
-        VPos::Top,
-    )?;
+    labels.push((
+        "front",
+        Label::new(
+            "front →",
+            nose,
+            10.0 * k,
+            RGBColor(90, 70, 40),
+            Align::Start,
+            Align::Start,
+        ),
+    ));
     // Centre of gravity.
-    let c = map(sc.cog);
-    root.draw(&Circle::new(c, (4.0 * k) as i32, BLACK.filled()))
-        .map_err(scene::err)?;
+    pic.push(
+        "cog",
+        "",
+        Kind::Circle {
+            at: mp(sc.cog),
+            r: (4.0 * k).trunc(),
+            color: BLACK,
+        },
+    );
     for a in &sc.arrows {
         let (from, to) = sc.arrow_ends(a);
         let (from, to) = (map(from), map(to));
         let col = arrow_colour(a.name);
-        draw_arrow(
-            root,
-            from,
-            to,
-            col,
-            (2.0 * k).round().max(1.0) as u32,
-            9.0 * k,
-            a.dashed,
-        )?;
+        pic.push(
+            "arrow",
+            a.name,
+            Kind::Arrow {
+                from: tr(from),
+                to: tr(to),
+                color: col,
+                width: (2.0 * k).round().max(1.0),
+                head: 9.0 * k,
+                dashed: a.dashed,
+            },
+        );
         // The label at the free end: the tip, or the tail of a push.
         let (end, dx, dy) = if a.push {
             (from, from.0 - to.0, from.1 - to.1)
         } else {
             (to, to.0 - from.0, to.1 - from.1)
         };
-        let hpos = if dx > 2 {
-            HPos::Left
-        } else if dx < -2 {
-            HPos::Right
+        let hpos = if dx > 2.0 {
+            Align::Start
+        } else if dx < -2.0 {
+            Align::End
         } else {
-            HPos::Center
+            Align::Middle
         };
-        let vpos = if dy > 2 {
-            VPos::Top
-        } else if dy < -2 {
-            VPos::Bottom
+        let vpos = if dy > 2.0 {
+            Align::Start
+        } else if dy < -2.0 {
+            Align::End
         } else {
-            VPos::Center
+            Align::Middle
         };
         // The weight and its normal component run close together: labels on either side.
         let (hpos, vpos, dx) = match a.name {
-            "weight" => (HPos::Right, VPos::Center, -1),
-            "weight normal" => (HPos::Left, VPos::Center, 1),
+            "weight" => (Align::End, Align::Middle, -1.0),
+            "weight normal" => (Align::Start, Align::Middle, 1.0),
             _ => (hpos, vpos, dx),
         };
-        let off = (4.0 * k) as i32;
-        let at = (end.0 + dx.signum() * off, end.1 + dy.signum() * off);
-        label(root, &a.label, at, 11.0 * k, col, hpos, vpos)?;
+        let off = (4.0 * k).trunc();
+        let at = (end.0 + sign(dx) * off, end.1 + sign(dy) * off);
+        labels.push((a.name, Label::new(a.label.clone(), at, 11.0 * k, col, hpos, vpos)));
+    }
+    for (name, l) in labels {
+        pic.push("label", name, Kind::Text(l));
     }
     // Caption and the mode legend.
-    label(
-        root,
-        &sc.caption,
-        ((8.0 * k) as i32, (6.0 * k) as i32),
-        13.0 * k,
-        RGBColor(20, 30, 40),
-        HPos::Left,
-        VPos::Top,
-    )?;
-    let mut x = (8.0 * k) as i32;
-    let y = (26.0 * k) as i32;
+    pic.push(
+        "label",
+        "caption",
+        Kind::Text(Label::new(
+            sc.caption.clone(),
+            ((8.0 * k).trunc(), (6.0 * k).trunc()),
+            13.0 * k,
+            RGBColor(20, 30, 40),
+            Align::Start,
+            Align::Start,
+        )),
+    );
+    let mut x = (8.0 * k).trunc();
+    let y = (26.0 * k).trunc();
     for (text, mode) in super::MODE_LEGEND {
-        root.draw(&Rectangle::new(
-            [(x, y - (4.0 * k) as i32), (x + (10.0 * k) as i32, y + (4.0 * k) as i32)],
-            super::mode_colour(mode).filled(),
-        ))
-        .map_err(scene::err)?;
-        x += (14.0 * k) as i32;
-        label(
-            root,
-            text,
-            (x, y),
-            10.5 * k,
-            RGBColor(40, 40, 40),
-            HPos::Left,
-            VPos::Center,
-        )?;
-        x += ((text.len() as f64 * 5.6 + 14.0) * k) as i32;
+        pic.push(
+            "legend",
+            "",
+            Kind::Rect {
+                a: (x, y - (4.0 * k).trunc()),
+                b: (x + (10.0 * k).trunc(), y + (4.0 * k).trunc()),
+                color: super::mode_colour(mode),
+            },
+        );
+        x += (14.0 * k).trunc();
+        pic.push(
+            "label",
+            "legend",
+            Kind::Text(Label::new(
+                text,
+                (x, y),
+                10.5 * k,
+                RGBColor(40, 40, 40),
+                Align::Start,
+                Align::Middle,
+            )),
+        );
+        x += ((text.len() as f64 * 5.6 + 14.0) * k).trunc();
     }
-    label(
-        root,
-        "arrow length ∝ √force",
-        ((f64::from(w) - 8.0 * k) as i32, y),
-        10.0 * k,
-        RGBColor(90, 90, 90),
-        HPos::Right,
-        VPos::Center,
-    )?;
-    root.present().map_err(scene::err)?;
-    Ok(())
+    pic.push(
+        "label",
+        "scale note",
+        Kind::Text(Label::new(
+            "arrow length ∝ √force",
+            ((w - 8.0 * k).trunc(), y),
+            10.0 * k,
+            RGBColor(90, 90, 90),
+            Align::End,
+            Align::Middle,
+        )),
+    );
+    pic
+}
+
+fn sign(v: f64) -> f64 {
+    if v > 0.0 {
+        1.0
+    } else if v < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
