@@ -2,7 +2,7 @@
 //! inclined at the roll, the two tracks with their normal forces (eq. 4.13), their effective
 //! widths B′ = B − 2·|e_B| against the width B (eq. 4.18), and which track governs.
 
-use super::scene::{self, arrow_length, Mapper};
+use super::scene::{self, arrow_length, Mapper, Placer};
 pub use super::scene::{boxes_intersect, Align, Kind, Label, Picture, Shape, CHAR_EM};
 use crate::model::stability::PointReport;
 use crate::scenario::Scenario;
@@ -110,7 +110,19 @@ const SOIL_EDGE: RGBColor = RGBColor(140, 110, 70);
 pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
     let k = if scale > 0.0 { scale } else { 1.0 };
     let mut pic = Picture::new(w, h, RGBColor(235, 244, 250));
-    let tr = |p: (f64, f64)| scene::truncate(p, w, h);
+    let mut placer = Placer::new(w, h);
+    let margin = 8.0 * k;
+    let caption = Label::new(
+        sc.caption.clone(),
+        (margin, 5.0 * k),
+        scene::fit_size(&sc.caption, 12.0 * k, w - 2.0 * margin),
+        RGBColor(20, 30, 40),
+        Align::Start,
+        Align::Start,
+    );
+    let caption_h = caption.bbox()[3] + 3.0 * k;
+    placer.block(caption.bbox());
+    pic.push("label", "caption", Kind::Text(caption));
     let half = 0.5 * sc.body_width_m;
     let reach = 0.45 * sc.body_height_m.max(1.0);
     let top = sc.body_height_m + reach + 0.6;
@@ -120,37 +132,42 @@ pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
         (-half - 0.6, top),
         (half + 0.6, top),
     ];
-    let caption_h = 24.0 * k;
+    // One scale on both axes (Mapper::fit), whatever the canvas's aspect ratio.
     let m = Mapper::fit(
         scene::bounds(pts.iter().map(|p| sc.to_world(*p))),
         w,
-        h - caption_h,
+        (h - caption_h).max(1.0),
         12.0 * k,
     );
     pic.scale = m.scale;
     let map = |p: (f64, f64)| {
         let (x, y) = m.pxf(sc.to_world(p));
-        (x, y + caption_h.trunc())
+        (x, y + caption_h)
     };
-    let mp = |p: (f64, f64)| tr(map(p));
-    let ext = 4.0 * sc.body_width_m + 20.0;
+    let mp = map;
+    // The soil clipped to the canvas (plotters would clamp each point on its own and bend
+    // it), the seabed line along its top.
+    let ext = 4.0 * sc.body_width_m + 20.0 + 2.0 * (w + h) / m.scale;
+    let soil = [mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))];
     pic.push(
         "soil",
         "",
         Kind::Polygon {
-            points: vec![mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))],
+            points: scene::clip_polygon(&soil, w, h),
             color: SOIL.to_rgba(),
         },
     );
-    pic.push(
-        "seabed",
-        "",
-        Kind::Path {
-            points: vec![mp((-ext, 0.0)), mp((ext, 0.0))],
-            color: SOIL_EDGE,
-            width: k.round().max(1.0),
-        },
-    );
+    if let Some(line) = scene::clip_segment(mp((-ext, 0.0)), mp((ext, 0.0)), w, h) {
+        pic.push(
+            "seabed",
+            "",
+            Kind::Path {
+                points: line.to_vec(),
+                color: SOIL_EDGE,
+                width: k.round().max(1.0),
+            },
+        );
+    }
     let body = vec![
         mp((-half, sc.band_m)),
         mp((half, sc.band_m)),
@@ -271,21 +288,12 @@ pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
             ),
         ));
     }
+    // The normal forces first, then the widths; no two labels overlap (Placer).
+    labels.sort_by_key(|(_, l)| l.v != Align::End);
     for (name, l) in labels {
+        let l = placer.place(l);
         pic.push("label", name, Kind::Text(l));
     }
-    pic.push(
-        "label",
-        "caption",
-        Kind::Text(Label::new(
-            sc.caption.clone(),
-            ((8.0 * k).trunc(), (5.0 * k).trunc()),
-            12.0 * k,
-            RGBColor(20, 30, 40),
-            Align::Start,
-            Align::Start,
-        )),
-    );
     pic
 }
 

@@ -335,9 +335,150 @@ impl Picture {
     }
 }
 
-/// A point clamped to the canvas, as plotters clamps every point of an element.
-pub fn truncate(p: (f64, f64), w: f64, h: f64) -> (f64, f64) {
-    (p.0.clamp(0.0, w), p.1.clamp(0.0, h))
+/// Clip a polygon [device px] to the canvas [0, w] × [0, h] (Sutherland–Hodgman). Plotters
+/// clamps each point of an element to the canvas on its own, which bends a polygon reaching
+/// past the canvas (the seabed came out steeper than the pitch); clipped, every point is on
+/// the canvas and the edges keep their direction.
+pub fn clip_polygon(points: &[(f64, f64)], w: f64, h: f64) -> Vec<(f64, f64)> {
+    // Each edge of the canvas: inside when f(p) ≥ 0.
+    let edges: [&dyn Fn((f64, f64)) -> f64; 4] = [&|p| p.0, &|p| w - p.0, &|p| p.1, &|p| h - p.1];
+    let mut out: Vec<(f64, f64)> = points.to_vec();
+    for f in edges {
+        let input = std::mem::take(&mut out);
+        for (i, &cur) in input.iter().enumerate() {
+            let prev = input[(i + input.len() - 1) % input.len()];
+            let (fc, fp) = (f(cur), f(prev));
+            if fc >= 0.0 {
+                if fp < 0.0 {
+                    out.push(cut(prev, cur, fp, fc));
+                }
+                out.push(cur);
+            } else if fp >= 0.0 {
+                out.push(cut(prev, cur, fp, fc));
+            }
+        }
+        if out.is_empty() {
+            break;
+        }
+    }
+    out
+}
+
+/// The point between a and b where a linear f changes sign (f(a) = fa, f(b) = fb).
+fn cut(a: (f64, f64), b: (f64, f64), fa: f64, fb: f64) -> (f64, f64) {
+    let t = fa / (fa - fb);
+    (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1))
+}
+
+/// Clip the segment a → b to the canvas [0, w] × [0, h] (Liang–Barsky); `None` when it
+/// misses the canvas.
+pub fn clip_segment(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<[(f64, f64); 2]> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [(-dx, a.0), (dx, w - a.0), (-dy, a.1), (dy, h - a.1)] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let r = q / p;
+            if p < 0.0 {
+                t0 = t0.max(r);
+            } else {
+                t1 = t1.min(r);
+            }
+        }
+    }
+    (t0 <= t1).then(|| [(a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)])
+}
+
+/// Places labels so that no two boxes intersect and each stays on the canvas: a label goes
+/// at its preferred anchor when that is free, otherwise at the nearest free position on a
+/// grid around it, then anywhere on the canvas, then a size smaller.
+pub struct Placer {
+    w: f64,
+    h: f64,
+    taken: Vec<[f64; 4]>,
+}
+
+impl Placer {
+    pub fn new(w: f64, h: f64) -> Placer {
+        Placer {
+            w,
+            h,
+            taken: Vec::new(),
+        }
+    }
+
+    /// Keep labels off a box (already placed text, the legend's swatches).
+    pub fn block(&mut self, b: [f64; 4]) {
+        self.taken.push(b);
+    }
+
+    fn free(&self, b: [f64; 4]) -> bool {
+        b[0] >= 0.0
+            && b[1] >= 0.0
+            && b[2] <= self.w
+            && b[3] <= self.h
+            && !self.taken.iter().any(|t| boxes_intersect(*t, b))
+    }
+
+    fn first_free(&mut self, l: &Label, offsets: &[(f64, f64)]) -> Option<Label> {
+        for (dx, dy) in offsets {
+            let c = Label {
+                at: (l.at.0 + dx, l.at.1 + dy),
+                ..l.clone()
+            };
+            let b = c.bbox();
+            if self.free(b) {
+                self.taken.push(b);
+                return Some(c);
+            }
+        }
+        None
+    }
+
+    /// The label moved to a free place (and taken), or as it came when none was found.
+    pub fn place(&mut self, label: Label) -> Label {
+        let mut l = label.clone();
+        for _ in 0..4 {
+            let step = 0.5 * LINE_EM * l.size;
+            let mut near: Vec<(f64, f64)> = Vec::new();
+            for i in -14i32..=14 {
+                for j in -14i32..=14 {
+                    near.push((f64::from(j) * step, f64::from(i) * step));
+                }
+            }
+            near.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)));
+            if let Some(c) = self.first_free(&l, &near) {
+                return c;
+            }
+            // Then anywhere on the canvas, nearest first.
+            let mut far: Vec<(f64, f64)> = Vec::new();
+            let (nx, ny) = ((self.w / step).ceil() as i32, (self.h / step).ceil() as i32);
+            for i in -ny..=ny {
+                for j in -nx..=nx {
+                    far.push((f64::from(j) * step, f64::from(i) * step));
+                }
+            }
+            far.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)));
+            if let Some(c) = self.first_free(&l, &far) {
+                return c;
+            }
+            l.size *= 0.85;
+        }
+        label
+    }
+}
+
+/// The largest size ≤ `size` at which `text` fits in `width` px.
+pub fn fit_size(text: &str, size: f64, width: f64) -> f64 {
+    let w = text_width(text, size);
+    if w > width && w > 0.0 {
+        size * width / w
+    } else {
+        size
+    }
 }
 
 fn round(p: (f64, f64)) -> (i32, i32) {

@@ -8,7 +8,7 @@
 //! integrals are the element normal forces of the breakdown), and the tests check that the
 //! drawn outline carries the track's normal force at its eccentricity.
 
-use super::scene::{self, arrow_length, Arrow, Mapper};
+use super::scene::{self, arrow_length, Arrow, Mapper, Placer};
 pub use super::scene::{boxes_intersect, Align, Kind, Label, Picture, Shape, CHAR_EM};
 use crate::model::loads::LineLoad;
 use crate::model::stability::{Failure, PointReport, TrackReport};
@@ -390,19 +390,85 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &SideScene, s
 pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
     let k = if scale > 0.0 { scale } else { 1.0 };
     let mut pic = Picture::new(w, h, WATER);
-    let tr = |p: (f64, f64)| scene::truncate(p, w, h);
+    let mut placer = Placer::new(w, h);
+    // The heading: the caption (smaller when the canvas is narrow), then the mode legend and
+    // the arrow note flowed into rows that fit the width.
+    let margin = 8.0 * k;
+    let caption_size = scene::fit_size(&sc.caption, 13.0 * k, w - 2.0 * margin);
+    let caption = Label::new(
+        sc.caption.clone(),
+        (margin, 6.0 * k),
+        caption_size,
+        RGBColor(20, 30, 40),
+        Align::Start,
+        Align::Start,
+    );
+    let mut y_top = caption.bbox()[3] + 3.0 * k;
+    placer.block(caption.bbox());
+    pic.push("label", "caption", Kind::Text(caption));
+    let legend_size = 10.5 * k;
+    let row_h = scene::LINE_EM * legend_size + 2.0 * k;
+    let mut x = margin;
+    let mut items: Vec<(&str, Option<RGBColor>)> = super::MODE_LEGEND
+        .iter()
+        .map(|(t, m)| (*t, Some(super::mode_colour(*m))))
+        .collect();
+    items.push(("arrow length ∝ √force", None));
+    for (text, colour) in items {
+        let swatch = if colour.is_some() { 14.0 * k } else { 0.0 };
+        let width = swatch + scene::text_width(text, legend_size);
+        if x > margin && x + width > w - margin {
+            x = margin;
+            y_top += row_h;
+        }
+        let y = y_top + 0.5 * row_h;
+        if let Some(c) = colour {
+            let (a, b) = ((x, y - 4.0 * k), (x + 10.0 * k, y + 4.0 * k));
+            placer.block([a.0, a.1, b.0, b.1]);
+            pic.push("legend", "", Kind::Rect { a, b, color: c });
+        }
+        let l = Label::new(
+            text,
+            (x + swatch, y),
+            legend_size,
+            if colour.is_some() {
+                RGBColor(40, 40, 40)
+            } else {
+                RGBColor(90, 90, 90)
+            },
+            Align::Start,
+            Align::Middle,
+        );
+        placer.block(l.bbox());
+        pic.push(
+            "label",
+            if colour.is_some() { "legend" } else { "scale note" },
+            Kind::Text(l),
+        );
+        x += width + 14.0 * k;
+    }
+    let heading_h = y_top + row_h + 2.0 * k;
     let l = sc.track_length_m;
     let ps = sc.pressure_scale();
     let depth = sc.pressure.peak_kpa * ps;
-    // The region to show, in the track frame.
+    // The belt at h − depth above the seabed under each element, the rollers above it.
+    let belt: Vec<(f64, f64)> = sc.grousers.iter().map(|g| (g.x_m, g.height_m - g.depth_m)).collect();
+    let top = belt.iter().map(|p| p.1).fold(0.0, f64::max) + sc.band_m;
+    let body_top = sc.body_height_m.max(top + 0.3);
+    // The region to show, in the track frame: the seabed either side, the machine, the
+    // pressure, the sword and every arrow.
     let half = 0.5 * l.max(sc.body_length_m);
     let mut pts = vec![
         (-half - 0.3 * l, 0.0),
         (half + 0.3 * l, 0.0),
-        (-0.5 * sc.body_length_m, sc.body_height_m),
-        (0.5 * sc.body_length_m, sc.body_height_m),
+        (-0.5 * sc.body_length_m, body_top),
+        (0.5 * sc.body_length_m, body_top),
+        (-0.5 * l, -0.12 * l),
+        (0.5 * l, -0.12 * l),
         (0.0, -depth - 0.25),
+        sc.cog,
     ];
+    pts.extend(sc.grousers.iter().map(|g| (g.x_m, -g.depth_m)));
     if let Some(sw) = sc.sword {
         pts.push((sw[1].0, sw[1].1 - 0.2));
     }
@@ -412,56 +478,61 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
         pts.push(to);
     }
     let world: Vec<(f64, f64)> = pts.iter().map(|p| sc.to_world(*p)).collect();
-    let caption_h = 40.0 * k;
-    let m = Mapper::fit(scene::bounds(world), w, h - caption_h, 30.0 * k);
+    // One scale on both axes (Mapper::fit), whatever the canvas's aspect ratio.
+    let pad = (24.0 * k).min(0.12 * w.min(h - heading_h).max(0.0));
+    let m = Mapper::fit(scene::bounds(world), w, (h - heading_h).max(1.0), pad);
     pic.scale = m.scale;
     let map = |p: (f64, f64)| {
         let (x, y) = m.pxf(sc.to_world(p));
-        (x, y + caption_h.trunc())
+        (x, y + heading_h)
     };
-    let mp = |p: (f64, f64)| tr(map(p));
-    // Soil: a deep polygon below the seabed line.
-    let ext = 3.0 * l.max(sc.body_length_m) + 20.0;
-    let soil = vec![mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))];
+    // Soil: a deep polygon below the seabed line, clipped to the canvas (not clamped point by
+    // point, which would bend it), and the seabed line along its top.
+    let ext = 3.0 * l.max(sc.body_length_m) + 20.0 + 2.0 * (w + h) / m.scale;
+    let soil = [map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))];
     pic.push(
         "soil",
         "",
         Kind::Polygon {
-            points: soil,
+            points: scene::clip_polygon(&soil, w, h),
             color: SOIL.to_rgba(),
         },
     );
-    pic.push(
-        "seabed",
-        "",
-        Kind::Path {
-            points: vec![mp((-ext, 0.0)), mp((ext, 0.0))],
-            color: SOIL_EDGE,
-            width: (1.5 * k).round().max(1.0),
-        },
-    );
+    if let Some(line) = scene::clip_segment(map((-ext, 0.0)), map((ext, 0.0)), w, h) {
+        pic.push(
+            "seabed",
+            "",
+            Kind::Path {
+                points: line.to_vec(),
+                color: SOIL_EDGE,
+                width: (1.5 * k).round().max(1.0),
+            },
+        );
+    }
+    // The labels, placed once every shape is known: (name, label) in order of importance.
     let mut labels: Vec<(&'static str, Label)> = Vec::new();
+    let mut late: Vec<(&'static str, Label)> = Vec::new();
     // Ground pressure, drawn into the soil below the track.
     if sc.pressure.outline.len() >= 2 {
-        let mut poly: Vec<(f64, f64)> = sc.pressure.outline.iter().map(|&(x, p)| mp((x, -p * ps))).collect();
+        let mut poly: Vec<(f64, f64)> = sc.pressure.outline.iter().map(|&(x, p)| map((x, -p * ps))).collect();
         if let (Some(first), Some(last)) = (sc.pressure.outline.first(), sc.pressure.outline.last()) {
-            poly.push(mp((last.0, 0.0)));
-            poly.push(mp((first.0, 0.0)));
+            poly.push(map((last.0, 0.0)));
+            poly.push(map((first.0, 0.0)));
         }
         pic.push(
             "pressure",
             "",
             Kind::Polygon {
-                points: poly,
+                points: scene::clip_polygon(&poly, w, h),
                 color: PRESSURE.mix(0.45),
             },
         );
         let at = map((sc.pressure.peak_x_m, -sc.pressure.peak_kpa * ps));
-        labels.push((
+        late.push((
             "pressure",
             Label::new(
                 format!("p max {:.1} kPa", sc.pressure.peak_kpa),
-                (at.0, at.1 + (4.0 * k).trunc()),
+                (at.0, at.1 + 4.0 * k),
                 11.0 * k,
                 RGBColor(150, 60, 10),
                 if sc.pressure.peak_x_m >= 0.0 {
@@ -473,21 +544,18 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
             ),
         ));
     }
-    // The belt at h − depth above the seabed under each element, the rollers above it.
-    let belt: Vec<(f64, f64)> = sc.grousers.iter().map(|g| (g.x_m, g.height_m - g.depth_m)).collect();
-    let top = belt.iter().map(|p| p.1).fold(0.0, f64::max) + sc.band_m;
     let mut band: Vec<(f64, f64)> = Vec::new();
-    band.push(mp((-0.5 * l, top)));
-    band.push(mp((-0.5 * l, belt.last().map(|p| p.1).unwrap_or(0.0))));
-    band.extend(belt.iter().rev().map(|p| mp(*p)));
-    band.push(mp((0.5 * l, belt.first().map(|p| p.1).unwrap_or(0.0))));
-    band.push(mp((0.5 * l, top)));
+    band.push(map((-0.5 * l, top)));
+    band.push(map((-0.5 * l, belt.last().map(|p| p.1).unwrap_or(0.0))));
+    band.extend(belt.iter().rev().map(|p| map(*p)));
+    band.push(map((0.5 * l, belt.first().map(|p| p.1).unwrap_or(0.0))));
+    band.push(map((0.5 * l, top)));
     // Body above the track.
     let body = vec![
-        mp((-0.5 * sc.body_length_m, top)),
-        mp((0.5 * sc.body_length_m, top)),
-        mp((0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
-        mp((-0.5 * sc.body_length_m, sc.body_height_m.max(top + 0.3))),
+        map((-0.5 * sc.body_length_m, top)),
+        map((0.5 * sc.body_length_m, top)),
+        map((0.5 * sc.body_length_m, body_top)),
+        map((-0.5 * sc.body_length_m, body_top)),
     ];
     pic.push(
         "body",
@@ -510,10 +578,10 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
         let c = super::mode_colour(g.mode);
         let half = 0.5 * g.length_m.max(0.01);
         let r = vec![
-            mp((g.x_m - half, -g.depth_m)),
-            mp((g.x_m + half, -g.depth_m)),
-            mp((g.x_m + half, g.height_m - g.depth_m)),
-            mp((g.x_m - half, g.height_m - g.depth_m)),
+            map((g.x_m - half, -g.depth_m)),
+            map((g.x_m + half, -g.depth_m)),
+            map((g.x_m + half, g.height_m - g.depth_m)),
+            map((g.x_m - half, g.height_m - g.depth_m)),
         ];
         pic.push(
             "grouser",
@@ -529,14 +597,14 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
             "sword",
             "",
             Kind::Path {
-                points: vec![mp(sw[0]), mp(sw[1])],
+                points: vec![map(sw[0]), map(sw[1])],
                 color: RGBColor(100, 100, 110),
                 width: (4.0 * k).round().max(1.0),
             },
         );
     }
     let nose = map((0.5 * l, -0.12 * l));
-    labels.push((
+    late.push((
         "front",
         Label::new(
             "front →",
@@ -552,7 +620,7 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
         "cog",
         "",
         Kind::Circle {
-            at: mp(sc.cog),
+            at: map(sc.cog),
             r: (4.0 * k).trunc(),
             color: BLACK,
         },
@@ -565,8 +633,8 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
             "arrow",
             a.name,
             Kind::Arrow {
-                from: tr(from),
-                to: tr(to),
+                from,
+                to,
                 color: col,
                 width: (2.0 * k).round().max(1.0),
                 head: 9.0 * k,
@@ -599,65 +667,15 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
             "weight normal" => (Align::Start, Align::Middle, 1.0),
             _ => (hpos, vpos, dx),
         };
-        let off = (4.0 * k).trunc();
+        let off = 4.0 * k;
         let at = (end.0 + sign(dx) * off, end.1 + sign(dy) * off);
         labels.push((a.name, Label::new(a.label.clone(), at, 11.0 * k, col, hpos, vpos)));
     }
-    for (name, l) in labels {
+    // No two labels overlap, none leaves the canvas (Placer).
+    for (name, l) in labels.into_iter().chain(late) {
+        let l = placer.place(l);
         pic.push("label", name, Kind::Text(l));
     }
-    // Caption and the mode legend.
-    pic.push(
-        "label",
-        "caption",
-        Kind::Text(Label::new(
-            sc.caption.clone(),
-            ((8.0 * k).trunc(), (6.0 * k).trunc()),
-            13.0 * k,
-            RGBColor(20, 30, 40),
-            Align::Start,
-            Align::Start,
-        )),
-    );
-    let mut x = (8.0 * k).trunc();
-    let y = (26.0 * k).trunc();
-    for (text, mode) in super::MODE_LEGEND {
-        pic.push(
-            "legend",
-            "",
-            Kind::Rect {
-                a: (x, y - (4.0 * k).trunc()),
-                b: (x + (10.0 * k).trunc(), y + (4.0 * k).trunc()),
-                color: super::mode_colour(mode),
-            },
-        );
-        x += (14.0 * k).trunc();
-        pic.push(
-            "label",
-            "legend",
-            Kind::Text(Label::new(
-                text,
-                (x, y),
-                10.5 * k,
-                RGBColor(40, 40, 40),
-                Align::Start,
-                Align::Middle,
-            )),
-        );
-        x += ((text.len() as f64 * 5.6 + 14.0) * k).trunc();
-    }
-    pic.push(
-        "label",
-        "scale note",
-        Kind::Text(Label::new(
-            "arrow length ∝ √force",
-            ((w - 8.0 * k).trunc(), y),
-            10.0 * k,
-            RGBColor(90, 90, 90),
-            Align::End,
-            Align::Middle,
-        )),
-    );
     pic
 }
 
