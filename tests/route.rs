@@ -348,7 +348,8 @@ fn example_route_shows_every_mode_and_its_summary_adds_up() {
     let r = route::read(&text).expect("example route");
     assert!((r.length_km() - 20.0).abs() < 1e-9);
     assert!(r.points[0].note.contains("SYNTHETIC"));
-    let a = route::assess(&presets::granular(), &r, &RouteOptions::default()).expect("assess");
+    let preset = presets::find(route::EXAMPLE_PRESET).expect("the example's preset");
+    let a = route::assess(&preset.scenario(), &r, &RouteOptions::default()).expect("assess");
     let sum: f64 = a.summary.nominal.by_verdict.iter().map(|v| v.length_km).sum();
     assert!((sum - 20.0).abs() < 1e-9, "{sum}");
     let pct: f64 = a.summary.nominal.by_verdict.iter().map(|v| v.share_pct).sum();
@@ -787,4 +788,104 @@ fn the_strip_chart_svg_draws_the_verdicts_in_the_colour_blind_safe_palette() {
         // The old slipping green (30, 150, 60) and mobile green (110, 190, 140) are gone.
         assert!(!doc.contains("#1E963C") && !doc.contains("#6EBE8C"), "old greens");
     }
+}
+
+/// The example route's notes ("…: sinking", "…: digging in uphill", "…: mobile") hold on the
+/// preset it is written for: the mode named after a CPT's last colon occurs between that CPT
+/// and the next noted row, at the interpreted strength. (Issue 16, item 10: they held only on
+/// the granular preset while the app opened on the cohesive one.)
+#[test]
+fn the_example_routes_notes_hold_on_the_preset_it_is_written_for() {
+    let text = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
+    let r = route::read(&text).expect("example route");
+    assert!(
+        r.points[0].note.contains(route::EXAMPLE_PRESET),
+        "the file names its preset"
+    );
+    let preset = presets::find(route::EXAMPLE_PRESET).expect("the example's preset");
+    let a = route::assess(&preset.scenario(), &r, &RouteOptions::default()).expect("assess");
+    let noted: Vec<(f64, String)> = r
+        .points
+        .iter()
+        .filter(|p| !p.note.is_empty())
+        .map(|p| (p.kp_km, p.note.clone()))
+        .collect();
+    let words = [
+        ("mobile", Verdict::Mobile),
+        ("sinking", Verdict::Sinking),
+        ("digging in", Verdict::DiggingIn),
+        ("slipping on the surface", Verdict::SlippingOnSurface),
+    ];
+    let mut checked = 0;
+    for (k, (kp, note)) in noted.iter().enumerate() {
+        let Some(claim) = note.rsplit_once(": ").map(|(_, c)| c) else {
+            continue;
+        };
+        let Some(&(_, mode)) = words.iter().find(|(w, _)| claim.starts_with(w)) else {
+            continue;
+        };
+        let end = noted.get(k + 1).map_or(f64::INFINITY, |n| n.0);
+        let n = a
+            .stations
+            .iter()
+            .filter(|s| s.kp_km >= *kp && s.kp_km < end && s.verdict == mode)
+            .count();
+        assert!(n > 0, "{note} (KP {kp}…{end}): no station {mode:?} on {}", preset.id);
+        if mode == Verdict::Mobile {
+            let failing = a
+                .stations
+                .iter()
+                .filter(|s| s.kp_km >= *kp && s.kp_km < end && s.verdict.at_risk())
+                .count();
+            assert_eq!(failing, 0, "{note}: stations at risk");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 8, "{checked} notes checked");
+}
+
+/// Issue 16, item 10: the sand-wave field's steep faces, each a run of about 30 m sinking
+/// some 90 m apart, are listed as one stretch with the number of runs; the totals are kept.
+#[test]
+fn the_sand_wave_field_is_one_stretch_with_its_count() {
+    let text = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
+    let r = route::read(&text).expect("example route");
+    let preset = presets::find(route::EXAMPLE_PRESET).expect("the example's preset");
+    let a = route::assess(&preset.scenario(), &r, &RouteOptions::default()).expect("assess");
+    let n = &a.summary.nominal;
+    let field: Vec<_> = n
+        .stretches
+        .iter()
+        .filter(|s| s.mode == Verdict::Sinking && s.start_kp_km > 11.4 && s.end_kp_km < 14.1)
+        .collect();
+    assert_eq!(field.len(), 1, "{:#?}", n.stretches);
+    let f = field[0];
+    assert!(f.runs >= 15, "{f:?}");
+    assert!(f.length_in_mode_km < 0.5 * (f.end_kp_km - f.start_kp_km), "{f:?}");
+    assert!(n.runs > n.stretches.len());
+    // Every station at risk is in one stretch, counted once.
+    let at_risk = a.stations.iter().filter(|s| s.verdict.at_risk()).count();
+    assert_eq!(n.stretches.iter().map(|s| s.stations).sum::<usize>(), at_risk);
+    assert_eq!(n.stretches.iter().map(|s| s.runs).sum::<usize>(), n.runs);
+    assert_eq!(a.summary.merge_gap_m, route::MERGE_GAP_M);
+    // In the table and the JSON.
+    let table = route::output::table(&a);
+    assert!(
+        table.contains("runs of one mode less than 100 m apart are one stretch"),
+        "{table}"
+    );
+    let line = table
+        .lines()
+        .find(|l| l.contains("sinking") && l.trim_start().starts_with("11."))
+        .expect("the field's line");
+    assert!(line.contains(&format!(" {} ", f.runs)), "{line}");
+    let v: serde_json::Value = serde_json::from_str(&route::output::json(&a).expect("json")).expect("JSON");
+    let js = v["summary"]["nominal"]["stretches"]
+        .as_array()
+        .expect("stretches")
+        .iter()
+        .find(|s| s["runs"].as_u64() == Some(f.runs as u64))
+        .expect("the field in the JSON");
+    assert_eq!(js["mode"], "sinking");
+    assert_eq!(v["summary"]["merge_gap_m"], 100.0);
 }

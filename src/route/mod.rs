@@ -28,8 +28,16 @@ use std::fmt;
 pub use parse::MAX_ROUTE_BYTES;
 pub use seabed::{Gap, SeabedColumn, SeabedReport, SteepSlope, GAP_TRACK_LENGTHS, MAX_SEABED_SLOPE_DEG};
 pub use stations::{Direction, Route, RoutePoint};
-pub use summary::{RangeSummary, Stretch, Summary, VerdictShare};
+pub use summary::{RangeSummary, Stretch, Summary, VerdictShare, MERGE_GAP_M};
 pub use verdicts::{EndResult, Station, Verdict};
+
+/// The preset the example route (`assets/example-route.csv`) is written for: its notes (the
+/// soft clay pocket sinking, digging in up the sensitive scarp, slipping up the stiff ridge,
+/// the sand-wave field sinking on its steep faces, the very loose sand sinking, mobile
+/// elsewhere) hold with this machine. On the granular preset's machine (195.6 t, 500 kN tool
+/// force) no clay station is mobile at any strength, so the notes cannot hold on both. The
+/// app's "Example route" button switches to this preset and says so.
+pub const EXAMPLE_PRESET: &str = "cbt2400-cohesive";
 
 /// Why a route was refused: where (line of the file, column) and what was expected.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]

@@ -107,23 +107,28 @@ fn section(out: &mut String, title: &str, r: &RangeSummary) {
     }
     let _ = writeln!(
         out,
-        "  stretches at risk: {}\n  {:>10} {:>10} {:>9}  {:<20} {:>16} {:>10}",
+        "  stretches at risk: {} ({} run{} of contiguous stations; runs of one mode less than {} m apart are one stretch)\n  {:>10} {:>10} {:>9}  {:<20} {:>9} {:>16} {:>10}",
         r.stretches.len(),
+        r.runs,
+        if r.runs == 1 { "" } else { "s" },
+        fmt_num(super::MERGE_GAP_M),
         "from KP",
         "to KP",
         "length m",
         "mode",
+        "stretches",
         "worst margin kN",
         "at KP"
     );
     for s in &r.stretches {
         let _ = writeln!(
             out,
-            "  {:>10.3} {:>10.3} {:>9.0}  {:<20} {:>16.1} {:>10.3}",
+            "  {:>10.3} {:>10.3} {:>9.0}  {:<20} {:>9} {:>16.1} {:>10.3}",
             s.start_kp_km,
             s.end_kp_km,
             (s.end_kp_km - s.start_kp_km) * 1000.0,
             s.mode.as_str(),
+            s.runs,
             s.worst_margin_kn,
             s.worst_kp_km
         );
