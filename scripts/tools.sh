@@ -63,8 +63,21 @@ ensure_browser() {
     fi
 }
 
+ensure_wasm_opt() {
+    if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+        log "installing Node.js and npm"
+        apt_install nodejs npm
+    fi
+    if [ ! -x scripts/binaryen/node_modules/.bin/wasm-opt ]; then
+        log "installing binaryen's wasm-opt 132 from the npm registry (scripts/binaryen)"
+        (cd scripts/binaryen && npm ci --no-audit --no-fund --silent)
+    fi
+}
+
 build_app() {
-    log "building the browser app (trunk build --release --offline)"
+    log "building the browser app (trunk build --release --offline, then wasm-opt -Oz)"
     cargo fetch --locked
     trunk build --release --offline
+    ensure_wasm_opt
+    node scripts/wasm-opt.mjs dist
 }
