@@ -1,9 +1,13 @@
 //! Drawing the envelope with plotters, on any backend: SVG for the command line and the
 //! README, an HTML canvas in the browser. The look follows the thesis's figures (Fig. 7.3,
-//! 7.33): vertical lower limit yellow, horizontal lower limit blue, horizontal upper limit
-//! green, each solid where it governs and dotted where it does not; the mobile region shaded.
+//! 7.33): the vertical lower limit yellow, the horizontal limits blue where the trencher digs
+//! in beyond them and green where it slips on the surface ("on ice") beyond them — each stretch
+//! coloured by the failure `check` reports just outside it ([`Envelope::horizontal_lower_failure`],
+//! issue 16 item 2) — each solid where it governs and dotted where it does not; the mobile
+//! region shaded. Where a limit is the axis edge (traction never runs out) nothing is drawn.
 
 use crate::model::envelope::{Envelope, Governing};
+use crate::model::stability::Failure;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -15,10 +19,45 @@ pub mod side;
 
 /// Colour of the vertical lower limit (sinking).
 pub const VERTICAL: RGBColor = RGBColor(214, 160, 0);
-/// Colour of the horizontal lower limit (digging in).
+/// Colour of a horizontal limit's stretch where the trencher digs in beyond it.
 pub const HORIZONTAL_LOWER: RGBColor = RGBColor(31, 100, 200);
-/// Colour of the horizontal upper limit (slipping on the surface).
+/// Colour of a horizontal limit's stretch where the trencher slips on the surface beyond it.
 pub const HORIZONTAL_UPPER: RGBColor = RGBColor(30, 150, 60);
+
+/// The colour of a limit's stretch by the failure beyond it.
+pub fn failure_colour(f: Failure) -> RGBColor {
+    match f {
+        Failure::Sinking => VERTICAL,
+        Failure::SlippingOnSurface => HORIZONTAL_UPPER,
+        _ => HORIZONTAL_LOWER,
+    }
+}
+
+/// The legend's words for a limit by the failure beyond it: [`Failure::label`], capitalised,
+/// and where the failure lies.
+pub fn legend_label(f: Failure) -> &'static str {
+    match f {
+        Failure::Sinking => "Sinking below it",
+        Failure::DiggingIn => "Digging in beyond it",
+        Failure::SlippingOnSurface => "Slipping on the surface (on ice) beyond it",
+        Failure::Tipping => "Tipping",
+        Failure::None => "Mobile",
+    }
+}
+
+/// The values of one horizontal limit where the failure beyond it is `mode`: a point where
+/// it is, and the point after it so the stretch joins its neighbour (a segment takes the
+/// colour of its left end). Points with no failure beyond them (the axis edge) are dropped.
+pub fn stretch_values(values: &[Option<f64>], failures: &[Option<Failure>], mode: Failure) -> Vec<Option<f64>> {
+    (0..values.len())
+        .map(|k| {
+            let here = failures.get(k).copied().flatten();
+            let before = k.checked_sub(1).and_then(|j| failures.get(j).copied().flatten());
+            let keep = here == Some(mode) || (here.is_some() && before == Some(mode));
+            values[k].filter(|_| keep)
+        })
+        .collect()
+}
 /// Colours of the shear modes, in the element chart and the side view: grouser in as a block
 /// (mode 1), as a wedge (mode 3), on top (mode 4), a flat belt, and no contact.
 pub fn mode_colour(mode: crate::model::traction::ShearMode) -> RGBColor {
@@ -215,20 +254,11 @@ fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: R
 
 /// The legend: label, colour, dashed, filled swatch.
 fn legend_entries(baseline: bool) -> Vec<(&'static str, RGBAColor, bool, bool)> {
+    let limit = |f: Failure| (legend_label(f), failure_colour(f).to_rgba(), false, false);
     let mut v = vec![
-        ("Vertical lower limit (sinking)", VERTICAL.to_rgba(), false, false),
-        (
-            "Horizontal lower limit (digging in)",
-            HORIZONTAL_LOWER.to_rgba(),
-            false,
-            false,
-        ),
-        (
-            "Horizontal upper limit (slipping on the surface)",
-            HORIZONTAL_UPPER.to_rgba(),
-            false,
-            false,
-        ),
+        limit(Failure::Sinking),
+        limit(Failure::DiggingIn),
+        limit(Failure::SlippingOnSurface),
         ("Mobile", MOBILE.mix(0.35), false, true),
     ];
     if baseline {
@@ -524,8 +554,13 @@ fn draw_dynamic<DB: DrawingBackend>(
     }
     let (gv, gh, gu) = governing(env);
     curve(chart, env, &env.vertical_lower, &gv, VERTICAL, width, false)?;
-    curve(chart, env, &env.horizontal_lower, &gh, HORIZONTAL_LOWER, width, false)?;
-    curve(chart, env, &env.horizontal_upper, &gu, HORIZONTAL_UPPER, width, false)?;
+    for mode in [Failure::DiggingIn, Failure::SlippingOnSurface] {
+        let colour = failure_colour(mode);
+        let lower = stretch_values(&env.horizontal_lower, &env.horizontal_lower_failure, mode);
+        curve(chart, env, &lower, &gh, colour, width, false)?;
+        let upper = stretch_values(&env.horizontal_upper, &env.horizontal_upper_failure, mode);
+        curve(chart, env, &upper, &gu, colour, width, false)?;
+    }
     if let Some(m) = extras.marker {
         chart
             .draw_series(std::iter::once(Circle::new(

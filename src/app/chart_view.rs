@@ -79,15 +79,10 @@ pub fn draw(state: AppState) -> Drawn {
     drawn
 }
 
-/// Words for a failure mode.
-pub fn failure_text(f: Failure) -> &'static str {
-    match f {
-        Failure::None => "mobile",
-        Failure::Sinking => "sinks (bearing capacity exceeded)",
-        Failure::DiggingIn => "digs itself in (grousers in, soil shears)",
-        Failure::SlippingOnSurface => "slips on the surface (grousers on top)",
-        Failure::Tipping => "tips (a track lifts off)",
-    }
+/// Words for a failure mode: the legend's, the breakdown's and the report's
+/// ([`Failure::text`], issue 16 item 2).
+pub fn failure_text(f: Failure) -> String {
+    f.text()
 }
 
 fn data_at(state: AppState, ev: &web_sys::MouseEvent) -> Option<(f64, f64)> {

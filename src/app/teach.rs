@@ -14,22 +14,25 @@ pub fn Teach() -> impl IntoView {
                     "per track, and the weaker track decides (thesis Holzhaus 2021, ch. 4–6, Fig. 6.1):"
                 </p>
                 <dl>
-                    <dt><span class="swatch vertical"></span>"Vertical lower limit: sinking"</dt>
+                    <dt><span class="swatch vertical"></span>"Yellow, the vertical lower limit: sinking below it"</dt>
                     <dd>
                         "Can the seabed carry the track? Meyerhof's bearing capacity q_b = c·Nc·Sc + ½·γ'·B'·Nγ·Sγ (eq. 2.37–2.40, 4.19) on the "
                         "effective area L'·B' (eq. 4.17/4.18): the load's eccentricity shortens the area that carries it. Below this "
                         "strength the trencher sinks (§4.2)."
                     </dd>
-                    <dt><span class="swatch lower"></span>"Horizontal lower limit: digging in"</dt>
+                    <dt><span class="swatch lower"></span>"Blue, a horizontal limit: digging in beyond it"</dt>
                     <dd>
                         "Can the tracks push the trencher? Each track element's grouser sinks in (eq. 4.20); fully in, the soil between "
                         "grousers shears as a block (mode 1, eq. 5.10–5.13, 5.34), partly in as a passive wedge (mode 3, eq. 5.22–5.24, "
-                        "5.35/5.36). Weak soil shears too easily: the tracks turn, the trencher digs itself in (ch. 5)."
+                        "5.35/5.36). Weak soil shears too easily: the tracks turn, the trencher digs itself in (ch. 5). A horizontal limit is blue "
+                        "where most of the weaker track's grousers are in the soil just beyond it."
                     </dd>
-                    <dt><span class="swatch upper"></span>"Horizontal upper limit: slipping on the surface"</dt>
+                    <dt><span class="swatch upper"></span>"Green, a horizontal limit: slipping on the surface (on ice) beyond it"</dt>
                     <dd>
                         "Strong soil stops the grousers going in at all (mode 4, eq. 5.27/5.28, 5.37): only the grouser's bottom rubs on "
-                        "the seabed, by friction in sand and adhesion α·Su in clay, and adhesion fades in stiff clay — the trencher is \"on ice\"."
+                        "the seabed, by friction in sand and adhesion α·Su in clay, and adhesion fades in stiff clay — the trencher is \"on ice\". "
+                        "Uphill the load moves back and the front grousers leave the soil, so the lower horizontal limit can be green too: "
+                        "each stretch of a limit is coloured by what the model finds just beyond it."
                     </dd>
                 </dl>
                 <p>

@@ -182,7 +182,7 @@ pub fn AdhesionPlot(state: AppState) -> impl IntoView {
     let su_ticks = [0.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0];
     let a_ticks = [0.0, 20.0, 40.0, 60.0];
     view! {
-        <figure class="adhesion-plot" id="adhesion-plot">
+        <figure class="adhesion-plot no-print" id="adhesion-plot">
             <figcaption>
                 "Track–soil adhesion α·Su (eq. 2.2) against Su: it sets the CS4 traction of grousers that no longer penetrate, and so the \"on ice\" upper limit in clay. The thesis's curve (Chen et al. 2019) is not printed; the calibrated one is an estimate (MODEL-NOTES §4)."
             </figcaption>

@@ -26,7 +26,7 @@
 //! (tests/envelope_equality.rs states each rule).
 
 use crate::model::shear::SoilState;
-use crate::model::stability::{PitchCase, Traction};
+use crate::model::stability::{Failure, PitchCase, Traction};
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
 use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
@@ -68,6 +68,10 @@ pub enum Governing {
     Horizontal,
 }
 
+/// How far outside a limit the envelope probes for the failure mode beyond it [kPa or %]:
+/// five times the boundaries' tolerance, so the probe is outside whatever the rounding.
+pub const LIMIT_PROBE: f64 = 0.1;
+
 /// The envelope and its figures, as printed by `mobility envelope --format json`.
 #[derive(Clone, Debug, Serialize)]
 pub struct Envelope {
@@ -84,6 +88,13 @@ pub struct Envelope {
     pub horizontal_lower: Vec<Option<f64>>,
     /// Highest strength with enough traction (the axis top where it never runs out); null where none.
     pub horizontal_upper: Vec<Option<f64>>,
+    /// The failure just below the horizontal lower limit ([`LIMIT_PROBE`] under it), by the
+    /// horizontal check alone: digging in or slipping on the surface. Null where the limit is
+    /// at the axis bottom or absent. The chart colours each stretch of the limit by it.
+    pub horizontal_lower_failure: Vec<Option<Failure>>,
+    /// The failure just above the horizontal upper limit; null where the limit is the axis top
+    /// (traction never runs out there: no limit on the chart) or absent.
+    pub horizontal_upper_failure: Vec<Option<Failure>>,
     /// Which lower limit governs where the trencher is mobile.
     pub governing_lower: Vec<Option<Governing>>,
     /// Per pitch, the strength intervals [low, high] where both checks hold.
@@ -504,6 +515,23 @@ pub fn envelope_by_traction(
         .iter()
         .map(|sl| sl.horizontal.last().map(|iv| iv[1]))
         .collect::<Vec<_>>();
+    // The failure just beyond each horizontal limit (issue 16 item 2): what `check` reports a
+    // probe outside it, from the horizontal check alone, so that a stretch where the vertical
+    // limit governs below is still named by what happens to the traction there.
+    let beyond = |k: usize, v: Option<f64>, dir: f64| -> Option<Failure> {
+        let x = v? + dir * LIMIT_PROBE;
+        if !(0.0..=range).contains(&x) {
+            return None;
+        }
+        let m = cases.get(k)?.margins(&SoilState::new(s, x));
+        Some(m.horizontal_failure).filter(|f| *f != Failure::None)
+    };
+    let horizontal_lower_failure = (0..pitch.len())
+        .map(|k| beyond(k, horizontal_lower[k], -1.0))
+        .collect::<Vec<_>>();
+    let horizontal_upper_failure = (0..pitch.len())
+        .map(|k| beyond(k, horizontal_upper[k], 1.0))
+        .collect::<Vec<_>>();
     let governing_lower = slices
         .iter()
         .map(|sl| {
@@ -612,6 +640,8 @@ pub fn envelope_by_traction(
         vertical_lower,
         horizontal_lower,
         horizontal_upper,
+        horizontal_lower_failure,
+        horizontal_upper_failure,
         governing_lower,
         mobile: slices.into_iter().map(|sl| sl.mobile).collect(),
         max_pitch_deg: max_pitch,

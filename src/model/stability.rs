@@ -39,6 +39,37 @@ impl Failure {
             Failure::Tipping => "tipping",
         }
     }
+
+    /// The words every picture uses for this outcome: the chart's legend, its hover, the
+    /// breakdown, the side view, the route and the printed report (issue 16 item 2).
+    pub fn label(self) -> &'static str {
+        match self {
+            Failure::None => "mobile",
+            Failure::Sinking => "sinking",
+            Failure::DiggingIn => "digging in",
+            Failure::SlippingOnSurface => "slipping on the surface (on ice)",
+            Failure::Tipping => "tipping",
+        }
+    }
+
+    /// What the model found that makes it so, in a few words.
+    pub fn cause(self) -> &'static str {
+        match self {
+            Failure::None => "both checks hold",
+            Failure::Sinking => "bearing capacity exceeded",
+            Failure::DiggingIn => "traction short, grousers in: the soil shears",
+            Failure::SlippingOnSurface => "traction short, grousers on top: the tracks slide",
+            Failure::Tipping => "a track lifts off",
+        }
+    }
+
+    /// [`Failure::label`] with its cause: "digging in (traction short, grousers in: …)".
+    pub fn text(self) -> String {
+        match self {
+            Failure::None => "mobile".into(),
+            f => format!("{} ({})", f.label(), f.cause()),
+        }
+    }
 }
 
 /// Both margins at a point and what fails.
@@ -49,6 +80,11 @@ pub struct Margins {
     /// Weaker track's traction − |its share of F_req| [kN] (MODEL-NOTES §6).
     pub horizontal_kn: f64,
     pub failure: Failure,
+    /// What the horizontal check alone says, whatever the vertical one does: `None` where the
+    /// traction holds, else digging in or slipping on the surface (or tipping). Names the
+    /// horizontal limits' stretches by the mode beyond them, also where the vertical limit
+    /// governs below.
+    pub horizontal_failure: Failure,
 }
 
 /// The normal force on one element, before the soil enters.
@@ -377,6 +413,7 @@ impl<'a> PitchCase<'a> {
             vertical_kn: n.min(0.0),
             horizontal_kn: -(0.5 * self.loads.external_along_kn).abs(),
             failure: Failure::Tipping,
+            horizontal_failure: Failure::Tipping,
         }
     }
 
@@ -508,9 +545,7 @@ fn combine(a: &TrackOutcome, b: &TrackOutcome) -> Margins {
         b
     };
     let horizontal = governing.horizontal_margin_kn;
-    let failure = if vertical < 0.0 {
-        Failure::Sinking
-    } else if horizontal < 0.0 {
+    let horizontal_failure = if horizontal < 0.0 {
         if 2 * governing.penetrated >= governing.touching.max(1) {
             Failure::DiggingIn
         } else {
@@ -519,10 +554,16 @@ fn combine(a: &TrackOutcome, b: &TrackOutcome) -> Margins {
     } else {
         Failure::None
     };
+    let failure = if vertical < 0.0 {
+        Failure::Sinking
+    } else {
+        horizontal_failure
+    };
     Margins {
         vertical_kn: vertical,
         horizontal_kn: horizontal,
         failure,
+        horizontal_failure,
     }
 }
 
@@ -638,6 +679,8 @@ pub struct PointReport {
     pub strength_unit: &'static str,
     pub mobile: bool,
     pub failure: Failure,
+    /// The failure in the words of the chart's legend and hover ([`Failure::text`]).
+    pub failure_text: String,
     pub vertical_margin_kn: f64,
     pub horizontal_margin_kn: f64,
     pub breakdown: Breakdown,
@@ -708,6 +751,7 @@ impl PitchCase<'_> {
             strength_unit: soil.kind.strength_unit(),
             mobile: m.failure == Failure::None,
             failure: m.failure,
+            failure_text: m.failure.text(),
             vertical_margin_kn: m.vertical_kn,
             horizontal_margin_kn: m.horizontal_kn,
             breakdown: Breakdown {

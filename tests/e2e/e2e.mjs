@@ -99,6 +99,21 @@ try {
     check('the validation summary is in the app', trust.includes('within the aim') && trust.toLowerCase().includes('cohesive'), trust.slice(0, 200));
     const side = (await page.textContent('#machine-verdict')) || '';
     check('the side view explains the default point', side.includes('pitch 0.0°'), side);
+    // The adhesion curve in use beside the API pile curve (issue 15, MODEL-NOTES §4).
+    const curves = async () => page.evaluate(() => [...document.querySelectorAll('#adhesion-plot polyline')]
+      .map((e) => [e.getAttribute('data-model'), e.classList.contains('in-use'), (e.getAttribute('points') || '').split(' ').length]));
+    const c0 = await curves();
+    check('the adhesion plot shows the curve in use and the API pile curve',
+      c0.length === 2 && c0[0][0] === 'chen_curve' && c0[0][1] && c0[1][0] === 'api_1974' && c0.every((c) => c[2] > 100), JSON.stringify(c0));
+    const fig0 = (await page.textContent('#figures')) || '';
+    await page.selectOption('#adhesion-model', 'chen_linear');
+    await page.waitForFunction(() => document.querySelector('#adhesion-plot polyline.in-use')?.getAttribute('data-model') === 'chen_linear');
+    await page.waitForTimeout(100);
+    const fig1 = (await page.textContent('#figures')) || '';
+    check('another adhesion curve redraws the plot and changes the figures', fig1 !== fig0);
+    await page.selectOption('#adhesion-model', 'chen_curve');
+    await page.waitForFunction(() => document.querySelector('#adhesion-plot polyline.in-use')?.getAttribute('data-model') === 'chen_curve');
+    await page.waitForTimeout(100);
   }
 
   // --- Each slider of the issue moves the chart and the figures ---
