@@ -389,7 +389,7 @@ pub fn clip_segment(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<[(f6
             }
         }
     }
-    (t0 <= t1).then(|| [(a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)])
+    (t0 <= t1).then_some([(a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)])
 }
 
 /// Places labels so that no two boxes intersect and each stays on the canvas: a label goes
