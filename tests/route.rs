@@ -889,3 +889,48 @@ fn the_sand_wave_field_is_one_stretch_with_its_count() {
     assert_eq!(js["mode"], "sinking");
     assert_eq!(v["summary"]["merge_gap_m"], 100.0);
 }
+
+/// Issue 16, item 15: a semicolon-separated file with decimal commas (a spreadsheet's export in
+/// many locales) and a tab-separated one are read, the delimiter taken from the header line:
+/// the verdicts of the same route separated by commas.
+#[test]
+fn semicolons_and_tabs_are_read_with_the_delimiter_from_the_header() {
+    use trencher_mobility::route::parse::detect_delimiter;
+    assert_eq!(
+        detect_delimiter(b"kp_km;depth_m;soil;strength\n0,1;2,5;cohesive;3"),
+        b';'
+    );
+    assert_eq!(detect_delimiter(b"kp_km\tdepth_m\tsoil\tstrength\n"), b'\t');
+    assert_eq!(detect_delimiter(b"kp_km,depth_m,soil,strength,note\n"), b',');
+    assert_eq!(
+        detect_delimiter(b"\xEF\xBB\xBF\"a;b\",c,d\n"),
+        b',',
+        "quoted separators do not count"
+    );
+    let verdicts = |name: &str| {
+        let r = route::read(&route_file(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let a = route::assess(&presets::cohesive(), &r, &RouteOptions::default()).expect("assess");
+        (
+            a.stations
+                .iter()
+                .map(|s| (s.verdict, format!("{:.6} {:.6} {:.6}", s.kp_km, s.depth_m, s.strength)))
+                .collect::<Vec<_>>(),
+            r,
+        )
+    };
+    let (depth, _) = verdicts("depth.csv");
+    let (semi, r) = verdicts("semicolon.csv");
+    let (tab, _) = verdicts("tab.csv");
+    assert_eq!(semi, depth);
+    assert_eq!(tab, depth);
+    assert_eq!(
+        r.points[2].note, "soft, clay; a note with both",
+        "the note keeps its commas"
+    );
+    // A header separated by something else is refused with what was read.
+    let e = refused(b"kp_km|depth_m|soil|strength\n0|40|cohesive|30\n");
+    assert!(
+        e.message.contains("separated by commas") && e.message.contains("semicolons and tabs"),
+        "{e}"
+    );
+}

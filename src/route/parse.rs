@@ -3,6 +3,9 @@
 //!
 //! The whole file is refused at the first bad cell, with its line, its column and what was
 //! expected; nothing here panics. A UTF-8 byte order mark and CRLF line endings are accepted.
+//! The columns are separated by commas, semicolons or tabs, whichever the header line holds
+//! most of ([`detect_delimiter`]); with semicolons or tabs a decimal comma (`45,3`, as a
+//! spreadsheet in many locales writes it) is read as a decimal point.
 //!
 //! The seabed is either `depth_m` (water depth, positive down) or `elevation_m` (positive up,
 //! negative below sea level), exactly one of them ([`super::seabed`]); the rows keep the water
@@ -122,6 +125,38 @@ fn line_of(bytes: &[u8], pos: Option<&csv::Position>) -> Option<usize> {
     pos.map(|p| LineCounter { bytes, at: 0, line: 1 }.line_at(p.byte() as usize))
 }
 
+/// The field delimiter: of `,`, `;` and tab, the one the header line (the first line) holds
+/// most of outside quotes; a comma when none or on a tie.
+pub fn detect_delimiter(bytes: &[u8]) -> u8 {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let (mut quoted, mut n) = (false, [0usize; 3]);
+    for &b in bytes.iter().take_while(|&&b| b != b'\n') {
+        match b {
+            b'"' => quoted = !quoted,
+            b',' if !quoted => n[0] += 1,
+            b';' if !quoted => n[1] += 1,
+            b'\t' if !quoted => n[2] += 1,
+            _ => {}
+        }
+    }
+    if n[1] > n[0] && n[1] >= n[2] {
+        b';'
+    } else if n[2] > n[0] && n[2] > n[1] {
+        b'\t'
+    } else {
+        b','
+    }
+}
+
+/// A delimiter as named in messages.
+fn delimiter_name(d: u8) -> &'static str {
+    match d {
+        b';' => "semicolons",
+        b'\t' => "tabs",
+        _ => "commas",
+    }
+}
+
 /// Parse the route file's bytes into checked rows (at least one).
 pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
     if bytes.len() > MAX_ROUTE_BYTES {
@@ -137,7 +172,9 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
             column_list()
         )));
     }
+    let delimiter = detect_delimiter(bytes);
     let mut reader = csv::ReaderBuilder::new()
+        .delimiter(delimiter)
         .has_headers(true)
         .trim(csv::Trim::All)
         .flexible(false)
@@ -150,9 +187,10 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
                 1,
                 n,
                 format!(
-                    "unknown column `{n}`; expected the columns {} and optionally {}",
+                    "unknown column `{n}`; expected the columns {} and optionally {} (the header read as separated by {}; commas, semicolons and tabs are recognised)",
                     column_list(),
-                    OPTIONAL.join(", ")
+                    OPTIONAL.join(", "),
+                    delimiter_name(delimiter)
                 ),
             ));
         }
@@ -212,6 +250,21 @@ pub fn parse_rows(bytes: &[u8]) -> Result<Vec<Row>, RouteError> {
         // A row of empty cells (a spreadsheet's trailing line) carries nothing: skip it.
         if record.iter().all(|c| c.is_empty()) {
             continue;
+        }
+        if delimiter != b',' {
+            // A decimal comma in a number column (not in `soil` or `note`): a decimal point.
+            let decimal = |i: usize, c: &str| {
+                let number = !matches!(names.get(i).map(String::as_str), Some("soil" | "note"));
+                if number && c.matches(',').count() == 1 && !c.contains('.') {
+                    c.replace(',', ".")
+                } else {
+                    c.to_string()
+                }
+            };
+            let fixed: csv::StringRecord = record.iter().enumerate().map(|(i, c)| decimal(i, c)).collect();
+            let pos = record.position().cloned();
+            record = fixed;
+            record.set_position(pos);
         }
         let raw: RawRow = record.deserialize(Some(&header_record)).map_err(|e| {
             let column = match e.kind() {
