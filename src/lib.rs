@@ -25,6 +25,7 @@ pub mod route;
 pub mod scenario;
 pub mod share;
 pub mod thesis;
+pub mod title;
 pub mod validation;
 
 pub use model::envelope::{check, envelope, envelope_with, Envelope, EnvelopeOptions};

@@ -141,13 +141,16 @@ pub fn find(id: &str) -> Option<&'static ThesisCase> {
     cases().iter().find(|c| c.id() == id)
 }
 
+/// Every case with its scenario, built and validated once: the app asks at every slider step.
+pub fn case_scenarios() -> &'static [(&'static ThesisCase, Scenario)] {
+    static SCENARIOS: OnceLock<Vec<(&'static ThesisCase, Scenario)>> = OnceLock::new();
+    SCENARIOS.get_or_init(|| cases().iter().filter_map(|c| Some((c, c.scenario().ok()?))).collect())
+}
+
 /// The thesis case a scenario is, if any: its preset with exactly that case's settings (the
 /// scenario's name does not count).
 pub fn matching(s: &Scenario) -> Option<&'static ThesisCase> {
-    // Every case's scenario, built and validated once: the app asks at every slider step.
-    static SCENARIOS: OnceLock<Vec<(&'static ThesisCase, Scenario)>> = OnceLock::new();
-    SCENARIOS
-        .get_or_init(|| cases().iter().filter_map(|c| Some((c, c.scenario().ok()?))).collect())
+    case_scenarios()
         .iter()
         .find(|(_, cs)| {
             // Every field but the name (exhaustive: a new field must be named here).

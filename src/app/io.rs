@@ -173,3 +173,10 @@ pub async fn read_file(file: web_sys::File) -> Result<Vec<u8>, String> {
         .map_err(|e| format!("{e:?}"))?;
     Ok(js_sys::Uint8Array::new(&buf).to_vec())
 }
+
+/// Set the page's title (the tab, and the default file name of a printed PDF).
+pub fn set_document_title(title: &str) {
+    if let Some(d) = web_sys::window().and_then(|w| w.document()) {
+        d.set_title(title);
+    }
+}

@@ -68,7 +68,9 @@ fn Banner(state: AppState) -> impl IntoView {
 pub fn App() -> impl IntoView {
     let state = AppState::new();
     state::connect(state);
-    let title = move || state.scenario.with(|s| s.name.clone());
+    // What is on screen (issue 16 item 3): the preset or thesis case, and what was edited.
+    let title = Memo::new(move |_| state.scenario.with(|s| crate::title::title(s).text()));
+    Effect::new(move |_| io::set_document_title(&format!("Trencher mobility — {}", title.get())));
     view! {
         <print::PrintHeader state=state/>
         <header class="top no-print">
@@ -100,7 +102,7 @@ pub fn App() -> impl IntoView {
                 <route_view::RouteLinkNote/>
             </section>
             <section class="results" aria-label="Results">
-                <h2 class="case-title">{title}</h2>
+                <h2 class="case-title" id="case-title">{move || title.get()}</h2>
                 <chart_view::ChartView state=state/>
                 <figures::Figures state=state/>
                 <machine::Machine state=state/>

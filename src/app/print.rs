@@ -16,7 +16,7 @@ pub fn PrintHeader(state: AppState) -> impl IntoView {
         <header class="print-only print-head">
             <h1>"Trencher mobility report"</h1>
             <p>
-                {move || state.scenario.with(|s| s.name.clone())}
+                <span id="print-title">{move || state.scenario.with(|s| crate::title::title(s).text())}</span>
                 " — " {date}
                 " — model of Holzhaus (2021, TU Delft), trencher-mobility"
             </p>

@@ -23,23 +23,32 @@ pub fn ShareBar(state: AppState) -> impl IntoView {
             state.notice.set(Some(format!("The download failed: {e}")));
         }
     };
+    // Exported files are named by what is on screen (issue 16 item 3).
+    let stem = move || state.scenario.with_untracked(|s| crate::title::title(s).file_stem());
     let download_json = move |_| {
         report(io::download_text(
-            "scenario.json",
+            &format!("{}.json", stem()),
             "application/json",
             &state.scenario.get_untracked().to_json(),
         ))
     };
     let download_csv = move |_| {
         if let Some(env) = state.envelope.get_untracked() {
-            report(io::download_text("envelope.csv", "text/csv", &crate::report::csv(&env)));
+            report(io::download_text(
+                &format!("{}-envelope.csv", stem()),
+                "text/csv",
+                &crate::report::csv(&env),
+            ));
         }
     };
     let download_png = move |_| {
         if let (Some(bg), Some(fg)) = (state.canvas_static.get_untracked(), state.canvas.get_untracked()) {
             let bg: &web_sys::HtmlCanvasElement = &bg;
             let fg: &web_sys::HtmlCanvasElement = &fg;
-            report(io::download_canvas_png("envelope.png", &[bg.clone(), fg.clone()]));
+            report(io::download_canvas_png(
+                &format!("{}-envelope.png", stem()),
+                &[bg.clone(), fg.clone()],
+            ));
         }
     };
     let upload = move |ev: web_sys::Event| {
