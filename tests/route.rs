@@ -934,3 +934,31 @@ fn semicolons_and_tabs_are_read_with_the_delimiter_from_the_header() {
         "{e}"
     );
 }
+
+/// Issue 16, item 15: at twice the pixel density (the app's PNG) the strip chart keeps its
+/// last KP label whole inside the picture.
+#[test]
+fn the_strip_chart_at_twice_the_density_keeps_its_last_kp_label() {
+    use trencher_mobility::route::chart::{svg, StripExtras};
+    let text = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
+    let r = route::read(&text).expect("example route");
+    let a = route::assess(&presets::cohesive(), &r, &RouteOptions::default()).expect("assess");
+    for (w, h, k) in [(1200u32, 720u32, 1.0), (2400, 1440, 2.0), (1300, 920, 2.0)] {
+        let doc = svg(&a, w, h, &StripExtras { scale: k, marker: None }).expect("svg");
+        // The last "20.0": its centre and font size.
+        let tag = doc
+            .split("</text>")
+            .filter(|t| t.trim_end().ends_with("20.0"))
+            .last()
+            .expect("the last KP label");
+        let attr = |name: &str| -> f64 {
+            let at = tag.rfind(&format!(" {name}=\"")).expect(name) + name.len() + 3;
+            tag[at..].split('"').next().and_then(|v| v.parse().ok()).expect(name)
+        };
+        let (x, size) = (attr("x"), attr("font-size"));
+        assert!(
+            x + 0.6 * size * 2.0 <= f64::from(w),
+            "{w}×{h} at {k}: the label at {x} (font {size}) is cut"
+        );
+    }
+}

@@ -297,3 +297,30 @@ async fn the_machine_on_screen_is_named_and_the_differences_listed() {
         .expect("rows");
     assert_eq!(rows.length() as usize, trencher_mobility::presets::differences().len());
 }
+
+/// Issue 16, item 10: the example route loads the preset it is written for and says so; the
+/// sand-wave field's runs are one listed stretch with their count.
+#[wasm_bindgen_test]
+async fn the_example_route_switches_to_its_preset_and_says_so() {
+    let (host, _h) = mount();
+    pause(50).await;
+    let preset: HtmlSelectElement = q(&host, "#preset").unchecked_into();
+    preset.set_value("cbt2400-granular");
+    fire(&preset, "change");
+    pause(50).await;
+    load_example(&host).await;
+    pause(50).await;
+    let preset: HtmlSelectElement = q(&host, "#preset").unchecked_into();
+    assert_eq!(preset.value(), trencher_mobility::route::EXAMPLE_PRESET);
+    let note = text(&host, "#route-example-note");
+    assert!(
+        note.contains("written for the preset") && note.contains("now that preset"),
+        "{note}"
+    );
+    let st = text(&host, "#route-stretches");
+    assert!(st.contains("sinking, 20 stretches"), "{st}");
+    assert!(text(&host, "#route-merge").contains("100 m"));
+    // Loaded again on its preset: it says the preset on screen is the one.
+    load_example(&host).await;
+    assert!(text(&host, "#route-example-note").contains("preset on screen"));
+}

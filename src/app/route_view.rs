@@ -14,6 +14,7 @@
 //! assessment's timing goes on `window.__mobilityRouteTimings`.
 
 use crate::app::{io, observe, AppState};
+use crate::presets;
 use crate::route::chart::{self as strip, station_at, StripExtras, StripGeometry};
 use crate::route::stations::StationPoint;
 use crate::route::{self, summary, verdicts, Assessment, Direction, Route, RouteOptions, Station, Verdict};
@@ -111,6 +112,10 @@ pub struct RouteState {
     pub file_error: RwSignal<Option<String>>,
     /// Why the route could not be assessed with the current inputs.
     pub assess_error: RwSignal<Option<String>>,
+    /// What loading the example did to the case on screen (its preset).
+    pub example_note: RwSignal<Option<String>>,
+    /// The clicked station (index), read out under the chart.
+    pub picked: RwSignal<Option<usize>>,
     pub hover: RwSignal<Option<usize>>,
     pub geometry: RwSignal<Option<StripGeometry>>,
     /// An assessment is running.
@@ -346,7 +351,7 @@ pub fn draw(rs: RouteState) {
     let el: &web_sys::HtmlCanvasElement = &canvas;
     let extras = StripExtras {
         scale: dpr,
-        marker: rs.hover.get_untracked(),
+        marker: rs.hover.get_untracked().or(rs.picked.get_untracked()),
     };
     if let Some(backend) = CanvasBackend::with_canvas_object(el.clone()) {
         let root = backend.into_drawing_area();
@@ -364,13 +369,46 @@ pub fn draw(rs: RouteState) {
     }
 }
 
+/// Pixel density of the exported PNG: twice the chart's CSS pixels, whatever the screen's.
+pub const PNG_SCALE: f64 = 2.0;
+
+/// The strip chart as a PNG at [`PNG_SCALE`] times its size on screen: drawn afresh on an
+/// off-screen canvas at that scale (type and lines scaled with it, the picked station marked).
+fn export_png(rs: RouteState) -> Result<(), String> {
+    let (Some(canvas), Some(Some(a))) = (rs.canvas.get_untracked(), rs.assessed.try_get_untracked()) else {
+        return Err("no route chart".into());
+    };
+    let el: &web_sys::HtmlCanvasElement = &canvas;
+    let (w, h) = (f64::from(el.client_width()), f64::from(el.client_height()));
+    if w <= 0.0 || h <= 0.0 {
+        return Err("the route chart is not on screen".into());
+    }
+    let doc = web_sys::window().and_then(|w| w.document()).ok_or("no document")?;
+    let out: web_sys::HtmlCanvasElement = doc
+        .create_element("canvas")
+        .map_err(|e| format!("{e:?}"))?
+        .dyn_into()
+        .map_err(|e| format!("{e:?}"))?;
+    out.set_width((w * PNG_SCALE).round() as u32);
+    out.set_height((h * PNG_SCALE).round() as u32);
+    let backend = CanvasBackend::with_canvas_object(out.clone()).ok_or("no 2d context")?;
+    let extras = StripExtras {
+        scale: PNG_SCALE,
+        marker: rs.picked.get_untracked(),
+    };
+    strip::draw(&backend.into_drawing_area(), &a.assessment, &extras)?;
+    io::download_canvas_png("route.png", std::slice::from_ref(&out))
+}
+
 /// Read a route file's bytes: the new route, or the message naming line, column and what was
 /// expected (the caller keeps the previous route).
 pub fn load_bytes(rs: RouteState, name: &str, bytes: &[u8]) {
     match route::read(bytes) {
         Ok(r) => {
             rs.file_error.set(None);
+            rs.example_note.set(None);
             rs.hover.set(None);
+            rs.picked.set(None);
             rs.route.set(Some(Arc::new(LoadedRoute {
                 name: name.to_string(),
                 route: r,
@@ -385,6 +423,31 @@ pub fn load_bytes(rs: RouteState, name: &str, bytes: &[u8]) {
             }
         ))),
     }
+}
+
+/// Load the synthetic example with the preset it is written for ([`route::EXAMPLE_PRESET`]):
+/// the case on screen becomes that preset unless it is already, and the view says which.
+pub fn load_example(rs: RouteState, state: AppState) {
+    let Some(p) = presets::find(route::EXAMPLE_PRESET) else {
+        return;
+    };
+    let wanted = p.scenario();
+    let on_screen = state.scenario.with_untracked(|s| *s == wanted);
+    if !on_screen {
+        state.replace(wanted);
+    }
+    load_bytes(rs, "example-route.csv (synthetic)", EXAMPLE_ROUTE.as_bytes());
+    rs.example_note.set(Some(if on_screen {
+        format!(
+            "The example route is written for the preset on screen, {}: its notes hold there.",
+            p.title
+        )
+    } else {
+        format!(
+            "The example route is written for the preset {}: the case on screen is now that preset, where its notes hold. Pick another preset or edit the inputs to see the route with them.",
+            p.title
+        )
+    }));
 }
 
 /// Take an uploaded or dropped file (size-checked before it is read).
@@ -422,6 +485,24 @@ fn verdict_words(v: Verdict) -> &'static str {
         Verdict::Tipping => "tipping",
         Verdict::NotAssessed => "not assessed",
     }
+}
+
+/// A stretch at risk as listed: "KP a–b km: mode, n stretches, worst margin" (runs of one mode
+/// less than [`route::MERGE_GAP_M`] apart are one stretch).
+pub fn stretch_text(t: &route::Stretch) -> String {
+    let runs = if t.runs > 1 {
+        format!(", {} stretches", t.runs)
+    } else {
+        String::new()
+    };
+    format!(
+        "KP {:.3}–{:.3} km: {}{runs}, worst margin {:.0} kN at KP {:.3}",
+        t.start_kp_km,
+        t.end_kp_km,
+        verdict_words(t.mode),
+        t.worst_margin_kn,
+        t.worst_kp_km
+    )
 }
 
 /// What the pointer reads at a station.
@@ -471,6 +552,37 @@ fn station_under(rs: RouteState, ev: &web_sys::MouseEvent) -> Option<usize> {
         .to_kp(f64::from(ev.offset_x()) * dpr, f64::from(ev.offset_y()) * dpr)?;
     rs.assessed
         .with_untracked(|a| a.as_ref().and_then(|a| station_at(&a.assessment.stations, kp)))
+}
+
+/// Scroll the element with this id into view if any of it is outside the window: its bottom
+/// to the window's bottom (`to_top` false) or its top to the top.
+fn bring_into_view(id: &str, to_top: bool) {
+    let Some(w) = web_sys::window() else { return };
+    let Some(el) = w.document().and_then(|d| d.get_element_by_id(id)) else {
+        return;
+    };
+    let r = el.get_bounding_client_rect();
+    let h = w.inner_height().ok().and_then(|h| h.as_f64()).unwrap_or(0.0);
+    if to_top || r.top() < 0.0 || r.bottom() > h {
+        el.scroll_into_view_with_bool(to_top || r.top() < 0.0);
+    }
+}
+
+/// The clicked station's readout under the chart: its verdict and margins, at the ends of its
+/// CPT range too.
+pub fn picked_text(s: &Station) -> (String, String) {
+    let head = format!("Station at KP {:.3} km: {}", s.kp_km, verdict_words(s.verdict));
+    let ends = match (s.low, s.high) {
+        (Some(l), Some(h)) => format!(
+            " · at the CPT range's low end ({:.0}): {}, at its high end ({:.0}): {}",
+            l.strength,
+            verdict_words(l.verdict),
+            h.strength,
+            verdict_words(h.verdict)
+        ),
+        _ => String::new(),
+    };
+    (head, format!("{}{ends}", station_text(s)))
 }
 
 /// Explain a station with the breakdown: its soil on screen (the machine stays), its pitch and
@@ -528,14 +640,7 @@ fn summary_view(a: &Assessment) -> impl IntoView {
         .map(|t| {
             view! {
                 <li>
-                    {format!(
-                        "KP {:.3}–{:.3} km: {}, worst margin {:.0} kN at KP {:.3}",
-                        t.start_kp_km,
-                        t.end_kp_km,
-                        verdict_words(t.mode),
-                        t.worst_margin_kn,
-                        t.worst_kp_km
-                    )}
+                    {stretch_text(t)}
                 </li>
             }
         })
@@ -605,6 +710,13 @@ fn summary_view(a: &Assessment) -> impl IntoView {
         <ul class="route-steep" id="route-steep">{steep}</ul>
         <p class="route-shares">{format!("{:.2} km, {} stations, driven {}: ", s.length_km, s.stations, a.direction.as_str())}{shares}</p>
         <h4>{format!("Stretches at risk ({})", s.nominal.stretches.len())}</h4>
+        {(s.nominal.runs > s.nominal.stretches.len()).then(|| view! {
+            <p class="route-merge" id="route-merge">{format!(
+                "{} runs of contiguous stations; runs of one mode less than {:.0} m apart are listed as one stretch.",
+                s.nominal.runs,
+                s.merge_gap_m
+            )}</p>
+        })}
         {none.then(|| view! { <p>"None: mobile all along at the interpreted strengths."</p> })}
         <ul class="route-stretches" id="route-stretches">{stretches}</ul>
         {ends.map(|e| view! { <p class="route-ends">{e}</p> })}
@@ -620,6 +732,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         assessed: RwSignal::new(None),
         file_error: RwSignal::new(None),
         assess_error: RwSignal::new(None),
+        example_note: RwSignal::new(None),
+        picked: RwSignal::new(None),
         hover: RwSignal::new(None),
         geometry: RwSignal::new(None),
         busy: RwSignal::new(false),
@@ -635,6 +749,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
     });
     Effect::new(move |_| {
         rs.hover.track();
+        rs.picked.track();
         draw(rs);
     });
     let resize = window_event_listener(leptos::ev::resize, move |_| draw(rs));
@@ -666,7 +781,10 @@ pub fn RouteView(state: AppState) -> impl IntoView {
     };
     let on_click = move |ev: web_sys::MouseEvent| {
         if let Some(i) = station_under(rs, &ev) {
+            rs.picked.set(Some(i));
             explain_station(rs, state, i);
+            // The readout under the chart, in view once drawn (the breakdown is far above).
+            request_animation_frame(|| bring_into_view("route-station", false));
         }
     };
     let report = move |r: Result<(), String>| {
@@ -681,12 +799,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
             );
         }
     };
-    let download_png = move |_| {
-        if let Some(c) = rs.canvas.get_untracked() {
-            let c: &web_sys::HtmlCanvasElement = &c;
-            report(io::download_canvas_png("route.png", std::slice::from_ref(c)));
-        }
-    };
+    let download_png = move |_| report(export_png(rs));
     let has_route = move || rs.assessed.with(|a| a.is_some());
     let hover_text = move || {
         let i = rs.hover.get();
@@ -695,8 +808,15 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 .and_then(|a| i.and_then(|i| a.assessment.stations.get(i)))
                 .map(station_text)
                 .unwrap_or_else(|| {
-                    "Point at the strip chart to read a station; click to explain it in the breakdown.".into()
+                    "Point at the strip chart to read a station; click to pick it: its verdict and margins stay below, and the breakdown explains it.".into()
                 })
+        })
+    };
+    let picked = move || {
+        let i = rs.picked.get()?;
+        rs.assessed.with(|a| {
+            let s = a.as_ref()?.assessment.stations.get(i)?;
+            Some((strip::css_color(strip::verdict_color(s.verdict)), picked_text(s)))
         })
     };
     let from_file = move || {
@@ -738,7 +858,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 <h2>"Route risk (§8.3)"</h2>
                 <input id="route-file" class="visually-hidden" type="file" accept=".csv,text/csv" on:change=on_pick/>
                 <label class="button" for="route-file">"Upload route (CSV)"</label>
-                <button id="route-example" on:click=move |_| load_bytes(rs, "example-route.csv (synthetic)", EXAMPLE_ROUTE.as_bytes())>"Example route"</button>
+                <button id="route-example" title=format!("The synthetic example route, with the preset it is written for ({})", route::EXAMPLE_PRESET) on:click=move |_| load_example(rs, state)>"Example route"</button>
                 <div class="radio" role="radiogroup" aria-label="Direction of travel">
                     <label>
                         <input type="radio" name="route-direction" id="route-forward"
@@ -776,6 +896,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 {move || rs.route.with(|r| r.as_ref().map(|r| format!("Route: {} ({:.2} km, {} rows)", r.name, r.route.length_km(), r.route.points.len())).unwrap_or_else(|| "No route loaded.".into()))}
                 <span class="route-busy" class:on=move || rs.busy.get()>" · assessing…"</span>
             </p>
+            {move || rs.example_note.get().map(|t| view! { <p class="route-example-note" id="route-example-note">{t}</p> })}
             {move || from_file().map(|t| view! { <p class="route-from-file" id="route-from-file">{t}</p> })}
             <figure class="route-chart" class:empty=move || !has_route()>
                 <canvas
@@ -790,6 +911,18 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 ></canvas>
                 <figcaption class="hover" id="route-hover" aria-live="polite">{hover_text}</figcaption>
             </figure>
+            <div class="route-station" id="route-station" role="status" aria-live="polite" hidden=move || picked().is_none()>
+                {move || picked().map(|(color, (head, body))| view! {
+                    <span class="swatch" style=format!("background:{color}") aria-hidden="true"></span>
+                    <strong class="route-station-verdict">{head}</strong>
+                    <span class="route-station-body">{body}</span>
+                    <button id="route-to-breakdown" on:click=move |_| {
+                        if let Some(el) = web_sys::window().and_then(|w| w.document()).and_then(|d| d.query_selector(".breakdown-panel").ok().flatten()) {
+                            el.scroll_into_view_with_bool(true);
+                        }
+                    }>"The breakdown ↑"</button>
+                })}
+            </div>
             <div class="route-summary" id="route-summary">
                 {move || rs.assessed.get().map(|a| summary_view(&a.assessment))}
             </div>

@@ -216,7 +216,11 @@ pub fn draw<DB: DrawingBackend>(
     let (p_pitch, rest) = rest.split_vertically((body_h * heights[1]) as u32);
     let (p_strength, p_ribbon) = rest.split_vertically((body_h * heights[2]) as u32);
     let y_area = px(62.0);
-    let right = px(16.0);
+    // Room on the right for half the last KP label, so that it is never cut off.
+    let last_label = root
+        .estimate_text_size(&format!("{kp1:.1}"), &font(11.0).into())
+        .map_or(0, |(tw, _)| tw / 2 + px(4.0));
+    let right = px(16.0).max(last_label);
     let mesh = |chart: &mut Chart<'_, DB>, y_desc: &str, x_desc: Option<&str>| -> Result<(), String> {
         let mut m = chart.configure_mesh();
         m.y_desc(y_desc)

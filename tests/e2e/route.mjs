@@ -150,6 +150,34 @@ try {
     check('clicking a station explains it in the breakdown', v1 !== v0 && v1.length > 0, `${v0} → ${v1}`);
     const pitch = Number((hover.match(/pitch ([+\-−]?\d+\.\d)°/) || [])[1]);
     check('the breakdown explains the station read', Number.isFinite(pitch), hover);
+    // Issue 16, item 11: the clicked station's verdict and margins where the user looks, under
+    // the strip chart and in the viewport (the breakdown is far above).
+    const readout = await page.evaluate(() => {
+      const e = document.getElementById('route-station');
+      const b = e.getBoundingClientRect();
+      return { text: e.textContent, hidden: e.hidden, top: b.top, bottom: b.bottom, h: window.innerHeight };
+    });
+    check('after a click the station\'s readout is visible in the viewport',
+      !readout.hidden && readout.top >= 0 && readout.bottom <= readout.h && readout.bottom > readout.top,
+      JSON.stringify(readout));
+    check('the readout gives the station\'s verdict and margins',
+      /Station at KP \d+\.\d+ km: /.test(readout.text) && /margins vertical -?\d+ kN, horizontal -?\d+ kN/.test(readout.text)
+        && readout.text.includes(hover.match(/KP \d+\.\d+ km/)[0]), readout.text);
+    // Clicked near the bottom of the window, the readout is brought into view.
+    await page.evaluate(() => { const b = document.getElementById('route-chart').getBoundingClientRect(); window.scrollBy(0, b.bottom - window.innerHeight + 20); });
+    await page.waitForTimeout(100);
+    const r2 = await page.evaluate(() => { const b = document.getElementById('route-chart').getBoundingClientRect(); return { x: b.left, y: b.top, w: b.width, h: b.height }; });
+    await page.mouse.click(r2.x + r2.w * 0.3, r2.y + r2.h * 0.6);
+    await page.waitForTimeout(300);
+    const seen = await page.evaluate(() => { const b = document.getElementById('route-station').getBoundingClientRect(); return { top: b.top, bottom: b.bottom, h: window.innerHeight }; });
+    check('a click at the bottom of the window scrolls the readout into view',
+      seen.top >= 0 && seen.bottom <= seen.h, JSON.stringify(seen));
+    // The example is written for its preset: the button switched to it and says so.
+    check('the example route names the preset it is written for',
+      (await text('#route-example-note')).includes('cbt2400') || (await text('#route-example-note')).includes('CBT2400'),
+      await text('#route-example-note'));
+    check('the sand-wave field is one listed stretch with its count', /sinking, \d+ stretches/.test(await text('#route-stretches')),
+      (await text('#route-stretches')).slice(0, 400));
   }
 
   // --- Bad files: each refused with its message, the previous route stays ---
