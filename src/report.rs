@@ -45,10 +45,21 @@ pub fn csv(env: &Envelope) -> String {
     out
 }
 
+/// A needed strength's upper end: "≥ 110 (top of the chart)" where the mobile region reaches
+/// the axis top (the traction never runs out there: no limit, issue 16 item 14), else the
+/// value.
+pub fn strength_top_text(v: f64, strength_max: f64) -> String {
+    if v >= strength_max - 1e-9 {
+        format!("≥ {strength_max:.0} (top of the chart)")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
 /// Format a needed-strength range.
-pub fn range_text(v: Option<[f64; 2]>) -> String {
+pub fn range_text(v: Option<[f64; 2]>, strength_max: f64) -> String {
     match v {
-        Some([a, b]) => format!("{a:.1}–{b:.1}"),
+        Some([a, b]) => format!("{a:.1}–{}", strength_top_text(b, strength_max)),
         None => "not mobile".into(),
     }
 }
@@ -58,7 +69,7 @@ pub fn figures(env: &Envelope) -> Vec<(String, String)> {
     let n = env.strength_name;
     let u = env.strength_unit;
     let deg = |v: Option<f64>| v.map(|x| format!("{x:.1}")).unwrap_or_else(|| "—".into());
-    let needed = |k: &str| range_text(env.needed.get(k).copied().flatten());
+    let needed = |k: &str| range_text(env.needed.get(k).copied().flatten(), env.strength_max);
     vec![
         ("Maximum pitch [°]".into(), deg(env.max_pitch_deg)),
         ("Minimum pitch [°]".into(), deg(env.min_pitch_deg)),
@@ -124,10 +135,17 @@ pub fn figure_rows(now: &Envelope, baseline: Option<&Envelope>) -> Vec<FigureRow
         .enumerate()
         .map(|(i, (label, v))| {
             let b = base.as_ref().and_then(|b| b.get(i)).map(|(_, x)| *x);
+            // The upper ends of the needed strengths say where they are the axis top.
+            let top = label.contains(", max at");
+            let show = |x: Option<f64>, max: f64| match x {
+                Some(x) if top => strength_top_text(x, max),
+                _ => fmt_opt(x),
+            };
+            let base_max = baseline.map_or(now.strength_max, |e| e.strength_max);
             FigureRow {
+                now: show(v, now.strength_max),
+                baseline: b.map(|b| show(b, base_max)),
                 label,
-                now: fmt_opt(v),
-                baseline: b.map(fmt_opt),
                 difference: b.map(|b| diff(v, b)),
             }
         })
@@ -200,6 +218,19 @@ pub fn presets_text() -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_needed_strength_at_the_axis_top_says_so() {
+        // The granular base case is mobile up to RD 100 % at 0°: the axis top, not a limit.
+        let env = crate::envelope(&crate::presets::granular()).unwrap();
+        let rows = figure_rows(&env, Some(&env));
+        let row = rows.iter().find(|r| r.label == "RD needed, max at 0° [%]").unwrap();
+        assert_eq!(row.now, "≥ 100 (top of the chart)");
+        assert_eq!(row.baseline.as_deref(), Some("≥ 100 (top of the chart)"));
+        let min = rows.iter().find(|r| r.label == "RD needed, min at 0° [%]").unwrap();
+        assert!(!min.now.contains("top"), "{}", min.now);
+        assert!(table(&env).contains("–≥ 100 (top of the chart)"));
+    }
 
     #[test]
     fn csv_has_a_row_per_pitch() {

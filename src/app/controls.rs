@@ -145,6 +145,16 @@ pub fn Slider(
                 <NumberInput state=state key=key compact=true/>
                 <span class="unit">{if f.unit == "-" { "" } else { f.unit }}</span>
             </div>
+            // The box takes the field's whole range, the slider a useful part of it: say so
+            // when the value lies beyond the slider (issue 16 item 5), not a parked thumb.
+            <Show when=move || { let v = value.get(); v < min || v > max }>
+                <p class="beyond" id=format!("beyond-{key}")>
+                    {move || format!(
+                        "{} {} is beyond the slider's {}–{} {}: the box's value is used.",
+                        fmt_num(value.get()), f.unit, fmt_num(min), fmt_num(max), f.unit
+                    )}
+                </p>
+            </Show>
         </div>
     }
 }

@@ -15,9 +15,17 @@ pub fn Figures(state: AppState) -> impl IntoView {
         now.map(|now| figure_rows(&now, base.as_deref())).unwrap_or_default()
     });
     let pinned = move || state.baseline.with(|b| b.is_some());
-    // The thesis's own figures when the scenario is one of its cases (thesis_cases).
+    // The thesis's own figures when the scenario is one of its cases (thesis_cases). The
+    // column is always there (issue 16 item 7): it fills in when a slider lands on a case, and
+    // nothing else on the page moves; its header names the table on screen (item 15).
     let thesis = crate::app::thesis_cases::column(state);
-    let is_thesis = move || thesis.with(|t| t.is_some());
+    let case = crate::app::thesis_cases::on_screen(state);
+    let thesis_head = move || {
+        case.get()
+            .map(|c| format!("Thesis, Table {}", c.table))
+            .unwrap_or_else(|| "Thesis".into())
+    };
+    let any_outside = move || thesis.with(|t| t.as_ref().is_some_and(|t| t.iter().flatten().any(|c| !c.within_aim)));
     let thesis_cell = move |i: usize| move || thesis.with(|t| t.as_ref().and_then(|t| t.get(i).cloned().flatten()));
     let count = Memo::new(move |_| rows.with(|r| r.len()));
     let text = move |i: usize, f: fn(&FigureRow) -> Option<String>| {
@@ -33,10 +41,11 @@ pub fn Figures(state: AppState) -> impl IntoView {
             <table id="figures">
                 <thead>
                     <tr>
-                        <th scope="col">"Figure (Tables 7.2, 7.14)"</th>
+                        <th scope="col">"Figure"</th>
                         <Show when=pinned><th scope="col">"Baseline"</th></Show>
                         <th scope="col">"Now"</th>
-                        <Show when=is_thesis><th scope="col" id="thesis-col">"Thesis"</th></Show>
+                        <th scope="col" id="thesis-col" class:none=move || case.with(|c| c.is_none())
+                            title="The thesis's own figure when the case on screen is one of its chapter 7 cases">{thesis_head}</th>
                         <Show when=pinned><th scope="col">"Difference"</th></Show>
                     </tr>
                 </thead>
@@ -46,17 +55,24 @@ pub fn Figures(state: AppState) -> impl IntoView {
                             <th scope="row">{text(i, |r| Some(r.label.clone()))}</th>
                             <Show when=pinned><td class="num">{text(i, |r| r.baseline.clone())}</td></Show>
                             <td class="num now">{text(i, |r| Some(r.now.clone()))}</td>
-                            <Show when=is_thesis>
-                                <td class="num thesis" class:outside-aim=move || thesis_cell(i)().is_some_and(|c| !c.within_aim)
-                                    title="The thesis's value (chapter 7); marked where the model is outside the aim">
-                                    {move || thesis_cell(i)().map(|c| c.text).unwrap_or_default()}
-                                </td>
-                            </Show>
+                            <td class="num thesis" class:outside-aim=move || thesis_cell(i)().is_some_and(|c| !c.within_aim)
+                                title="The thesis's value (chapter 7); red where the model is outside the aim">
+                                {move || thesis_cell(i)().map(|c| c.text).unwrap_or_default()}
+                            </td>
                             <Show when=pinned><td class="num diff">{text(i, |r| r.difference.clone())}</td></Show>
                         </tr>
                     }).collect_view()}
                 </tbody>
             </table>
+            <p class="figures-note" id="figures-note">
+                {move || if case.with(|c| c.is_none()) {
+                    "Thesis: the column fills in when the case on screen is one of the thesis's (\"Thesis cases\").".to_string()
+                } else if any_outside() {
+                    "Red: the model is outside the aim of the thesis's figure (±2° pitch, ±3 points area, ±3 kPa or % strength; docs/validation.md).".to_string()
+                } else {
+                    "Every figure within the aim of the thesis's.".to_string()
+                }}
+            </p>
         </section>
     }
 }

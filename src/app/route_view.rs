@@ -374,7 +374,7 @@ pub const PNG_SCALE: f64 = 2.0;
 
 /// The strip chart as a PNG at [`PNG_SCALE`] times its size on screen: drawn afresh on an
 /// off-screen canvas at that scale (type and lines scaled with it, the picked station marked).
-fn export_png(rs: RouteState) -> Result<(), String> {
+fn export_png(rs: RouteState, name: &str) -> Result<(), String> {
     let (Some(canvas), Some(Some(a))) = (rs.canvas.get_untracked(), rs.assessed.try_get_untracked()) else {
         return Err("no route chart".into());
     };
@@ -397,7 +397,7 @@ fn export_png(rs: RouteState) -> Result<(), String> {
         marker: rs.picked.get_untracked(),
     };
     strip::draw(&backend.into_drawing_area(), &a.assessment, &extras)?;
-    io::download_canvas_png("route.png", std::slice::from_ref(&out))
+    io::download_canvas_png(name, std::slice::from_ref(&out))
 }
 
 /// Read a route file's bytes: the new route, or the message naming line, column and what was
@@ -476,15 +476,23 @@ fn load_file(rs: RouteState, file: web_sys::File) {
     });
 }
 
+/// The chart's words for a verdict (`Failure::label`, issue 16 item 2), "not assessed" for a
+/// station on a slope steeper than the model's pitch range.
 fn verdict_words(v: Verdict) -> &'static str {
+    use crate::model::stability::Failure;
     match v {
-        Verdict::Mobile => "mobile",
-        Verdict::Sinking => "sinking",
-        Verdict::DiggingIn => "digging in",
-        Verdict::SlippingOnSurface => "slipping on the surface",
-        Verdict::Tipping => "tipping",
+        Verdict::Mobile => Failure::None.label(),
+        Verdict::Sinking => Failure::Sinking.label(),
+        Verdict::DiggingIn => Failure::DiggingIn.label(),
+        Verdict::SlippingOnSurface => Failure::SlippingOnSurface.label(),
+        Verdict::Tipping => Failure::Tipping.label(),
         Verdict::NotAssessed => "not assessed",
     }
+}
+
+/// The exported files' names start with what is on screen (issue 16 item 3).
+fn title_stem(state: AppState) -> String {
+    state.scenario.with_untracked(|s| crate::title::title(s).file_stem())
 }
 
 /// A stretch at risk as listed: "KP a–b km: mode, n stretches, worst margin" (runs of one mode
@@ -792,14 +800,15 @@ pub fn RouteView(state: AppState) -> impl IntoView {
             state.notice.set(Some(format!("The download failed: {e}")));
         }
     };
-    let download_csv = move |_| {
-        if let Some(a) = rs.assessed.get_untracked() {
-            report(
-                route::output::csv(&a.assessment).and_then(|t| io::download_text("route-results.csv", "text/csv", &t)),
-            );
-        }
-    };
-    let download_png = move |_| report(export_png(rs));
+    let download_csv =
+        move |_| {
+            if let Some(a) = rs.assessed.get_untracked() {
+                report(route::output::csv(&a.assessment).and_then(|t| {
+                    io::download_text(&format!("{}-route-results.csv", title_stem(state)), "text/csv", &t)
+                }));
+            }
+        };
+    let download_png = move |_| report(export_png(rs, &format!("{}-route.png", title_stem(state))));
     let has_route = move || rs.assessed.with(|a| a.is_some());
     let hover_text = move || {
         let i = rs.hover.get();

@@ -118,13 +118,8 @@ pub fn shown_track(r: &PointReport) -> Option<usize> {
 
 /// Words for a failure mode.
 pub fn verdict_text(f: Failure) -> &'static str {
-    match f {
-        Failure::None => "mobile",
-        Failure::Sinking => "sinks",
-        Failure::DiggingIn => "digs in",
-        Failure::SlippingOnSurface => "slips on the surface",
-        Failure::Tipping => "tips",
-    }
+    // The chart's words (issue 16 item 2): legend, hover, breakdown and views alike.
+    f.label()
 }
 
 impl SideScene {

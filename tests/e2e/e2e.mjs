@@ -257,6 +257,9 @@ try {
     const a1 = await verdict(page);
     await page.waitForTimeout(300);
     check('Pause stops the sweep', (await verdict(page)) === a1 && (await page.getAttribute('#sweep', 'aria-pressed')) === 'false');
+    // Issue 16 item 8: the "Explain a point" boxes follow the explained point.
+    const boxPitch = await page.inputValue('#pt-pitch');
+    check('the point boxes follow the sweep', a1.includes(`pitch ${boxPitch}°`) && boxPitch !== '0', `${boxPitch} | ${a1}`);
     // The keyboard: arrows on the side view step the pitch, space plays.
     await page.focus('#side-view');
     const k0 = await verdict(page);
@@ -346,6 +349,34 @@ try {
   check('a key press that changes nothing computes nothing', (await frames(page)) === framesBeforeFloor, `${framesBeforeFloor} → ${await frames(page)}`);
   await page.context().close();
 
+  // --- Issue 16 items 3 and 6: a pinned baseline fits its card; the title says what is on screen ---
+  for (const width of [1280, 1920]) {
+    const p = await open(base, { width, height: 900 });
+    await p.click('#pin');
+    await p.fill('#in-current_speed_ms', '1.2');
+    await p.waitForFunction(() => (document.getElementById('case-title')?.textContent || '').includes('edited'));
+    await nextFrame(p);
+    const r = await p.evaluate(() => {
+      const t = document.querySelector('#figures').getBoundingClientRect();
+      const c = document.querySelector('.figures').getBoundingClientRect();
+      return { doc: document.documentElement.scrollWidth, vw: innerWidth, fits: t.left >= c.left - 0.5 && t.right <= c.right + 0.5 };
+    });
+    check(`at ${width} px a pinned baseline fits its card and nothing scrolls sideways`, r.fits && r.doc <= r.vw, JSON.stringify(r));
+    const title = (await p.textContent('#case-title')) || '';
+    check(`at ${width} px the heading says what was edited`, title === 'CBT2400 cohesive base case, edited: current speed 1.2 m/s', title);
+    if (width === 1280) {
+      check('the page title follows the heading', (await p.title()).endsWith(title), await p.title());
+      await p.click('#soil-granular');
+      await p.waitForFunction(() => (document.getElementById('case-title')?.textContent || '').includes('soil granular'));
+      const t2 = (await p.textContent('#case-title')) || '';
+      check('switching the soil is named in the heading', t2 === 'CBT2400 cohesive base case, edited: soil granular, current speed 1.2 m/s', t2);
+      check('the printed title is the heading', ((await p.textContent('#print-title')) || '') === t2);
+      const [dl] = await Promise.all([p.waitForEvent('download'), p.click('#download-json')]);
+      check('an exported file is named by what is on screen', dl.suggestedFilename() === 'cbt2400-cohesive-base-case-edited-soil-granular-current-speed-1.2-m-s.json', dl.suggestedFilename());
+    }
+    await p.context().close();
+  }
+
   // --- Phone (390×844): the chart stays in view while the sliders scroll beneath it ---
   {
     const phone = await open(base, { width: 390, height: 844 });
@@ -364,6 +395,33 @@ try {
     for (let i = 0; i < 6; i += 1) await phone.keyboard.press('ArrowRight');
     await settle(phone, t0);
     check('on a phone a drag there redraws the chart in view', (await canvasHash(phone)) !== h0);
+    // Issue 16 item 4: nothing scrolls sideways, the chart comes first, and the whole chart
+    // canvas is in view while each headline slider is.
+    await phone.evaluate(() => window.scrollTo(0, 0));
+    await nextFrame(phone);
+    const widths = async () => phone.evaluate(() => [document.documentElement.scrollWidth, innerWidth]);
+    const [dw, vw] = await widths();
+    check('on a phone the page is no wider than the screen', dw <= vw, `${dw} > ${vw}`);
+    const firstCard = await phone.evaluate(() => {
+      const cards = [...document.querySelectorAll('.chart, .group, .figures, .machine, .breakdown-panel, .trust, .teach, .route-view')]
+        .filter((e) => e.getBoundingClientRect().height > 0);
+      cards.sort((a, b) => a.getBoundingClientRect().top - b.getBoundingClientRect().top);
+      return cards[0] ? cards[0].id || cards[0].className : '';
+    });
+    check('on a phone the chart is the first card', firstCard === 'chart', firstCard);
+    for (const key of ['current_speed_ms', 'roll_deg', 'sensitivity', 'grouser_height_m']) {
+      await phone.evaluate((k) => document.getElementById(`sl-${k}`).scrollIntoView({ block: 'center' }), key);
+      await nextFrame(phone);
+      const c = await box(phone, '#envelope');
+      const sl = await box(phone, `#sl-${key}`);
+      check(`on a phone the whole chart is in view with the ${key} slider`, inside(c, 390, 844) && inside(sl, 390, 844) && sl.top >= c.bottom,
+        `${JSON.stringify(c)} ${JSON.stringify(sl)}`);
+    }
+    // Explain a point so that the per-track table is on the page, then check the width again.
+    await phone.evaluate(() => document.querySelector('.breakdown-panel')?.scrollIntoView());
+    await nextFrame(phone);
+    const [dw2] = await widths();
+    check('on a phone the breakdown and validation tables scroll in their own boxes', dw2 <= vw, `${dw2}`);
     await phone.context().close();
   }
 
