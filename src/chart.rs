@@ -240,6 +240,10 @@ fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: R
             for (a, b) in m0.iter().zip(m1.iter()) {
                 polys.push(vec![(p0, a[0]), (p1, b[0]), (p1, b[1]), (p0, a[1])]);
             }
+        } else if let Some(split) = split_polygons((p0, m0), (p1, m1)).or_else(|| split_polygons((p1, m1), (p0, m0))) {
+            // One interval splitting into several (a notch opening) or several merging: the
+            // gap closes to a point halfway between, not in half-pitch steps (issue 16 item 15).
+            polys.extend(split);
         } else {
             let mid = 0.5 * (p0 + p1);
             polys.extend(m0.iter().map(|iv| column(p0, mid, iv)));
@@ -250,6 +254,31 @@ fn shade<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, env: &Envelope, color: R
         .draw_series(polys.into_iter().map(|pts| Polygon::new(pts, color.filled())))
         .map_err(err)?;
     Ok(())
+}
+
+/// Shading between a pitch with one interval and the next with several inside it: a polygon
+/// per interval of the next, meeting at the first pitch at the middles of the gaps. `None`
+/// unless `one` is a single interval that contains every interval of `many` (≥ 2).
+fn split_polygons(one: (f64, &[[f64; 2]]), many: (f64, &[[f64; 2]])) -> Option<Vec<Vec<(f64, f64)>>> {
+    let (p0, [a]) = one else { return None };
+    let (p1, bs) = many;
+    if bs.len() < 2 || bs.iter().any(|b| b[1] < a[0] || b[0] > a[1]) {
+        return None;
+    }
+    let mut out = Vec::with_capacity(bs.len());
+    for (i, b) in bs.iter().enumerate() {
+        let lo = if i == 0 {
+            a[0]
+        } else {
+            (0.5 * (bs[i - 1][1] + b[0])).clamp(a[0], a[1])
+        };
+        let hi = match bs.get(i + 1) {
+            Some(next) => (0.5 * (b[1] + next[0])).clamp(a[0], a[1]),
+            None => a[1],
+        };
+        out.push(vec![(p0, lo), (p1, b[0]), (p1, b[1]), (p0, hi)]);
+    }
+    Some(out)
 }
 
 /// The legend: label, colour, dashed, filled swatch.
@@ -633,7 +662,16 @@ pub fn draw_elements<DB: DrawingBackend>(
     chart
         .configure_secondary_axes()
         .y_desc("Grouser in [cm]")
-        .y_label_formatter(&|v| format!("{v:.0}"))
+        // Ticks to a tenth of a centimetre where the range is a few centimetres (issue 16
+        // item 15: whole centimetres read 1, 1, 1, 0, 0, 0).
+        .y_labels(6)
+        .y_label_formatter(&|v| {
+            if dmax < 10.0 {
+                format!("{v:.1}")
+            } else {
+                format!("{v:.0}")
+            }
+        })
         .label_style(font(10.0))
         .axis_desc_style(font(11.0))
         .draw()
@@ -703,6 +741,21 @@ mod tests {
     }
 
     #[test]
+    fn a_splitting_interval_is_shaded_to_a_point_not_in_steps() {
+        // 0°: one interval 10–80; 1°: two, 10–15 and 20–80. The two polygons meet at 0° at
+        // 17.5, the middle of the gap, and cover the whole step.
+        let one = [[10.0, 80.0]];
+        let many = [[10.0, 15.0], [20.0, 80.0]];
+        let p = split_polygons((0.0, &one), (1.0, &many)).unwrap();
+        assert_eq!(p.len(), 2);
+        assert_eq!(p[0], vec![(0.0, 10.0), (1.0, 10.0), (1.0, 15.0), (0.0, 17.5)]);
+        assert_eq!(p[1], vec![(0.0, 17.5), (1.0, 20.0), (1.0, 80.0), (0.0, 80.0)]);
+        // Intervals that do not lie inside the one: no split, the columns stay.
+        assert!(split_polygons((0.0, &one), (1.0, &[[5.0, 15.0], [90.0, 95.0]])).is_none());
+        assert!(split_polygons((0.0, &[]), (1.0, &many)).is_none());
+    }
+
+    #[test]
     fn element_chart_draws() {
         let r = crate::check(&crate::presets::cohesive(), 0.0, 20.0).unwrap();
         let mut out = String::new();
@@ -711,6 +764,22 @@ mod tests {
             draw_elements(&root, &r.breakdown.tracks[0], r.breakdown.grouser_height_m, 1.0).unwrap();
         }
         assert!(out.contains("Element (1 = front)") && out.contains("Grouser in [cm]"));
+        // The depth axis's tick labels are distinct (not 1, 1, 1, 0, 0, 0).
+        let ticks: Vec<&str> = out
+            .split("<text")
+            // The right-hand (secondary) axis's labels are anchored at their start.
+            .filter(|t| {
+                t.split('>')
+                    .next()
+                    .is_some_and(|tag| tag.contains("text-anchor=\"start\""))
+            })
+            .filter_map(|t| Some(t.split('>').nth(1)?.split('<').next()?.trim()))
+            .filter(|t| t.contains('.') && t.len() <= 4)
+            .collect();
+        let mut distinct = ticks.clone();
+        distinct.sort();
+        distinct.dedup();
+        assert!(ticks.len() >= 3 && distinct.len() == ticks.len(), "{ticks:?}");
     }
 
     #[test]

@@ -126,10 +126,12 @@ pub fn ChartView(state: AppState) -> impl IntoView {
     view! {
         <figure class="chart" id="chart">
             <div class="chart-stack">
-            <canvas node_ref=state.canvas_static class="chart-static" aria-hidden="true"></canvas>
+            <canvas node_ref=state.canvas_static class="chart-static" aria-hidden="true" data-print-width="700" data-print-height="467"></canvas>
             <canvas
                 node_ref=state.canvas
                 id="envelope"
+                data-print-width="700"
+                data-print-height="467"
                 role="img"
                 aria-label="Mobility envelope: pitch on the horizontal axis, soil strength on the vertical axis"
                 on:mousemove=on_move

@@ -169,7 +169,7 @@ pub fn Sliders(state: AppState) -> impl IntoView {
             <Slider state=state key="current_speed_ms" min=0.0 max=3.0 step=0.05/>
             <Slider state=state key="roll_deg" min=-20.0 max=20.0 step=0.5/>
             <Slider state=state key="sensitivity" min=1.0 max=16.0 step=0.5 clay_only=true/>
-            <Slider state=state key="grouser_height_m" min=0.0 max=0.3 step=0.005/>
+            <Slider state=state key="grouser_height_m" min=0.0 max=0.3 step=0.001/>
             <details class="more-sliders" id="more-sliders">
                 <summary>"More what-ifs"</summary>
                 <Slider state=state key="current_angle_deg" min=0.0 max=180.0 step=5.0/>

@@ -20,10 +20,10 @@ pub fn Figures(state: AppState) -> impl IntoView {
     // nothing else on the page moves; its header names the table on screen (item 15).
     let thesis = crate::app::thesis_cases::column(state);
     let case = crate::app::thesis_cases::on_screen(state);
-    let thesis_head = move || {
+    let thesis_table = move || {
         case.get()
-            .map(|c| format!("Thesis, Table {}", c.table))
-            .unwrap_or_else(|| "Thesis".into())
+            .map(|c| format!("Table {}", c.table))
+            .unwrap_or_else(|| "no case".into())
     };
     let any_outside = move || thesis.with(|t| t.as_ref().is_some_and(|t| t.iter().flatten().any(|c| !c.within_aim)));
     let thesis_cell = move |i: usize| move || thesis.with(|t| t.as_ref().and_then(|t| t.get(i).cloned().flatten()));
@@ -38,14 +38,16 @@ pub fn Figures(state: AppState) -> impl IntoView {
                 <button id="pin" class="no-print" on:click=move |_| state.baseline.set(state.envelope.get_untracked())>"Pin as baseline"</button>
                 <button id="unpin" class="no-print" disabled=move || !pinned() on:click=move |_| state.baseline.set(None)>"Clear pin"</button>
             </div>
-            <table id="figures">
+            <table id="figures" class:pinned=pinned>
                 <thead>
                     <tr>
                         <th scope="col">"Figure"</th>
                         <Show when=pinned><th scope="col">"Baseline"</th></Show>
                         <th scope="col">"Now"</th>
                         <th scope="col" id="thesis-col" class:none=move || case.with(|c| c.is_none())
-                            title="The thesis's own figure when the case on screen is one of its chapter 7 cases">{thesis_head}</th>
+                            title="The thesis's own figure when the case on screen is one of its chapter 7 cases">
+                            "Thesis"<br/><span class="table-ref" id="thesis-table">{thesis_table}</span>
+                        </th>
                         <Show when=pinned><th scope="col">"Difference"</th></Show>
                     </tr>
                 </thead>

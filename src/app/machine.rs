@@ -58,7 +58,7 @@ fn on_canvas(
     dpr: f64,
     f: impl FnOnce(&DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<(), String>,
 ) {
-    if observe::css_size(canvas, move || state.schedule(false)).0 == 0 {
+    if !observe::printing(canvas) && observe::css_size(canvas, move || state.schedule(false)).0 == 0 {
         return;
     }
     observe::fit(canvas, dpr, move || state.schedule(false));
@@ -165,6 +165,8 @@ pub fn Machine(state: AppState) -> impl IntoView {
                     node_ref=state.side_canvas
                     id="side-view"
                     class="side-view"
+                    data-print-width="560"
+                    data-print-height="300"
                     tabindex="0"
                     role="img"
                     aria-label="Side view to scale at the explained point: seabed at the pitch, grousers by shear mode, ground pressure, forces in kN. Arrow keys move the pitch, space plays the sweep."
@@ -174,6 +176,8 @@ pub fn Machine(state: AppState) -> impl IntoView {
                     node_ref=state.front_canvas
                     id="front-view"
                     class="front-view"
+                    data-print-width="330"
+                    data-print-height="300"
                     role="img"
                     aria-label="Front view: the two tracks at the roll with their normal forces and effective widths"
                 ></canvas>

@@ -35,6 +35,8 @@ struct Observers {
 }
 
 thread_local! {
+    /// The page is being printed: canvases with a print size draw at it (issue 16 item 12).
+    static PRINTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
     static WATCHED: RefCell<Vec<Watched>> = const { RefCell::new(Vec::new()) };
     /// `None` until first needed; `Some(None)` when the browser has no observers.
     static OBSERVERS: RefCell<Option<Option<Observers>>> = const { RefCell::new(None) };
@@ -79,6 +81,9 @@ pub fn css_size(canvas: &HtmlCanvasElement, redraw: impl Fn() + 'static) -> (i32
 /// Whether the canvas may be on screen: false only once the `IntersectionObserver` has said
 /// it is outside the viewport.
 pub fn on_screen(canvas: &HtmlCanvasElement) -> bool {
+    if print_size(canvas).is_some() {
+        return true;
+    }
     WATCHED.with(|w| {
         w.borrow()
             .iter()
@@ -87,10 +92,37 @@ pub fn on_screen(canvas: &HtmlCanvasElement) -> bool {
     })
 }
 
+/// Printing starts (`true`) or ends. While printing, a canvas with `data-print-width` and
+/// `data-print-height` [CSS px] is drawn at that size whatever its screen box, and print CSS
+/// (`height: auto`) gives it a box of the bitmap's own aspect: nothing is stretched, and the
+/// text keeps its size relative to the printed width on any screen (the chart's legend at
+/// 12 px of a 700 px bitmap printed 186 mm wide is 9 pt).
+pub fn set_printing(on: bool) {
+    PRINTING.with(|p| p.set(on));
+}
+
+/// The page is being printed and this canvas has a print size.
+pub fn printing(canvas: &HtmlCanvasElement) -> bool {
+    print_size(canvas).is_some()
+}
+
+fn print_size(canvas: &HtmlCanvasElement) -> Option<(i32, i32)> {
+    if !PRINTING.with(|p| p.get()) {
+        return None;
+    }
+    let attr = |k: &str| {
+        canvas
+            .get_attribute(k)
+            .and_then(|v| v.parse::<i32>().ok())
+            .filter(|v| *v > 0)
+    };
+    Some((attr("data-print-width")?, attr("data-print-height")?))
+}
+
 /// Size the canvas's backing store to its CSS box × device pixel ratio (only when it
-/// changed: setting it clears the canvas).
+/// changed: setting it clears the canvas); to its print size while printing.
 pub fn fit(canvas: &HtmlCanvasElement, dpr: f64, redraw: impl Fn() + 'static) -> (u32, u32) {
-    let (cw, ch) = css_size(canvas, redraw);
+    let (cw, ch) = print_size(canvas).unwrap_or_else(|| css_size(canvas, redraw));
     let w = (f64::from(cw.max(1)) * dpr).round() as u32;
     let h = (f64::from(ch.max(1)) * dpr).round() as u32;
     if canvas.width() != w {

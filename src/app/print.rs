@@ -4,7 +4,7 @@
 //! side and front views, and the trust note; no sliders or buttons.
 
 use crate::app::{io, AppState};
-use crate::scenario::fields::{fmt_num, FIELDS};
+use crate::scenario::fields::{fmt_readable, FIELDS};
 use crate::scenario::SoilKind;
 use leptos::prelude::*;
 
@@ -59,7 +59,7 @@ pub fn InputsTable(state: AppState) -> impl IntoView {
                             view! {
                                 <tr data-key=f.key>
                                     <th scope="row">{f.label}</th>
-                                    <td class="num">{move || fmt_num(value.get())}</td>
+                                    <td class="num">{move || fmt_readable(value.get())}</td>
                                     <td class="unit">{if f.unit == "-" { "" } else { f.unit }}</td>
                                 </tr>
                             }

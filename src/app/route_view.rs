@@ -857,6 +857,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         <section
             class="route-view"
             class:dragging=move || dragging.get()
+            class:empty=move || rs.route.with(|r| r.is_none())
             id="route-view"
             aria-label="Route risk"
             on:dragover=move |ev: web_sys::DragEvent| { ev.prevent_default(); dragging.set(true); }

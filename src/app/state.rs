@@ -268,7 +268,20 @@ pub fn connect(state: AppState) {
             }
         }
     });
+    // Printing (the Report button or the browser's own Print): the chart and the views are
+    // drawn again at their print sizes before the page is laid out for paper, and at their
+    // screen sizes after (issue 16 item 12: no stretched canvas, a legend of at least 8 pt).
+    let before_print = window_event_listener_untyped("beforeprint", move |_| {
+        crate::app::observe::set_printing(true);
+        state.work();
+    });
+    let after_print = window_event_listener_untyped("afterprint", move |_| {
+        crate::app::observe::set_printing(false);
+        state.schedule(false);
+    });
     // The listeners live as long as the page.
     std::mem::forget(resize);
     std::mem::forget(hash);
+    std::mem::forget(before_print);
+    std::mem::forget(after_print);
 }

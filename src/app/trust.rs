@@ -138,6 +138,19 @@ pub fn summary(blocks: &[Block]) -> Vec<Block> {
     out
 }
 
+/// The document after the summary's opening (from its second level-2 heading on): what the
+/// summary does not already show word for word.
+pub fn rest(blocks: &[Block]) -> Vec<Block> {
+    let second = blocks
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| matches!(b, Block::Heading(2, _)))
+        .map(|(i, _)| i)
+        .nth(1)
+        .unwrap_or(0);
+    blocks[second..].to_vec()
+}
+
 fn render(blocks: Vec<Block>) -> impl IntoView {
     blocks
         .into_iter()
@@ -234,7 +247,8 @@ pub fn Trust(state: AppState) -> impl IntoView {
             <AdhesionPlot state=state/>
             <details class="trust-all no-print">
                 <summary>"Every figure beside the thesis's, and why"</summary>
-                {render(blocks)}
+                // The rest of the document: the summary above is not repeated (issue 16 item 15).
+                {render(rest(&blocks))}
             </details>
         </section>
     }

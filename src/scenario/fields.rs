@@ -128,6 +128,40 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// A number for people to read (the printed report, issue 16 item 12): at most four
+/// significant digits; very small or large values as "1.667 × 10⁻⁴" rather than Rust's
+/// shortest round-trip form (`1.6666666666666666e-4`).
+pub fn fmt_readable(v: f64) -> String {
+    if !v.is_finite() {
+        return format!("{v}");
+    }
+    if v == 0.0 {
+        return "0".into();
+    }
+    if v.abs() < 1e-3 || v.abs() >= 1e6 {
+        let s = format!("{v:.3e}");
+        let (mantissa, exp) = s.split_once('e').unwrap_or((s.as_str(), "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+        let sup: String = exp
+            .chars()
+            .map(|c| match c {
+                '-' => '⁻',
+                d => d.to_digit(10).and_then(|d| SUP.get(d as usize).copied()).unwrap_or(d),
+            })
+            .collect();
+        return format!("{mantissa} × 10{sup}");
+    }
+    // Four significant digits, trailing zeros dropped.
+    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// Look a field up by key.
 pub fn find(key: &str) -> Option<&'static FieldSpec> {
     FIELDS.iter().find(|f| f.key == key)
@@ -632,6 +666,14 @@ mod tests {
 
     #[test]
     fn problem_names_value_unit_and_range() {
+        assert_eq!(fmt_readable(0.00025 / 1.5), "1.667 × 10⁻⁴");
+        assert_eq!(fmt_readable(25_000.0), "25000");
+        assert_eq!(fmt_readable(2.0e6), "2 × 10⁶");
+        assert_eq!(fmt_readable(0.134), "0.134");
+        assert_eq!(fmt_readable(86.99), "86.99");
+        assert_eq!(fmt_readable(1.3e-6), "1.3 × 10⁻⁶");
+        assert_eq!(fmt_readable(-1.033), "-1.033");
+        assert_eq!(fmt_readable(0.0), "0");
         let f = find("roll_deg").unwrap();
         let msg = f.problem(45.0).unwrap();
         assert!(msg.contains("45 °") && msg.contains("-30 … 30 °"), "{msg}");

@@ -280,6 +280,20 @@ try {
     await nextFrame(page);
     const pdfPath = path.join(outDir, 'report.pdf');
     await page.emulateMedia({ media: 'print' });
+    // Issue 16 item 12: before printing the canvases are drawn at their print sizes, and each
+    // printed canvas's box has its bitmap's aspect (nothing stretched); the chart spans the
+    // page, so its 12 px legend of a 700 px bitmap prints at 12/700 × 188 mm ≈ 9 pt.
+    await page.evaluate(() => window.dispatchEvent(new Event('beforeprint')));
+    await nextFrame(page);
+    const printed = await page.evaluate(() => [...document.querySelectorAll('#envelope, #side-view, #front-view')].map((c) => {
+      const r = c.getBoundingClientRect();
+      return { id: c.id, bitmap: c.width / c.height, box: r.width / r.height, w: c.width / devicePixelRatio, full: r.width / document.querySelector('.results').getBoundingClientRect().width };
+    }));
+    check('every printed canvas keeps its aspect ratio', printed.length === 3 && printed.every((c) => Math.abs(c.bitmap / c.box - 1) < 0.01), JSON.stringify(printed));
+    const chartPrint = printed.find((c) => c.id === 'envelope');
+    const legendPt = chartPrint ? (12 / chartPrint.w) * 188 * (72 / 25.4) : 0;
+    check('the printed legend is at least 8 pt', chartPrint && chartPrint.full > 0.95 && legendPt >= 8, `${legendPt.toFixed(1)} pt ${JSON.stringify(chartPrint)}`);
+    await page.evaluate(() => window.dispatchEvent(new Event('afterprint')));
     await page.pdf({ path: pdfPath, format: 'A4', printBackground: true });
     await page.emulateMedia({ media: 'screen' });
     const text = execFileSync('pdftotext', ['-layout', pdfPath, '-'], { encoding: 'utf8' });

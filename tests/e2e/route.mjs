@@ -297,10 +297,16 @@ try {
   {
     const cases = JSON.parse(fs.readFileSync(path.join(root, 'assets', 'thesis-cases.json'), 'utf8')).cases;
     const roll = cases.find((c) => c.table === '7.3' && c.case === 'roll 5');
-    check('no Thesis column on an edited case', !(await page.$('#thesis-col')));
+    // The Thesis column is always there (issue 16 item 7: nothing moves when a slider lands on
+    // a case); it is empty, its header saying "no case", when the case on screen is none.
+    const thesisCells = () => page.evaluate(() => [...document.querySelectorAll('#figures td.thesis')].map((e) => e.innerText.trim()));
+    const emptyColumn = async () => (await text('#thesis-table')).trim() === 'no case' && (await thesisCells()).every((c) => c === '');
     await page.selectOption('#thesis-case', 'cohesive-roll-5');
-    await page.waitForSelector('#thesis-col', { timeout: 5000 }).catch(() => {});
-    check('picking a thesis case shows the Thesis column', !!(await page.$('#thesis-col')));
+    await page.waitForFunction(() => (document.getElementById('thesis-table')?.textContent || '').includes('7.3'), null, { timeout: 5000 }).catch(() => {});
+    check('picking a thesis case fills the Thesis column and its header names the table', (await text('#thesis-table')).includes('Table 7.3'), await text('#thesis-col'));
+    const figBoxFilled = await page.evaluate(() => document.getElementById('figures').getBoundingClientRect().height);
+    const title = await text('#case-title');
+    check('the heading names the thesis case', title.includes('Table 7.3, roll 5') && !title.includes('edited'), title);
     const cells = await page.evaluate(() => [...document.querySelectorAll('#figures td.thesis')].map((e) => e.innerText));
     const total = roll.thesis.total_area_ratio_pct;
     check('the Thesis column has the thesis\'s total area ratio', cells[2] === total.toFixed(1), `${cells[2]} vs ${total}`);
@@ -308,7 +314,11 @@ try {
     await page.focus('#sl-grouser_height_m');
     await page.keyboard.press('ArrowLeft');
     await page.waitForTimeout(300);
-    check('an edit takes the Thesis column away', !(await page.$('#thesis-col')));
+    check('an edit empties the Thesis column', await emptyColumn());
+    const figBox1 = await page.evaluate(() => document.getElementById('figures').getBoundingClientRect().height);
+    check('the figures table keeps its height as the Thesis column empties', Math.abs(figBox1 - figBoxFilled) < 1, `${figBoxFilled} → ${figBox1}`);
+    const edited = await text('#case-title');
+    check('an edit of a thesis case is named from the case', edited.includes('Table 7.3, roll 5, edited: grouser height'), edited);
   }
 
   // --- Which machine ---
