@@ -395,6 +395,16 @@ pub fn clip_segment(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<[(f6
 /// Places labels so that no two boxes intersect and each stays on the canvas: a label goes
 /// at its preferred anchor when that is free, otherwise at the nearest free position on a
 /// grid around it, then anywhere on the canvas, then a size smaller.
+thread_local! {
+    // The offsets (columns, rows) within 14 steps of a label's usual place, nearest first
+    // (ties in the order of rows, then columns).
+    static NEAR: Vec<(i32, i32)> = {
+        let mut v: Vec<(i32, i32)> = (-14i32..=14).flat_map(|i| (-14i32..=14).map(move |j| (j, i))).collect();
+        v.sort_by_key(|&(j, i)| j * j + i * i);
+        v
+    };
+}
+
 pub struct Placer {
     w: f64,
     h: f64,
@@ -443,13 +453,14 @@ impl Placer {
         let mut l = label.clone();
         for _ in 0..4 {
             let step = 0.5 * LINE_EM * l.size;
-            let mut near: Vec<(f64, f64)> = Vec::new();
-            for i in -14i32..=14 {
-                for j in -14i32..=14 {
-                    near.push((f64::from(j) * step, f64::from(i) * step));
-                }
-            }
-            near.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)));
+            // The usual place first (most labels are free there), then the nearby grid, nearest
+            // first, from one sorted pattern made once (sorting it per label and frame cost
+            // about 3 ms of each slider step, tests/e2e/e2e.mjs "views").
+            let near: Vec<(f64, f64)> = NEAR.with(|n| {
+                n.iter()
+                    .map(|&(j, i)| (f64::from(j) * step, f64::from(i) * step))
+                    .collect()
+            });
             if let Some(c) = self.first_free(&l, &near) {
                 return c;
             }

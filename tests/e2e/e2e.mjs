@@ -25,11 +25,10 @@ import { fileURLToPath } from 'node:url';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '..', '..');
 const args = process.argv.slice(2);
-// The size budget of the release wasm (gzip -9). It was 400 KB for the explorer alone; the
-// Route view (csv parsing, the strip chart), the side and front views, the thesis cases and the
-// printed report took the build to about 490 KB (measured, wasm-opt -Oz would save only ~10 %),
-// so the budget is 520 KB: a guard against regressions, not a goal met by a trick.
-const WASM_GZIP_BUDGET = 520 * 1000;
+// The size budget of the release wasm (gzip -9): the build as it is plus 5 % (issue 19). With
+// the wasm-release profile (opt-level "s") and binaryen's wasm-opt -Oz (scripts/wasm-opt.mjs)
+// the app measured 405 KiB (415 KB) on 2026-12-15, against 575 KiB from opt-level 3 alone.
+const WASM_GZIP_BUDGET = 436 * 1000;
 const writeDocs = args.includes('--docs');
 const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
 const outDir = path.join(root, 'target', 'e2e');
