@@ -32,3 +32,4 @@ log "end-to-end test in headless Chromium against the release build on 127.0.0.1
 (cd tests/e2e && npm ci --no-audit --no-fund --silent)
 node tests/e2e/e2e.mjs dist
 node tests/e2e/route.mjs dist
+node tests/e2e/offline.mjs dist

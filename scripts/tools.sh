@@ -80,4 +80,6 @@ build_app() {
     trunk build --release --offline
     ensure_wasm_opt
     node scripts/wasm-opt.mjs dist
+    # The service worker for offline use: sw.js with the build's file list and version.
+    node scripts/sw-manifest.mjs dist
 }

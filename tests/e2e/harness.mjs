@@ -26,7 +26,8 @@ export function tally() {
 
 /// Serves `dist` on 127.0.0.1 at a free port: `{ server, base }`.
 export async function serve(dist) {
-  const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml' };
+  const types = { '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.svg': 'image/svg+xml',
+    '.webmanifest': 'application/manifest+json', '.png': 'image/png' };
   const server = http.createServer((req, res) => {
     const url = new URL(req.url, 'http://127.0.0.1');
     let file = path.join(dist, decodeURIComponent(url.pathname));
