@@ -64,9 +64,17 @@ pub fn draw(state: AppState) -> Drawn {
     }
     let fg_el: &web_sys::HtmlCanvasElement = &fg;
     io::clear_canvas(fg_el);
+    // Printing: the whole chart on the top canvas (print CSS hides the static one). Chromium's
+    // PDF printing leaves out a canvas stacked under another when both were redrawn in
+    // `beforeprint` (measured: the static layer was painted, yet missing from the PDF).
+    let layers = if observe::printing(fg_el) {
+        Layers::ALL
+    } else {
+        Layers::DYNAMIC
+    };
     if let Some(backend) = CanvasBackend::with_canvas_object(fg_el.clone()) {
         let root = backend.into_drawing_area();
-        match chart::draw_layers(&root, &env, &extras, Layers::DYNAMIC) {
+        match chart::draw_layers(&root, &env, &extras, layers) {
             Ok(g) => {
                 if state.geometry.get_untracked() != Some(g) {
                     state.geometry.set(Some(g));

@@ -392,9 +392,6 @@ pub fn clip_segment(a: (f64, f64), b: (f64, f64), w: f64, h: f64) -> Option<[(f6
     (t0 <= t1).then_some([(a.0 + t0 * dx, a.1 + t0 * dy), (a.0 + t1 * dx, a.1 + t1 * dy)])
 }
 
-/// Places labels so that no two boxes intersect and each stays on the canvas: a label goes
-/// at its preferred anchor when that is free, otherwise at the nearest free position on a
-/// grid around it, then anywhere on the canvas, then a size smaller.
 thread_local! {
     // The offsets (columns, rows) within 14 steps of a label's usual place, nearest first
     // (ties in the order of rows, then columns).
@@ -405,6 +402,9 @@ thread_local! {
     };
 }
 
+/// Places labels so that no two boxes intersect and each stays on the canvas: a label goes
+/// at its preferred anchor when that is free, otherwise at the nearest free position on a
+/// grid around it, then anywhere on the canvas, then a size smaller.
 pub struct Placer {
     w: f64,
     h: f64,
