@@ -1,11 +1,12 @@
-// End-to-end test of offline use and installation (issue 19 item 2) against the release build
-// (a copy of dist/, served on 127.0.0.1), in headless Chromium: the first visit installs the
-// service worker (sw.js, written by scripts/sw-manifest.mjs) and it controls the page; the
-// manifest parses, with its name, colours and icons served; then with the browser offline and
-// the server answering nothing, a reload opens the app from the cache, draws the chart, redraws
-// it as a slider moves and loads the Route view's example. Every request of the page goes to
-// the loopback server. Then a new release (the copy's sw.js with another version) replaces the
-// old one: its cache alone is left, the app says "updated" once, and not on the next reload.
+// End-to-end test of offline use and installation (issue 19 item 2) against the release build (a
+// copy of dist/, served on 127.0.0.1), in headless Chromium: the first visit installs the service
+// worker (sw.js, written by scripts/sw-manifest.mjs) and it controls the page; the manifest
+// parses, with its name, colours and icons served, and Chromium finds the app installable; then
+// with the browser offline and the server answering nothing, a reload opens the app from the
+// cache, draws the chart, redraws it as a slider moves and loads the Route view's example. Every
+// request of the page goes to the loopback server. Then a new release (the copy's sw.js with
+// another version) replaces the old one: its cache alone is left, the app says "updated" once, and
+// not on the next reload.
 //
 // Usage: node tests/e2e/offline.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default)
 
@@ -103,6 +104,15 @@ try {
         && (icon.type !== 'image/png' || (body.readUInt32BE(16) === Number(icon.sizes.split('x')[0]) && body.readUInt32BE(20) === Number(icon.sizes.split('x')[1])));
       check(`the icon ${icon.src} is served, ${icon.type}${icon.type === 'image/png' ? `, ${icon.sizes}` : ''}`, ok, `${r.status()} ${r.headers()['content-type']}`);
     }
+    // Chromium's own view: the manifest without errors and nothing against installing the app
+    // but the test's profile (a fresh context is an incognito one).
+    const cdp = await context.newCDPSession(page);
+    const parsed = await cdp.send('Page.getAppManifest');
+    check('Chromium reads the manifest without errors', parsed.errors.length === 0 && parsed.url === href, JSON.stringify(parsed.errors));
+    const { installabilityErrors } = await cdp.send('Page.getInstallabilityErrors');
+    const against = installabilityErrors.filter((e) => e.errorId !== 'in-incognito');
+    check('Chromium finds the app installable', against.length === 0, JSON.stringify(installabilityErrors));
+    await cdp.detach();
     const sw = await page.request.get(`${base}sw.js`);
     check('sw.js is served as JavaScript', /javascript/.test(sw.headers()['content-type'] || ''), sw.headers()['content-type']);
     check('the page has a theme colour', (await page.evaluate(() => document.querySelector('meta[name="theme-color"]')?.content)) === '#12324a');
