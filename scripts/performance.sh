@@ -4,7 +4,9 @@
 # and the ratios within each benchmark group (alternatives timed side by side in one run) into
 # the native section; then builds the release app and runs the end-to-end test with --docs,
 # which writes the browser section (main-thread busy time and input-to-drawn time per slider
-# update, base and asymmetric case) and the README screenshot.
+# update, base and asymmetric case) and the README screenshot; then builds the floor (`trunk
+# build --features floor`, nothing computed or drawn) and writes the app's share over it, paired
+# step by step (tests/e2e/compare.mjs).
 #
 # Usage: bash scripts/performance.sh [--native-only | --browser-only]
 set -euo pipefail
@@ -88,5 +90,48 @@ if [ "$what" != "--native-only" ]; then
     (cd tests/e2e && npm ci --no-audit --no-fund --silent)
     node tests/e2e/e2e.mjs dist --docs
     node tests/e2e/route.mjs dist --docs
+    log "the floor build (trunk --features floor: computes and draws nothing) and the app against it, step by step"
+    trunk build --release --offline --features floor --dist target/floor-dist
+    node scripts/wasm-opt.mjs target/floor-dist
+    node tests/e2e/compare.mjs dist target/floor-dist | tee target/e2e/floor-compare.txt
+    python3 - "$doc" <<'PY'
+import json, os, sys, datetime, subprocess
+doc = sys.argv[1]
+r = json.load(open("target/e2e/compare.json"))
+cpu = "unknown CPU"
+for line in open("/proc/cpuinfo"):
+    if line.startswith("model name"):
+        cpu = line.split(":", 1)[1].strip()
+        break
+chromium = subprocess.run(["/usr/bin/chromium", "--version"], capture_output=True, text=True).stdout.strip()
+rows = []
+for name in ("base", "asymmetric"):
+    p = r["cases"].get(f"{name}_paired")
+    if not p:
+        continue
+    d, t = p["busy_difference_ms"], p["a_input_to_drawn_ms"]
+    verdict = "met" if d["p95"] <= 8.0 else "**not met**"
+    rows.append(f"| {name} | {d['median']:.1f} ms | {d['p95']:.1f} ms ({verdict}, budget 8 ms) | {t['median']:.1f} / {t['p95']:.1f} ms |")
+load = open("/proc/loadavg").read().split()[:3]
+out = ["<!-- floor:start -->", "## The app's share over a do-nothing floor (issue 19 item 3)", "",
+       "Written by `bash scripts/performance.sh`: the release app and the floor build (`trunk build --features floor`:",
+       "the same page, a slider step changes its input and its number box, the frame loop runs, nothing is",
+       "computed or drawn), one slider step on each in turn (`node tests/e2e/compare.mjs dist target/floor-dist`),",
+       f"on {os.cpu_count()} × {cpu}, {chromium}, headless, {datetime.date.today().isoformat()}, load average {' '.join(load)}.",
+       "The app's share is its main-thread busy time less the floor's for the same step, paired step by step;",
+       "input to drawn is the app's own (the key press to the drawn chart and views).", "",
+       "| Case | App − floor, median | App − floor, 95th percentile | App input → drawn, median / p95 |",
+       "|---|---:|---:|---:|", *rows, "", "<!-- floor:end -->"]
+section = "\n".join(out) + "\n"
+text = open(doc).read()
+if "<!-- floor:start -->" in text:
+    a = text.index("<!-- floor:start -->")
+    b = text.index("<!-- floor:end -->") + len("<!-- floor:end -->\n")
+    text = text[:a] + section + text[b:]
+else:
+    text = text.rstrip() + "\n\n" + section
+open(doc, "w").write(text)
+print(section)
+PY
 fi
 log "done: git diff $doc docs/screenshot.png docs/screenshot-route.png"

@@ -166,6 +166,24 @@ impl AppState {
         let Some(s) = self.scenario.try_get_untracked() else {
             return;
         };
+        // The floor build (`--features floor`, issue 19 item 3): a slider step changes the input
+        // and its number box, and the frame loop runs, but nothing is computed or drawn; the
+        // timing is recorded as ever, so tests/e2e/compare.mjs can time the app against it.
+        if cfg!(feature = "floor") {
+            RECOMPUTE.with(|c| c.set(false));
+            io::mark_first_chart();
+            self.frames.update(|f| *f += 1);
+            let input = INPUT_AT.with(|c| c.take());
+            let t = io::now_ms();
+            io::record_timing(io::Timing {
+                compute_ms: 0.0,
+                draw_ms: 0.0,
+                static_drawn: false,
+                views_ms: 0.0,
+                input_to_drawn_ms: input.map(|i| t - i),
+            });
+            return;
+        }
         let t0 = io::now_ms();
         let mut computed = false;
         if RECOMPUTE.with(|c| c.replace(false)) {

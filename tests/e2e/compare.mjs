@@ -8,6 +8,10 @@
 //
 // Writes target/e2e/compare.json. Measures, never asserts.
 //
+// Also prints, per case, A's busy time less B's paired step by step (median and 95th percentile of
+// the differences): with B the floor build (`trunk build --features floor`, issue 19 item 3),
+// the app's own share of a slider step, apart from what the page and the machine cost anyway.
+//
 // Usage: node tests/e2e/compare.mjs <dist-A> <dist-B> [--rounds N] [--throttle R]
 //        (N drags of each case, 1; R the CPU slowdown, 1)
 
@@ -66,6 +70,7 @@ const cases = [
     for (const [id, v] of [['#in-roll_deg', '10'], ['#in-current_speed_ms', '1'], ['#in-current_angle_deg', '90']]) await page.fill(id, v);
   }, 'roll_deg', Array.from({ length: 6 }, () => upDown(10)).flat()],
 ];
+const ta0 = (xs) => ({ median: q(xs.map((x) => x.total).filter((v) => v != null), 0.5), p95: q(xs.map((x) => x.total).filter((v) => v != null), 0.95) });
 const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
 const result = { date: new Date().toISOString(), builds: dists, cases: {} };
 try {
@@ -86,6 +91,12 @@ try {
     const [a, b] = out.map((xs) => stat(xs, 'busy'));
     const [ta, tb] = out.map((xs) => stat(xs, 'total'));
     const [ca, cb] = out.map((xs) => stat(xs, 'thread'));
+    // Paired per step (the same step on both builds, back to back): A's busy time less B's.
+    // With B the floor build (`--features floor`), this is the app's own share of each step.
+    const diffs = out[0].map((x, i) => x.busy - out[1][i].busy);
+    const dd = { median: q(diffs, 0.5), p95: q(diffs, 0.95) };
+    result.cases[`${name}_paired`] = { busy_difference_ms: dd, a_input_to_drawn_ms: ta0(out[0]) };
+    console.log(`${name}: A − B busy per step, paired: median ${dd.median.toFixed(1)} ms, p95 ${dd.p95.toFixed(1)} ms; A input→drawn median ${ta0(out[0]).median.toFixed(1)} ms, p95 ${ta0(out[0]).p95.toFixed(1)} ms`);
     console.log(`${name} (${out[0].length} steps each): busy median / p95 — A ${a.median.toFixed(1)} / ${a.p95.toFixed(1)} ms, B ${b.median.toFixed(1)} / ${b.p95.toFixed(1)} ms, B/A ${(b.median / a.median).toFixed(2)} / ${(b.p95 / a.p95).toFixed(2)}; main-thread CPU (ThreadTime) median A ${ca.median.toFixed(1)}, B ${cb.median.toFixed(1)} ms, B/A ${(cb.median / ca.median).toFixed(2)}; input→drawn median A ${ta.median.toFixed(1)}, B ${tb.median.toFixed(1)} ms`);
   }
   console.log(`A = ${dists[0]}\nB = ${dists[1]}\nload average ${fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ')}`);
