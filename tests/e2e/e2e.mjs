@@ -362,6 +362,23 @@ try {
   check('a key press that changes nothing computes nothing', (await frames(page)) === framesBeforeFloor, `${framesBeforeFloor} → ${await frames(page)}`);
   await page.context().close();
 
+  // --- Issue 16 items 5 and 15: a value beyond its slider and an empty chart say so; the
+  // grouser slider shows the box's value ---
+  {
+    const p = await open(base);
+    check('the grouser slider shows the value of its box',
+      Number(await p.inputValue('#sl-grouser_height_m')) === Number(await p.inputValue('#in-grouser_height_m')),
+      `${await p.inputValue('#sl-grouser_height_m')} vs ${await p.inputValue('#in-grouser_height_m')}`);
+    check('no empty-chart message on the base case', !(await p.$('#chart-empty')));
+    await p.fill('#in-current_speed_ms', '5');
+    await p.waitForSelector('#chart-empty', { timeout: 5000 }).catch(() => {});
+    const empty = (await p.textContent('#chart-empty').catch(() => '')) || '';
+    check('an empty chart says why', empty.includes('Mobile nowhere on this chart'), empty);
+    const beyond = (await p.textContent('#beyond-current_speed_ms').catch(() => '')) || '';
+    check('a box value beyond its slider is named', beyond.includes('5 m/s is beyond the slider') && beyond.includes('0–3 m/s'), beyond);
+    await p.context().close();
+  }
+
   // --- Issue 16 items 3 and 6: a pinned baseline fits its card; the title says what is on screen ---
   for (const width of [1280, 1920]) {
     const p = await open(base, { width, height: 900 });
