@@ -102,8 +102,7 @@ pub fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, sc: &FrontScene, 
 }
 
 /// Colour of the soil and of the seabed line.
-pub const SOIL: RGBColor = RGBColor(214, 196, 160);
-const SOIL_EDGE: RGBColor = RGBColor(140, 110, 70);
+pub use scene::SOIL;
 
 /// Everything the front view draws on a `w` × `h` device-pixel canvas: the shapes [`draw`]
 /// renders. Each track is a polygon tagged "track", its underside first.
@@ -148,26 +147,7 @@ pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
     // The soil clipped to the canvas (plotters would clamp each point on its own and bend
     // it), the seabed line along its top.
     let ext = 4.0 * sc.body_width_m + 20.0 + 2.0 * (w + h) / m.scale;
-    let soil = [mp((-ext, 0.0)), mp((ext, 0.0)), mp((ext, -ext)), mp((-ext, -ext))];
-    pic.push(
-        "soil",
-        "",
-        Kind::Polygon {
-            points: scene::clip_polygon(&soil, w, h),
-            color: SOIL.to_rgba(),
-        },
-    );
-    if let Some(line) = scene::clip_segment(mp((-ext, 0.0)), mp((ext, 0.0)), w, h) {
-        pic.push(
-            "seabed",
-            "",
-            Kind::Path {
-                points: line.to_vec(),
-                color: SOIL_EDGE,
-                width: k.round().max(1.0),
-            },
-        );
-    }
+    pic.push_soil(mp, ext, k.round().max(1.0));
     let body = vec![
         mp((-half, sc.band_m)),
         mp((half, sc.band_m)),

@@ -293,6 +293,11 @@ pub struct Shape {
     pub kind: Kind,
 }
 
+/// The soil in both views.
+pub const SOIL: RGBColor = RGBColor(214, 196, 160);
+/// The seabed line in both views.
+pub const SOIL_EDGE: RGBColor = RGBColor(140, 110, 70);
+
 /// Everything a view draws on a canvas of `width` × `height` device pixels: the seam between
 /// the scene (metres) and plotters. The drawing renders exactly these shapes, so the tests
 /// measure what is drawn.
@@ -319,6 +324,33 @@ impl Picture {
 
     pub fn push(&mut self, tag: &'static str, name: &'static str, kind: Kind) {
         self.shapes.push(Shape { tag, name, kind });
+    }
+
+    /// The soil of a view: a deep polygon below the seabed line (y = 0 in the view's metres,
+    /// `ext` m either way and down), clipped to the canvas rather than clamped point by point
+    /// (which would bend it), and the seabed line along its top, `line_width` px wide.
+    pub fn push_soil(&mut self, map: impl Fn((f64, f64)) -> (f64, f64), ext: f64, line_width: f64) {
+        let (w, h) = (self.width, self.height);
+        let soil = [map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))];
+        self.push(
+            "soil",
+            "",
+            Kind::Polygon {
+                points: clip_polygon(&soil, w, h),
+                color: SOIL.to_rgba(),
+            },
+        );
+        if let Some(line) = clip_segment(map((-ext, 0.0)), map((ext, 0.0)), w, h) {
+            self.push(
+                "seabed",
+                "",
+                Kind::Path {
+                    points: line.to_vec(),
+                    color: SOIL_EDGE,
+                    width: line_width,
+                },
+            );
+        }
     }
 
     /// The shapes with tag `tag`.

@@ -356,8 +356,6 @@ pub fn pressure(normal_kn: f64, ecc_m: f64, length_m: f64, width_m: f64, element
 }
 
 const WATER: RGBColor = RGBColor(235, 244, 250);
-const SOIL: RGBColor = RGBColor(214, 196, 160);
-const SOIL_EDGE: RGBColor = RGBColor(140, 110, 70);
 const PRESSURE: RGBColor = RGBColor(225, 110, 40);
 const BODY: RGBColor = RGBColor(250, 200, 60);
 const TRACK: RGBColor = RGBColor(70, 70, 78);
@@ -484,26 +482,7 @@ pub fn picture(sc: &SideScene, w: f64, h: f64, scale: f64) -> Picture {
     // Soil: a deep polygon below the seabed line, clipped to the canvas (not clamped point by
     // point, which would bend it), and the seabed line along its top.
     let ext = 3.0 * l.max(sc.body_length_m) + 20.0 + 2.0 * (w + h) / m.scale;
-    let soil = [map((-ext, 0.0)), map((ext, 0.0)), map((ext, -ext)), map((-ext, -ext))];
-    pic.push(
-        "soil",
-        "",
-        Kind::Polygon {
-            points: scene::clip_polygon(&soil, w, h),
-            color: SOIL.to_rgba(),
-        },
-    );
-    if let Some(line) = scene::clip_segment(map((-ext, 0.0)), map((ext, 0.0)), w, h) {
-        pic.push(
-            "seabed",
-            "",
-            Kind::Path {
-                points: line.to_vec(),
-                color: SOIL_EDGE,
-                width: (1.5 * k).round().max(1.0),
-            },
-        );
-    }
+    pic.push_soil(map, ext, (1.5 * k).round().max(1.0));
     // The labels, placed once every shape is known: (name, label) in order of importance.
     let mut labels: Vec<(&'static str, Label)> = Vec::new();
     let mut late: Vec<(&'static str, Label)> = Vec::new();

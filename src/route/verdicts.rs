@@ -232,6 +232,17 @@ fn invalid(p: &StationPoint, e: crate::scenario::ValidationErrors) -> RouteError
 /// A station on a seabed beyond the model's pitch range: its inputs, no verdict, no margins.
 fn not_assessed(p: &StationPoint, inp: &Inputs) -> Station {
     Station {
+        verdict: Verdict::NotAssessed,
+        vertical_margin_kn: f64::NAN,
+        horizontal_margin_kn: f64::NAN,
+        ..station_inputs(p, inp)
+    }
+}
+
+/// A station's own inputs, as the file and its interpolation give them, with no assessment yet
+/// (the verdict, margins, range ends and windows are filled in by the caller).
+fn station_inputs(p: &StationPoint, inp: &Inputs) -> Station {
+    Station {
         kp_km: p.kp_km,
         from_kp_km: p.from_kp_km,
         to_kp_km: p.to_kp_km,
@@ -359,21 +370,7 @@ pub fn evaluate_with(
                 (Some(a), Some(b)) => Some([a[0], b[1]]),
                 _ => None,
             };
-            let max = p.soil.strength_max();
             out.push(Station {
-                kp_km: p.kp_km,
-                from_kp_km: p.from_kp_km,
-                to_kp_km: p.to_kp_km,
-                depth_m: p.depth_m,
-                pitch_deg: p.pitch_deg,
-                roll_deg: inp.roll,
-                soil: p.soil,
-                strength: p.strength,
-                strength_low: p.strength_low,
-                strength_high: p.strength_high,
-                sensitivity: inp.sensitivity,
-                current_speed_ms: inp.speed,
-                current_angle_deg: inp.angle,
                 verdict: m.failure.into(),
                 vertical_margin_kn: m.vertical_kn,
                 horizontal_margin_kn: m.horizontal_kn,
@@ -386,9 +383,7 @@ pub fn evaluate_with(
                 needed,
                 needed_intervals,
                 window_pitch_deg,
-                above_chart: [Some(p.strength), p.strength_high].iter().flatten().any(|&x| x > max),
-                line: p.line,
-                note: p.note.clone(),
+                ..station_inputs(p, &inp)
             });
             cached = Some(pc);
         }
