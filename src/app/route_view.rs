@@ -476,18 +476,9 @@ fn load_file(rs: RouteState, file: web_sys::File) {
     });
 }
 
-/// The chart's words for a verdict (`Failure::label`, issue 16 item 2), "not assessed" for a
-/// station on a slope steeper than the model's pitch range.
+/// The chart's words for a verdict ([`Verdict::label`]).
 fn verdict_words(v: Verdict) -> &'static str {
-    use crate::model::stability::Failure;
-    match v {
-        Verdict::Mobile => Failure::None.label(),
-        Verdict::Sinking => Failure::Sinking.label(),
-        Verdict::DiggingIn => Failure::DiggingIn.label(),
-        Verdict::SlippingOnSurface => Failure::SlippingOnSurface.label(),
-        Verdict::Tipping => Failure::Tipping.label(),
-        Verdict::NotAssessed => "not assessed",
-    }
+    v.label()
 }
 
 /// The exported files' names start with what is on screen (issue 16 item 3).

@@ -434,14 +434,14 @@ pub fn draw<DB: DrawingBackend>(
     // "not assessed" only where a station is.
     let shown = |v: &&Verdict| **v != Verdict::NotAssessed || st.iter().any(|s| s.verdict == Verdict::NotAssessed);
     for v in Verdict::ALL.iter().rev().filter(shown) {
-        let label = v.as_str().replace('_', " ");
+        let label = v.label();
         let tw = root
-            .estimate_text_size(&label, &font(10.5).into())
+            .estimate_text_size(label, &font(10.5).into())
             .map(|(w, _)| w as i32)
             .unwrap_or(7 * label.len() as i32);
         x -= tw;
         root.draw_text(
-            &label,
+            label,
             &font(10.5).color(&BLACK).pos(Pos::new(HPos::Left, VPos::Bottom)),
             (x, ly),
         )

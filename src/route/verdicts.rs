@@ -62,6 +62,20 @@ impl Verdict {
         }
     }
 
+    /// The chart's words for a verdict ([`Failure::label`], issue 16 item 2): the strip chart's
+    /// legend, the Route view and the envelope chart say the same; "not assessed" for a station
+    /// on a seabed beyond the model's pitch range.
+    pub fn label(self) -> &'static str {
+        match self {
+            Verdict::Mobile => Failure::None.label(),
+            Verdict::Sinking => Failure::Sinking.label(),
+            Verdict::DiggingIn => Failure::DiggingIn.label(),
+            Verdict::SlippingOnSurface => Failure::SlippingOnSurface.label(),
+            Verdict::Tipping => Failure::Tipping.label(),
+            Verdict::NotAssessed => "not assessed",
+        }
+    }
+
     /// A verdict at risk: the model says the trencher fails (not mobile, and assessed).
     pub fn at_risk(self) -> bool {
         !matches!(self, Verdict::Mobile | Verdict::NotAssessed)
