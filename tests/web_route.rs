@@ -257,13 +257,15 @@ async fn a_thesis_case_shows_the_thesis_column_with_its_figures() {
     // The cohesive base case is on screen: it is Table 7.2's base case.
     let base = thesis::find("cohesive-base-case").expect("the base case");
     pause(100).await;
+    // The column is always there (issue 16 item 7); its header names the table on screen.
     assert!(host.query_selector("#thesis-col").ok().flatten().is_some());
+    assert_eq!(text(&host, "#thesis-table"), format!("Table {}", base.table));
     let c = thesis::find("granular-roll-10").expect("a case");
     let select: HtmlSelectElement = q(&host, "#thesis-case").unchecked_into();
     select.set_value(&c.id());
     fire(&select, "change");
     pause(200).await;
-    assert!(host.query_selector("#thesis-col").ok().flatten().is_some());
+    assert_eq!(text(&host, "#thesis-table"), format!("Table {}", c.table));
     assert!(text(&host, "#thesis-on-screen").contains(&c.title()));
     // The picker is an action: once the case is loaded it is back at its prompt, and the line
     // under it names the case on screen.
@@ -278,12 +280,13 @@ async fn a_thesis_case_shows_the_thesis_column_with_its_figures() {
         assert_eq!(cell(0), format!("{v:.1}"));
     }
     assert_ne!(base.id(), c.id());
-    // An edit takes the column away.
+    // An edit empties the column (it stays, so nothing moves) and the header says so.
     let slider: HtmlInputElement = q(&host, "#sl-slip_ratio").unchecked_into();
     slider.set_value("0.3");
     fire(&slider, "input");
     pause(200).await;
-    assert!(host.query_selector("#thesis-col").ok().flatten().is_none());
+    assert_eq!(text(&host, "#thesis-table"), "no case");
+    assert!((0..cells.length()).all(|i| cell(i).is_empty()));
 }
 
 #[wasm_bindgen_test]
