@@ -49,12 +49,14 @@ pub fn legend_label(f: Failure) -> &'static str {
 /// it is, and the point after it so the stretch joins its neighbour (a segment takes the
 /// colour of its left end). Points with no failure beyond them (the axis edge) are dropped.
 pub fn stretch_values(values: &[Option<f64>], failures: &[Option<Failure>], mode: Failure) -> Vec<Option<f64>> {
-    (0..values.len())
-        .map(|k| {
+    values
+        .iter()
+        .enumerate()
+        .map(|(k, v)| {
             let here = failures.get(k).copied().flatten();
             let before = k.checked_sub(1).and_then(|j| failures.get(j).copied().flatten());
             let keep = here == Some(mode) || (here.is_some() && before == Some(mode));
-            values[k].filter(|_| keep)
+            v.filter(|_| keep)
         })
         .collect()
 }
@@ -266,17 +268,15 @@ fn split_polygons(one: (f64, &[[f64; 2]]), many: (f64, &[[f64; 2]])) -> Option<V
         return None;
     }
     let mut out = Vec::with_capacity(bs.len());
+    // Each polygon starts at the first pitch where the one before it ended.
+    let mut lo = a[0];
     for (i, b) in bs.iter().enumerate() {
-        let lo = if i == 0 {
-            a[0]
-        } else {
-            (0.5 * (bs[i - 1][1] + b[0])).clamp(a[0], a[1])
-        };
         let hi = match bs.get(i + 1) {
             Some(next) => (0.5 * (b[1] + next[0])).clamp(a[0], a[1]),
             None => a[1],
         };
         out.push(vec![(p0, lo), (p1, b[0]), (p1, b[1]), (p0, hi)]);
+        lo = hi;
     }
     Some(out)
 }

@@ -109,20 +109,46 @@ fn diff(a: Option<f64>, b: Option<f64>) -> String {
     }
 }
 
-/// The thesis's figures (Tables 7.2/7.14) of an envelope as (label, value) pairs.
-pub fn figure_values(e: &Envelope) -> Vec<(String, Option<f64>)> {
+/// One of the thesis's figures of an envelope.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureValue {
+    pub label: String,
+    pub value: Option<f64>,
+    /// A needed strength's upper end: it may be the axis top ([`strength_top_text`]).
+    pub strength_top: bool,
+}
+
+/// The thesis's figures (Tables 7.2/7.14) of an envelope, in the table's order.
+pub fn figure_values(e: &Envelope) -> Vec<FigureValue> {
     let n = e.strength_name;
     let u = e.strength_unit;
+    let figure = |label: String, value, strength_top| FigureValue {
+        label,
+        value,
+        strength_top,
+    };
     let mut v = vec![
-        ("Max. pitch [°]".to_string(), e.max_pitch_deg),
-        ("Min. pitch [°]".to_string(), e.min_pitch_deg),
-        ("Total area ratio [%]".to_string(), Some(e.total_area_ratio_pct)),
-        ("Effective area ratio [%]".to_string(), Some(e.effective_area_ratio_pct)),
+        figure("Max. pitch [°]".into(), e.max_pitch_deg, false),
+        figure("Min. pitch [°]".into(), e.min_pitch_deg, false),
+        figure("Total area ratio [%]".into(), Some(e.total_area_ratio_pct), false),
+        figure(
+            "Effective area ratio [%]".into(),
+            Some(e.effective_area_ratio_pct),
+            false,
+        ),
     ];
     for (k, shown) in [("0", "0°"), ("5", "+5°"), ("-5", "−5°")] {
         let r = e.needed.get(k).copied().flatten();
-        v.push((format!("{n} needed, min at {shown} [{u}]"), r.map(|x| x[0])));
-        v.push((format!("{n} needed, max at {shown} [{u}]"), r.map(|x| x[1])));
+        v.push(figure(
+            format!("{n} needed, min at {shown} [{u}]"),
+            r.map(|x| x[0]),
+            false,
+        ));
+        v.push(figure(
+            format!("{n} needed, max at {shown} [{u}]"),
+            r.map(|x| x[1]),
+            true,
+        ));
     }
     v
 }
@@ -133,12 +159,12 @@ pub fn figure_rows(now: &Envelope, baseline: Option<&Envelope>) -> Vec<FigureRow
     figure_values(now)
         .into_iter()
         .enumerate()
-        .map(|(i, (label, v))| {
-            let b = base.as_ref().and_then(|b| b.get(i)).map(|(_, x)| *x);
+        .map(|(i, f)| {
+            let (label, v) = (f.label, f.value);
+            let b = base.as_ref().and_then(|b| b.get(i)).map(|x| x.value);
             // The upper ends of the needed strengths say where they are the axis top.
-            let top = label.contains(", max at");
             let show = |x: Option<f64>, max: f64| match x {
-                Some(x) if top => strength_top_text(x, max),
+                Some(x) if f.strength_top => strength_top_text(x, max),
                 _ => fmt_opt(x),
             };
             let base_max = baseline.map_or(now.strength_max, |e| e.strength_max);

@@ -332,6 +332,24 @@ fn parse_bool(key: &str, value: &str) -> Result<bool, SetError> {
 }
 
 impl Scenario {
+    /// Every input the same as `other`'s; the name does not count (exhaustive: a new field
+    /// must be named here).
+    pub fn same_inputs(&self, other: &Scenario) -> bool {
+        let Scenario {
+            name: _,
+            soil,
+            trencher,
+            tracks,
+            environment,
+            tool,
+        } = self;
+        other.trencher == *trencher
+            && other.soil == *soil
+            && other.tracks == *tracks
+            && other.environment == *environment
+            && other.tool == *tool
+    }
+
     /// Parse a scenario from JSON; the error names the line, column and field.
     pub fn from_json(text: &str) -> Result<Scenario, String> {
         serde_json::from_str(text).map_err(|e| format!("scenario JSON: {e}"))

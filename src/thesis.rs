@@ -152,22 +152,7 @@ pub fn case_scenarios() -> &'static [(&'static ThesisCase, Scenario)] {
 pub fn matching(s: &Scenario) -> Option<&'static ThesisCase> {
     case_scenarios()
         .iter()
-        .find(|(_, cs)| {
-            // Every field but the name (exhaustive: a new field must be named here).
-            let Scenario {
-                name: _,
-                soil,
-                trencher,
-                tracks,
-                environment,
-                tool,
-            } = s;
-            cs.trencher == *trencher
-                && cs.soil == *soil
-                && cs.tracks == *tracks
-                && cs.environment == *environment
-                && cs.tool == *tool
-        })
+        .find(|(_, cs)| cs.same_inputs(s))
         .map(|(c, _)| *c)
 }
 

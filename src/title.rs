@@ -62,13 +62,7 @@ impl Title {
 /// or thesis case whose name it carries.
 fn reference(s: &Scenario) -> Option<Scenario> {
     // A preset as it is (whatever its name says) is named as the preset.
-    let same = |p: &Scenario| {
-        Scenario {
-            name: p.name.clone(),
-            ..s.clone()
-        } == *p
-    };
-    if let Some(p) = presets::all().iter().map(|p| p.scenario()).find(|p| same(p)) {
+    if let Some(p) = presets::all().iter().map(|p| p.scenario()).find(|p| p.same_inputs(s)) {
         return Some(p);
     }
     if let Some(case) = thesis::matching(s) {
@@ -120,13 +114,12 @@ pub fn changes(s: &Scenario, base: &Scenario) -> Vec<String> {
             } else {
                 format!(" {}", f.unit)
             };
-            let mut label = f.label.to_string();
-            if let Some(first) = label.get(0..1) {
-                // "Current speed" → "current speed"; a symbol such as "E_u/Su" stays.
-                if label.get(1..2).is_some_and(|c| c.chars().all(char::is_lowercase)) {
-                    label = format!("{}{}", first.to_lowercase(), &label[1..]);
-                }
-            }
+            // "Current speed" → "current speed"; a symbol such as "E_u/Su" stays.
+            let mut chars = f.label.chars();
+            let label: String = match (chars.next(), chars.clone().next()) {
+                (Some(first), Some(second)) if second.is_lowercase() => first.to_lowercase().chain(chars).collect(),
+                _ => f.label.to_string(),
+            };
             out.push(format!("{label} {}{unit}", fmt_num(v)));
         }
     }

@@ -1,7 +1,7 @@
 //! The breakdown of one point: per track the loads, bearing and traction; the resistances and
 //! the required force; and along the track, per element, depth, shear mode and traction.
 
-use crate::app::chart_view::{explain, failure_text};
+use crate::app::chart_view::explain;
 use crate::app::AppState;
 use crate::model::stability::TrackReport;
 use leptos::prelude::*;
@@ -113,7 +113,7 @@ fn breakdown_text(r: &crate::model::stability::PointReport) -> BreakdownText {
     let verdict = if r.mobile {
         "mobile".to_string()
     } else {
-        failure_text(r.failure).to_string()
+        r.failure.text()
     };
     let governing_track = r.breakdown.governing_track();
     let governing = governing_track.map(|t| t.side).unwrap_or("port");

@@ -4,7 +4,7 @@
 use crate::app::{io, observe, AppState};
 use crate::chart::{self, ChartExtras, Layers, StaticKey};
 use crate::model::shear::SoilState;
-use crate::model::stability::{Failure, PitchCase};
+use crate::model::stability::PitchCase;
 use leptos::prelude::*;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -87,12 +87,6 @@ pub fn draw(state: AppState) -> Drawn {
     drawn
 }
 
-/// Words for a failure mode: the legend's, the breakdown's and the report's
-/// ([`Failure::text`], issue 16 item 2).
-pub fn failure_text(f: Failure) -> String {
-    f.text()
-}
-
 fn data_at(state: AppState, ev: &web_sys::MouseEvent) -> Option<(f64, f64)> {
     let dpr = io::device_pixel_ratio();
     state
@@ -121,7 +115,7 @@ pub fn ChartView(state: AppState) -> impl IntoView {
                 "pitch {p:.1}°, {} {x:.1} {}: {}",
                 s.soil.kind.strength_name(),
                 s.soil.kind.strength_unit(),
-                failure_text(m.failure)
+                m.failure.text()
             ))
         });
         state.hover.set(text);

@@ -124,7 +124,7 @@ fn verdict(state: AppState) -> String {
                     r.soil.strength_name(),
                     r.strength,
                     r.strength_unit,
-                    crate::chart::side::verdict_text(r.failure)
+                    r.failure.label()
                 )
             })
         })

@@ -476,11 +476,6 @@ fn load_file(rs: RouteState, file: web_sys::File) {
     });
 }
 
-/// The chart's words for a verdict ([`Verdict::label`]).
-fn verdict_words(v: Verdict) -> &'static str {
-    v.label()
-}
-
 /// The exported files' names start with what is on screen (issue 16 item 3).
 fn title_stem(state: AppState) -> String {
     state.scenario.with_untracked(|s| crate::title::title(s).file_stem())
@@ -498,7 +493,7 @@ pub fn stretch_text(t: &route::Stretch) -> String {
         "KP {:.3}–{:.3} km: {}{runs}, worst margin {:.0} kN at KP {:.3}",
         t.start_kp_km,
         t.end_kp_km,
-        verdict_words(t.mode),
+        t.mode.label(),
         t.worst_margin_kn,
         t.worst_kp_km
     )
@@ -537,7 +532,7 @@ pub fn station_text(s: &Station) -> String {
             SoilKind::Granular => "sand",
         },
         s.strength,
-        verdict_words(s.verdict),
+        s.verdict.label(),
         s.vertical_margin_kn,
         s.horizontal_margin_kn,
     )
@@ -570,14 +565,14 @@ fn bring_into_view(id: &str, to_top: bool) {
 /// The clicked station's readout under the chart: its verdict and margins, at the ends of its
 /// CPT range too.
 pub fn picked_text(s: &Station) -> (String, String) {
-    let head = format!("Station at KP {:.3} km: {}", s.kp_km, verdict_words(s.verdict));
+    let head = format!("Station at KP {:.3} km: {}", s.kp_km, s.verdict.label());
     let ends = match (s.low, s.high) {
         (Some(l), Some(h)) => format!(
             " · at the CPT range's low end ({:.0}): {}, at its high end ({:.0}): {}",
             l.strength,
-            verdict_words(l.verdict),
+            l.verdict.label(),
             h.strength,
-            verdict_words(h.verdict)
+            h.verdict.label()
         ),
         _ => String::new(),
     };
@@ -622,14 +617,7 @@ fn summary_view(a: &Assessment) -> impl IntoView {
         .by_verdict
         .iter()
         .filter(|v| v.stations > 0)
-        .map(|v| {
-            format!(
-                "{} {:.2} km ({:.1} %)",
-                verdict_words(v.verdict),
-                v.length_km,
-                v.share_pct
-            )
-        })
+        .map(|v| format!("{} {:.2} km ({:.1} %)", v.verdict.label(), v.length_km, v.share_pct))
         .collect::<Vec<_>>()
         .join(" · ");
     let stretches = s

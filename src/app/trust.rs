@@ -5,7 +5,8 @@
 //! verdict ("… within the aim"); the whole document follows one click away.
 
 use crate::app::AppState;
-use crate::chart::adhesion::{adhesion_series, PlotBox, ADHESION_MAX_KPA, SU_MAX_KPA, ZERO_SU_KPA};
+use crate::chart::adhesion::{adhesion_series, PlotBox, ADHESION_MAX_KPA, SU_MAX_KPA};
+use crate::model::shear::ADHESION_ZERO_SU_KPA;
 use crate::scenario::AdhesionModel;
 use leptos::prelude::*;
 
@@ -148,7 +149,7 @@ pub fn rest(blocks: &[Block]) -> Vec<Block> {
         .map(|(i, _)| i)
         .nth(1)
         .unwrap_or(0);
-    blocks[second..].to_vec()
+    blocks.get(second..).map(<[Block]>::to_vec).unwrap_or_default()
 }
 
 fn render(blocks: Vec<Block>) -> impl IntoView {
@@ -219,7 +220,7 @@ pub fn AdhesionPlot(state: AppState) -> impl IntoView {
                 <text class="axis" x=PLOT.x(SU_MAX_KPA / 2.0) y=PLOT.height - 4.0 text-anchor="middle">"Su [kPa]"</text>
                 <text class="axis" x=10.0 y=PLOT.y(ADHESION_MAX_KPA / 2.0) text-anchor="middle"
                     transform=format!("rotate(-90 10 {})", PLOT.y(ADHESION_MAX_KPA / 2.0))>"α·Su [kPa]"</text>
-                <line class="cut" x1=PLOT.x(ZERO_SU_KPA) x2=PLOT.x(ZERO_SU_KPA) y1=PLOT.y(0.0) y2=PLOT.y(ADHESION_MAX_KPA)/>
+                <line class="cut" x1=PLOT.x(ADHESION_ZERO_SU_KPA) x2=PLOT.x(ADHESION_ZERO_SU_KPA) y1=PLOT.y(0.0) y2=PLOT.y(ADHESION_MAX_KPA)/>
                 {move || series.get().into_iter().map(|s| {
                     let class = if s.in_use { "curve in-use" } else { "curve other" };
                     view! { <polyline class=class data-model=s.model.as_str() points=PLOT.polyline(&s)/> }

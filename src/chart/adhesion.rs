@@ -4,7 +4,7 @@
 //! A_grouser·α·Su: where α·Su falls, the grousers that no longer penetrate slide). Pure
 //! geometry, drawn as SVG by the app (`app::trust`), tested here.
 
-use crate::model::shear::{adhesion_factor, ADHESION_ZERO_SU_KPA};
+use crate::model::shear::adhesion_factor;
 use crate::scenario::{AdhesionModel, Soil};
 
 /// The Su axis of the plot [kPa]: the chart's clay range and a little beyond the 110 kPa cut.
@@ -102,9 +102,6 @@ impl PlotBox {
             .join(" ")
     }
 }
-
-/// The zero-adhesion strength, where the x axis is marked (§8.1).
-pub const ZERO_SU_KPA: f64 = ADHESION_ZERO_SU_KPA;
 
 #[cfg(test)]
 mod tests {

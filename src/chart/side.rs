@@ -116,12 +116,6 @@ pub fn shown_track(r: &PointReport) -> Option<usize> {
     }
 }
 
-/// Words for a failure mode.
-pub fn verdict_text(f: Failure) -> &'static str {
-    // The chart's words (issue 16 item 2): legend, hover, breakdown and views alike.
-    f.label()
-}
-
 impl SideScene {
     /// The scene of point `r` of scenario `s` (`None` when the report has no track).
     pub fn new(s: &Scenario, r: &PointReport) -> Option<SideScene> {
@@ -271,7 +265,7 @@ impl SideScene {
             r.soil.strength_name(),
             r.strength,
             r.strength_unit,
-            verdict_text(r.failure)
+            r.failure.label()
         );
         Some(SideScene {
             pitch_deg: r.pitch_deg,

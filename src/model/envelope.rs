@@ -526,11 +526,15 @@ pub fn envelope_by_traction(
         let m = cases.get(k)?.margins(&SoilState::new(s, x));
         Some(m.horizontal_failure).filter(|f| *f != Failure::None)
     };
-    let horizontal_lower_failure = (0..pitch.len())
-        .map(|k| beyond(k, horizontal_lower[k], -1.0))
+    let horizontal_lower_failure = horizontal_lower
+        .iter()
+        .enumerate()
+        .map(|(k, v)| beyond(k, *v, -1.0))
         .collect::<Vec<_>>();
-    let horizontal_upper_failure = (0..pitch.len())
-        .map(|k| beyond(k, horizontal_upper[k], 1.0))
+    let horizontal_upper_failure = horizontal_upper
+        .iter()
+        .enumerate()
+        .map(|(k, v)| beyond(k, *v, 1.0))
         .collect::<Vec<_>>();
     let governing_lower = slices
         .iter()
