@@ -419,11 +419,13 @@ impl Scenario {
     /// Returns all problems at once.
     pub fn validate(&self) -> Result<(), ValidationErrors> {
         let mut errors: Vec<FieldError> = FIELDS.iter().filter_map(|f| f.check(self)).collect();
-        let mut combo = |fields: &str, ok: bool, message: String| {
+        // The message is written only for a combination that fails (validation runs at every
+        // slider step and for every set of route inputs).
+        let mut combo = |fields: &str, ok: bool, message: &dyn Fn() -> String| {
             if !ok {
                 errors.push(FieldError {
                     field: fields.into(),
-                    message,
+                    message: message(),
                 });
             }
         };
@@ -433,54 +435,56 @@ impl Scenario {
             combo(
                 "grouser_length_m + element_length_m",
                 t.grouser_length_m < t.element_length_m,
-                format!(
+                &|| {
+                    format!(
                     "a grouser of {} m does not fit in an element of {} m: grouser_length_m must be shorter than element_length_m",
                     t.grouser_length_m, t.element_length_m
-                ),
+                )
+                },
             );
         }
         combo(
             "element_length_m + track_length_m",
             t.element_length_m <= t.track_length_m,
-            format!(
-                "an element of {} m is longer than the track ({} m)",
-                t.element_length_m, t.track_length_m
-            ),
+            &|| {
+                format!(
+                    "an element of {} m is longer than the track ({} m)",
+                    t.element_length_m, t.track_length_m
+                )
+            },
         );
         combo(
             "track_spacing_m + track_width_m",
             t.track_spacing_m >= t.track_width_m,
-            format!(
+            &|| {
+                format!(
                 "tracks {} m wide cannot stand {} m apart centre to centre: track_spacing_m must be at least track_width_m",
                 t.track_width_m, t.track_spacing_m
-            ),
+            )
+            },
         );
-        combo(
-            "d10_m + d50_m",
-            s.d10_m <= s.d50_m,
+        combo("d10_m + d50_m", s.d10_m <= s.d50_m, &|| {
             format!(
                 "d10 = {} m is larger than d50 = {} m: d10 must not exceed d50",
                 s.d10_m, s.d50_m
-            ),
-        );
-        combo(
-            "e_min + e_max",
-            s.e_min < s.e_max,
-            format!("e_min = {} must be smaller than e_max = {}", s.e_min, s.e_max),
-        );
+            )
+        });
+        combo("e_min + e_max", s.e_min < s.e_max, &|| {
+            format!("e_min = {} must be smaller than e_max = {}", s.e_min, s.e_max)
+        });
         combo(
             "cog_x_m + track_length_m",
             self.trencher.cog_x_m.abs() < t.track_length_m / 2.0,
-            format!(
+            &|| {
+                format!(
                 "a centre of gravity {} m from the middle lies outside a {} m track: |cog_x_m| must be below half the track length",
                 self.trencher.cog_x_m, t.track_length_m
-            ),
+            )
+            },
         );
-        combo(
-            "name",
-            self.name.chars().count() <= 200,
-            "the name may hold at most 200 characters".into(),
-        );
+        combo("name", self.name.chars().count() <= 200, &|| {
+            "the name may hold at most 200 characters".into()
+        });
         if errors.is_empty() {
             Ok(())
         } else {

@@ -389,21 +389,25 @@ fn example_route_shows_every_mode_and_its_summary_adds_up() {
 /// the stations the whole gives, and a cache that saw another scenario starts afresh.
 #[test]
 fn parts_with_one_cache_give_the_whole() {
-    use trencher_mobility::route::verdicts::{evaluate, evaluate_with, RouteCache};
+    use trencher_mobility::route::verdicts::{evaluate, RouteCache};
     let text = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
     let r = route::read(&text).expect("example route");
     let granular = presets::granular();
     let mut cohesive = presets::cohesive();
     cohesive.environment.roll_deg = 5.0;
-    let mut cache = RouteCache::default();
     for s in [&granular, &cohesive, &granular] {
         let points = r
             .stations(s.tracks.track_length_m, &RouteOptions::default())
             .expect("stations");
         let whole = evaluate(s, &points).expect("whole");
+        let mut cache = RouteCache::for_route(s, &points).expect("cache");
         let mut parts = Vec::new();
-        for chunk in points.chunks(96) {
-            parts.extend(evaluate_with(&mut cache, s, chunk).expect("part"));
+        for from in (0..points.len()).step_by(96) {
+            parts.extend(
+                cache
+                    .evaluate(&points, from..(from + 96).min(points.len()))
+                    .expect("part"),
+            );
         }
         assert_eq!(parts.len(), whole.len());
         assert!(parts == whole, "the parts differ from the whole");
@@ -960,5 +964,147 @@ fn the_strip_chart_at_twice_the_density_keeps_its_last_kp_label() {
             x + 0.6 * size * 2.0 <= f64::from(w),
             "{w}×{h} at {k}: the label at {x} (font {size}) is cut"
         );
+    }
+}
+
+/// Issue 19 item 1: the route's look-up (stations between the same planes of pitch read off the
+/// check at the planes' grid nodes, see `RouteCache`) gives every verdict the station-by-station
+/// check gives, and margins within the stated tolerance, on the example route (as it is and
+/// resampled every 2 m, where roll and current change from station to station) and on
+/// generated routes, with both presets. It also holds that the look-up served most stations
+/// (else the equality says nothing about it).
+#[test]
+fn the_look_up_gives_the_station_by_station_verdicts() {
+    use trencher_mobility::route::verdicts::{evaluate, evaluate_each, margin_tolerance_kn};
+    let example = std::fs::read(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("example");
+    let example = route::read(&example).expect("example route");
+    // Generated routes: a seabed of two sines, soils in blocks, strengths with a ±20 % range
+    // (the e2e's 10,000-station route); and a random walk of depth, soil, strength, roll and
+    // current from a fixed seed.
+    let mut sines = String::from("kp_km,depth_m,soil,strength,strength_low,strength_high\n");
+    for i in 0..10_000 {
+        let f = f64::from(i);
+        let depth = 40.0 + 3.0 * (f / 40.0).sin() + 0.5 * (f / 7.0).sin();
+        let granular = (i / 2500) % 2 == 1;
+        let x = if granular {
+            30.0 + 25.0 * (f / 300.0).sin()
+        } else {
+            35.0 + 20.0 * (f / 200.0).sin()
+        };
+        sines += &format!(
+            "{:.4},{depth:.3},{},{x:.1},{:.1},{:.1}\n",
+            f * 0.002,
+            if granular { "granular" } else { "cohesive" },
+            x * 0.8,
+            x * 1.2
+        );
+    }
+    let mut walk = String::from(
+        "kp_km,depth_m,soil,strength,strength_low,strength_high,cross_slope_deg,current_speed_ms,current_angle_deg\n",
+    );
+    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut depth, mut x) = (40.0, 40.0);
+    for i in 0..4000 {
+        depth += (next() - 0.5) * 0.6;
+        x = (x + (next() - 0.5) * 6.0).clamp(2.0, 98.0);
+        let granular = (i / 700) % 2 == 1;
+        let cpt = i % 25 == 0;
+        if cpt {
+            walk += &format!(
+                "{:.4},{depth:.3},{},{x:.1},{:.1},{:.1},{:.1},{:.2},{:.0}\n",
+                f64::from(i) * 0.003,
+                if granular { "granular" } else { "cohesive" },
+                x * 0.85,
+                (x * 1.15).min(100.0),
+                (next() - 0.5) * 8.0,
+                next() * 0.8,
+                next() * 90.0
+            );
+        } else {
+            walk += &format!("{:.4},{depth:.3},,,,,,,\n", f64::from(i) * 0.003);
+        }
+    }
+    // The same walk without its own roll and current: the scenario's, so cells fill up.
+    let plain: String = walk
+        .lines()
+        .map(|l| l.splitn(7, ',').take(6).collect::<Vec<_>>().join(",") + "\n")
+        .collect();
+    let sines = route::read(sines.as_bytes()).expect("sines route");
+    let walk = route::read(walk.as_bytes()).expect("walk route");
+    let plain = route::read(plain.as_bytes()).expect("plain walk route");
+    let routes = [
+        ("example", &example, None),
+        ("example every 2 m", &example, Some(2.0)),
+        ("sines", &sines, None),
+        ("walk", &walk, None),
+        ("walk without roll and current", &plain, None),
+    ];
+    for s in [presets::cohesive(), presets::granular()] {
+        for (name, r, step_m) in routes {
+            let options = RouteOptions {
+                step_m,
+                ..Default::default()
+            };
+            let points = r.stations(s.tracks.track_length_m, &options).expect("stations");
+            let fast = evaluate(&s, &points).expect("look-up");
+            let each = evaluate_each(&s, &points).expect("each");
+            assert_eq!(fast.len(), each.len());
+            let (mut ends, mut looked_up, mut worst) = (0usize, 0usize, 0.0f64);
+            for (a, b) in fast.iter().zip(&each) {
+                let of = |st: &route::Station| {
+                    [
+                        Some((st.verdict, st.vertical_margin_kn, st.horizontal_margin_kn)),
+                        st.low
+                            .map(|e| (e.verdict, e.vertical_margin_kn, e.horizontal_margin_kn)),
+                        st.high
+                            .map(|e| (e.verdict, e.vertical_margin_kn, e.horizontal_margin_kn)),
+                    ]
+                };
+                for (u, v) in of(a).into_iter().zip(of(b)) {
+                    let (Some(u), Some(v)) = (u, v) else {
+                        assert_eq!(u.is_some(), v.is_some(), "{name}: KP {}", a.kp_km);
+                        continue;
+                    };
+                    assert_eq!(
+                        u.0, v.0,
+                        "{name} ({}): verdict at KP {} (pitch {}, strength {})",
+                        s.name, a.kp_km, a.pitch_deg, a.strength
+                    );
+                    if v.0 == Verdict::NotAssessed {
+                        continue;
+                    }
+                    ends += 1;
+                    if u.1.to_bits() != v.1.to_bits() || u.2.to_bits() != v.2.to_bits() {
+                        looked_up += 1;
+                    }
+                    for (m, n) in [(u.1, v.1), (u.2, v.2)] {
+                        let d = (m - n).abs() / margin_tolerance_kn(n);
+                        assert!(
+                            d <= 1.0,
+                            "{name} ({}): margin {m} against {n} kN at KP {}",
+                            s.name,
+                            a.kp_km
+                        );
+                        worst = worst.max(d);
+                    }
+                }
+                assert_eq!(
+                    a.needed_intervals, b.needed_intervals,
+                    "{name}: windows at KP {}",
+                    a.kp_km
+                );
+                assert_eq!(a.mobile_over_range, b.mobile_over_range);
+            }
+            println!("{name} ({}): {} stations, {looked_up} of {ends} checks looked up, worst margin at {worst:.2} of the tolerance", s.name, fast.len());
+            if name != "walk" {
+                assert!(looked_up * 2 > ends, "{name}: the look-up served {looked_up} of {ends}");
+            }
+        }
     }
 }

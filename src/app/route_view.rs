@@ -31,7 +31,7 @@ use wasm_bindgen::{JsCast, JsValue};
 pub const EXAMPLE_ROUTE: &str = include_str!("../../assets/example-route.csv");
 
 /// Time given to the route assessment per animation frame [ms].
-pub const SLICE_BUDGET_MS: f64 = 6.0;
+pub const SLICE_BUDGET_MS: f64 = 12.0;
 
 /// Stations evaluated per call of the route model within a slice.
 const CHUNK: usize = 96;
@@ -99,7 +99,9 @@ pub struct LoadedRoute {
 #[derive(Clone, Debug)]
 pub struct Assessed {
     pub assessment: Assessment,
-    pub points: Vec<StationPoint>,
+    /// The inputs it was assessed with (a station read out is checked again with them).
+    pub scenario: Scenario,
+    pub points: Arc<Vec<StationPoint>>,
 }
 
 /// The Route view's signals (arena handles: `Copy`).
@@ -132,7 +134,7 @@ struct Job {
     loaded: Arc<LoadedRoute>,
     scenario: Scenario,
     direction: Direction,
-    points: Vec<StationPoint>,
+    points: Arc<Vec<StationPoint>>,
     done: Vec<Station>,
     /// The windows computed so far, kept from slice to slice.
     cache: verdicts::RouteCache,
@@ -154,6 +156,47 @@ thread_local! {
     static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
     /// Time stamp of the oldest change not yet drawn [ms].
     static CHANGED_AT: Cell<Option<f64>> = const { Cell::new(None) };
+    /// The stations of the last route assessed, kept while the route, the track length and
+    /// the direction stay (a slider step changes none of them mostly): the interpolation is
+    /// not redone at each step.
+    static POINTS: RefCell<Option<PointsFor>> = const { RefCell::new(None) };
+}
+
+/// The stations [`POINTS`] holds and what they were made from.
+struct PointsFor {
+    route: Arc<LoadedRoute>,
+    track_length_bits: u64,
+    direction: Direction,
+    points: Arc<Vec<StationPoint>>,
+}
+
+/// The route's stations for this track length and direction (kept from the last call).
+fn stations_of(
+    loaded: &Arc<LoadedRoute>,
+    track_length_m: f64,
+    options: &RouteOptions,
+) -> Result<Arc<Vec<StationPoint>>, route::RouteError> {
+    let kept = POINTS.with(|c| {
+        c.borrow().as_ref().and_then(|k| {
+            (Arc::ptr_eq(&k.route, loaded)
+                && k.track_length_bits == track_length_m.to_bits()
+                && k.direction == options.direction)
+                .then(|| k.points.clone())
+        })
+    });
+    if let Some(p) = kept {
+        return Ok(p);
+    }
+    let points = Arc::new(loaded.route.stations(track_length_m, options)?);
+    POINTS.with(|c| {
+        *c.borrow_mut() = Some(PointsFor {
+            route: loaded.clone(),
+            track_length_bits: track_length_m.to_bits(),
+            direction: options.direction,
+            points: points.clone(),
+        })
+    });
+    Ok(points)
 }
 
 fn want(rs: RouteState, state: AppState) {
@@ -193,10 +236,19 @@ fn start(rs: RouteState, state: AppState) {
         step_m: None,
     };
     let t0 = io::now_ms();
-    let points = match loaded.route.stations(scenario.tracks.track_length_m, &options) {
+    let points = match stations_of(&loaded, scenario.tracks.track_length_m, &options) {
         Ok(p) => p,
         Err(e) => {
             rs.assess_error.set(Some(format!("The route cannot be assessed: {e}")));
+            idle();
+            return;
+        }
+    };
+    let cache = match verdicts::RouteCache::for_route(&scenario, &points) {
+        Ok(c) => c,
+        Err(e) => {
+            rs.assess_error
+                .set(Some(format!("The route cannot be assessed with these inputs: {e}")));
             idle();
             return;
         }
@@ -207,7 +259,7 @@ fn start(rs: RouteState, state: AppState) {
         scenario,
         direction,
         done: Vec::with_capacity(points.len()),
-        cache: verdicts::RouteCache::default(),
+        cache,
         points,
         started_ms: t0,
         busy_ms: io::now_ms() - t0,
@@ -237,7 +289,7 @@ fn slice(rs: RouteState, state: AppState) {
             let from = job.done.len();
             let to = (from + CHUNK).min(job.points.len());
             // `from < to <= len`: the range is in bounds.
-            match verdicts::evaluate_with(&mut job.cache, &job.scenario, &job.points[from..to]) {
+            match job.cache.evaluate(&job.points, from..to) {
                 Ok(mut st) => job.done.append(&mut st),
                 Err(e) => {
                     failed = Some(format!("The route cannot be assessed with these inputs: {e}"));
@@ -288,6 +340,7 @@ fn slice(rs: RouteState, state: AppState) {
             let n = assessment.stations.len();
             rs.assessed.set(Some(Arc::new(Assessed {
                 assessment,
+                scenario: job.scenario,
                 points: job.points,
             })));
             rs.assess_error.set(None);
@@ -562,6 +615,16 @@ fn bring_into_view(id: &str, to_top: bool) {
     }
 }
 
+/// Station `i` of an assessment with its verdict and margins checked on its own
+/// ([`verdicts::recheck`]): the readouts give the breakdown's numbers.
+fn checked(a: &Assessed, i: usize) -> Option<Station> {
+    let st = a.assessment.stations.get(i)?;
+    Some(match a.points.get(i) {
+        Some(p) => verdicts::recheck(&a.scenario, p, st),
+        None => st.clone(),
+    })
+}
+
 /// The clicked station's readout under the chart: its verdict and margins, at the ends of its
 /// CPT range too.
 pub fn picked_text(s: &Station) -> (String, String) {
@@ -793,8 +856,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         let i = rs.hover.get();
         rs.assessed.with(|a| {
             a.as_ref()
-                .and_then(|a| i.and_then(|i| a.assessment.stations.get(i)))
-                .map(station_text)
+                .and_then(|a| i.and_then(|i| checked(a, i)))
+                .map(|s| station_text(&s))
                 .unwrap_or_else(|| {
                     "Point at the strip chart to read a station; click to pick it: its verdict and margins stay below, and the breakdown explains it.".into()
                 })
@@ -803,8 +866,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
     let picked = move || {
         let i = rs.picked.get()?;
         rs.assessed.with(|a| {
-            let s = a.as_ref()?.assessment.stations.get(i)?;
-            Some((strip::css_color(strip::verdict_color(s.verdict)), picked_text(s)))
+            let s = checked(a.as_ref()?, i)?;
+            Some((strip::css_color(strip::verdict_color(s.verdict)), picked_text(&s)))
         })
     };
     let from_file = move || {

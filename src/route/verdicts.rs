@@ -1,17 +1,18 @@
 //! The model at each station (thesis §8.3 step four; §5.7, §6.5 for the check itself).
 //!
-//! A station's verdict and margins come from
-//! [`PitchCase::new`]`(scenario, pitch)` and [`PitchCase::margins`]`(&SoilState::new(scenario,
-//! strength))`, the code `mobility check` runs, on a copy of the scenario with the station's
-//! soil, sensitivity, roll and current. Consecutive stations with the same inputs and the
-//! same pitch (to the bit) share one `PitchCase`, so the answers are exactly `check`'s.
+//! A station's verdict and margins are those of [`PitchCase::new`]`(scenario, pitch)` and
+//! [`PitchCase::margins`]`(&SoilState::new(scenario, strength))`, the code `mobility check`
+//! runs, on a copy of the scenario with the station's soil, sensitivity, roll and current.
+//! Along a long route most stations are read off a look-up instead ([`RouteCache`], issue 19):
+//! the check on the strength grid's nodes on planes of pitch every
+//! [`LOOKUP_PITCH_STEP_DEG`], taken only where the four nodes around the station agree with a
+//! clearance; elsewhere the station is checked on its own. The verdicts are `check`'s (tested
+//! against [`evaluate_each`], the station-by-station check, on the example route and on
+//! generated routes); the looked-up margins are within [`margin_tolerance_kn`].
 //!
-//! The needed-strength window is the envelope's grid-scan slice ([`grid_slice`]: both checks
-//! at every grid point, eq. 5.38 per strength, refined by
-//! bisection; the traction summed as `PitchCase::margins` sums it, so the window and the
-//! verdict rest on the same margins) at the station's pitch and roll rounded to 0.1° (and a
-//! route-given sensitivity to 0.01, current to 0.01 m/s and 1°), so that stations share it; it
-//! is what the chart shows, the verdict does not use it.
+//! The needed-strength window is the traced slice (the app envelope's method) at the station's
+//! pitch and roll rounded to 0.1° (and a route-given sensitivity to 0.01, current to 0.01 m/s
+//! and 1°), so that stations share it; it is what the chart shows, the verdict does not use it.
 //!
 //! A station on a seabed steeper than the model's pitch range ([`StationPoint::steep`]) is not
 //! run through the model: it is [`Verdict::NotAssessed`], without margins (NaN: `null` in JSON,
@@ -19,12 +20,12 @@
 
 use super::stations::StationPoint;
 use super::RouteError;
-use crate::model::envelope::{grid_slice, EnvelopeOptions, StrengthGrid};
+use crate::model::envelope::{slice_with, EnvelopeOptions, GridBoundaries, Method, StrengthGrid};
 use crate::model::shear::SoilState;
-use crate::model::stability::{Failure, Margins, PitchCase, Traction};
+use crate::model::stability::{Failure, PitchCase, Traction};
 use crate::scenario::{Scenario, SoilKind};
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 /// What happens at a station.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -288,120 +289,529 @@ fn station_inputs(p: &StationPoint, inp: &Inputs) -> Station {
     }
 }
 
-/// Windows computed so far, per rounded inputs and pitch in tenths of a degree.
-#[derive(Default)]
-struct Windows {
-    grids: HashMap<Key, (Scenario, StrengthGrid)>,
-    slices: HashMap<(Key, i64), Vec<[f64; 2]>>,
+/// Pitch step of the look-up's planes [°]: a station between two planes is read off both.
+pub const LOOKUP_PITCH_STEP_DEG: f64 = 0.5;
+
+/// Stations in a look-up cell (the same rounded inputs, between the same two planes) from which
+/// the look-up serves them: below it each station is checked on its own, which costs less than
+/// the planes' nodes.
+pub const LOOKUP_MIN_STATIONS: usize = 8;
+
+/// How far from zero [kN] every margin that decides a verdict must be at a look-up's four nodes
+/// for the look-up to give the verdict; closer, the station is checked on its own.
+pub const LOOKUP_CLEARANCE_KN: f64 = 10.0;
+
+/// How far [kPa] from a cell a clay traction knot (a strength where an element's grouser enters
+/// or leaves the soil, where the horizontal margin jumps) keeps the look-up off the cell.
+const KNOT_CLEARANCE: f64 = 1.0;
+
+/// The grid's soil states depend on the soil inputs only (not on roll or current): one grid per
+/// soil kind and sensitivity.
+type GridKey = (u8, u64);
+
+/// The check at one pitch and set of rounded inputs on the strength grid's nodes, evaluated as
+/// stations ask for them.
+struct Plane {
+    entry: usize,
+    pitch_deg: f64,
+    nodes: Vec<Option<Node>>,
+    /// The grid cells the route's stations need on this plane (set by [`RouteCache::for_route`]):
+    /// evaluated all at once when a station first needs the plane.
+    wanted: Vec<bool>,
+    /// Clay traction knots at the plane's pitch ([`PitchCase::traction_knots_with`]).
+    knots: Vec<f64>,
+    /// The trencher tips at the plane's pitch: no look-up.
+    tipping: bool,
+    built: bool,
 }
 
-impl Windows {
-    fn get(&mut self, base: &Scenario, p: &StationPoint) -> (f64, Vec<[f64; 2]>) {
-        let o = EnvelopeOptions::default();
-        let inp = inputs(base, p, true);
-        let key = inp.key();
-        let tenths = (p.pitch_deg * 10.0).round() as i64;
-        let pitch = tenths as f64 / 10.0;
-        if let Some(v) = self.slices.get(&(key, tenths)) {
-            return (pitch, v.clone());
+/// The stations between two neighbouring planes of one set of inputs.
+struct LookupCell {
+    stations: usize,
+    planes: [usize; 2],
+}
+
+#[derive(Clone, Copy)]
+struct Node {
+    vertical_kn: f64,
+    horizontal_kn: f64,
+    failure: Failure,
+}
+
+/// One set of rounded inputs: its scenario, its grid and its windows.
+struct KeyEntry {
+    scenario: Scenario,
+    grid: usize,
+    /// Per pitch in tenths of a degree: the mobile intervals and the traced boundaries.
+    slices: BTreeMap<i64, (Vec<[f64; 2]>, GridBoundaries)>,
+}
+
+/// Where a station of the planned route stands.
+#[derive(Clone, Copy)]
+struct Plan {
+    entry: usize,
+    cell: usize,
+}
+
+/// The work of one route assessment with one scenario, kept from one call of
+/// [`RouteCache::evaluate`] to the next: the app assesses a route in parts, and the parts share
+/// the windows and the look-ups.
+///
+/// It is made for one route's stations ([`RouteCache::for_route`]) and holds, per set of
+/// rounded inputs (sensitivity to 0.01, roll to 0.1°, current to 0.01 m/s and 1°):
+/// * the needed-strength windows, one per pitch to 0.1°: the traced slice ([`Method::Traced`],
+///   the method of the app's envelope), traced from the nearest pitch of the same inputs
+///   computed before it (the stations are taken in route order, so the parts and the whole
+///   trace alike);
+/// * a look-up: the check on the strength grid's nodes (every 1 kPa or 1 %) on planes every
+///   [`LOOKUP_PITCH_STEP_DEG`], evaluated as stations need them, where at least
+///   [`LOOKUP_MIN_STATIONS`] stations of the route lie between the same two planes. A
+///   station's verdict is read off the four nodes around its pitch and strength when all four
+///   give the same failure, every margin that decides it is at least [`LOOKUP_CLEARANCE_KN`]
+///   from zero at each, and (in clay) no traction knot of either plane lies within 1 kPa of the
+///   cell; its margins are the nodes' interpolated bilinearly. Otherwise (and off the grid) the
+///   station is checked on its own: its own pitch and inputs, exactly `check`.
+///
+/// `tests/route.rs` holds the verdicts to the station-by-station check ([`evaluate_each`]) on
+/// the example route and on generated routes, and the margins within [`margin_tolerance_kn`].
+pub struct RouteCache {
+    base: Scenario,
+    grids: Vec<StrengthGrid>,
+    entries: Vec<KeyEntry>,
+    planes: Vec<Plane>,
+    cells: Vec<LookupCell>,
+    /// Per station of the route: its inputs and look-up cell (`None`: not assessed).
+    plan: Vec<Option<Plan>>,
+}
+
+/// How far a looked-up margin may be from the station's own check [kN]: 20 kN, or 5 % of the
+/// margin where that is more (a sinking margin in sand reaches −1500 kN). Tested in
+/// `tests/route.rs` on the example route and generated routes, both presets: the worst
+/// measured there is 13 kN (1.3 times the first bound tried, 10 kN or 3 %), in sand, where the
+/// margins bend fastest between nodes.
+pub fn margin_tolerance_kn(margin_kn: f64) -> f64 {
+    (0.05 * margin_kn.abs()).max(20.0)
+}
+
+fn tenths_of(pitch_deg: f64) -> i64 {
+    (pitch_deg * 10.0).round() as i64
+}
+
+/// The look-up planes below and above a pitch (plane j at j × [`LOOKUP_PITCH_STEP_DEG`]).
+fn plane_index(pitch_deg: f64) -> i64 {
+    (pitch_deg / LOOKUP_PITCH_STEP_DEG).floor() as i64
+}
+
+impl RouteCache {
+    /// The cache for assessing `points` with `base` (validated here). It sorts the stations
+    /// into look-up cells over the whole route, so that the parts of a route evaluated in turn
+    /// give the stations the whole gives.
+    pub fn for_route(base: &Scenario, points: &[StationPoint]) -> Result<RouteCache, RouteError> {
+        let mut cache = RouteCache::empty(base)?;
+        let mut entry_of: HashMap<Key, usize> = HashMap::new();
+        let mut plane_at: HashMap<(usize, i64), usize> = HashMap::new();
+        let mut cell_at: HashMap<(usize, i64), usize> = HashMap::new();
+        let mut plan = Vec::with_capacity(points.len());
+        let mut last_entry: Option<(Key, usize)> = None;
+        let mut last_cell: Option<((usize, i64), usize)> = None;
+        for p in points {
+            if p.steep {
+                plan.push(None);
+                continue;
+            }
+            let inp = inputs(base, p, true);
+            let key = inp.key();
+            // Neighbouring stations mostly share their inputs and cell: no hashing then.
+            let entry = match last_entry {
+                Some((k, e)) if k == key => e,
+                _ => match entry_of.get(&key) {
+                    Some(&e) => e,
+                    None => {
+                        let e = cache.add_entry(inp.apply(base));
+                        entry_of.insert(key, e);
+                        e
+                    }
+                },
+            };
+            last_entry = Some((key, entry));
+            let j = plane_index(p.pitch_deg);
+            let mut plane = |j: i64, cache: &mut RouteCache| {
+                *plane_at.entry((entry, j)).or_insert_with(|| cache.add_plane(entry, j))
+            };
+            let cell = match last_cell {
+                Some((at, c)) if at == (entry, j) => c,
+                _ => match cell_at.get(&(entry, j)) {
+                    Some(&c) => c,
+                    None => {
+                        let planes = [plane(j, &mut cache), plane(j + 1, &mut cache)];
+                        cache.cells.push(LookupCell { stations: 0, planes });
+                        cell_at.insert((entry, j), cache.cells.len() - 1);
+                        cache.cells.len() - 1
+                    }
+                },
+            };
+            last_cell = Some(((entry, j), cell));
+            if let Some(c) = cache.cells.get_mut(cell) {
+                c.stations += 1;
+            }
+            plan.push(Some(Plan { entry, cell }));
         }
-        let (s, grid) = self.grids.entry(key).or_insert_with(|| {
-            let s = inp.apply(base);
-            let g = StrengthGrid::new(&s, o.strength_step);
-            (s, g)
+        // The nodes each plane's stations need, so that a plane is evaluated in one go.
+        for (p, pl) in points.iter().zip(&plan) {
+            let Some(pl) = pl else { continue };
+            let (Some(c), Some(e)) = (cache.cells.get(pl.cell), cache.entries.get(pl.entry)) else {
+                continue;
+            };
+            if c.stations < LOOKUP_MIN_STATIONS {
+                continue;
+            }
+            let Some(grid) = cache.grids.get(e.grid) else { continue };
+            let n = grid.strengths.len();
+            for plane in c.planes {
+                if let Some(pln) = cache.planes.get_mut(plane) {
+                    if pln.wanted.len() != n {
+                        pln.wanted = vec![false; n];
+                    }
+                    for x in [Some(p.strength), p.strength_low, p.strength_high]
+                        .into_iter()
+                        .flatten()
+                    {
+                        if let Some(k) = cell(grid, x) {
+                            for j in [k, k + 1] {
+                                if let Some(w) = pln.wanted.get_mut(j) {
+                                    *w = true;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        cache.plan = plan;
+        Ok(cache)
+    }
+
+    fn empty(base: &Scenario) -> Result<RouteCache, RouteError> {
+        base.validate()
+            .map_err(|e| RouteError::whole(format!("the scenario is not valid: {e}")))?;
+        Ok(RouteCache {
+            base: base.clone(),
+            grids: Vec::new(),
+            entries: Vec::new(),
+            planes: Vec::new(),
+            cells: Vec::new(),
+            plan: Vec::new(),
+        })
+    }
+
+    /// The scenario the cache assesses with.
+    pub fn scenario(&self) -> &Scenario {
+        &self.base
+    }
+
+    /// A set of rounded inputs: its grid is shared with every set of the same soil inputs.
+    fn add_entry(&mut self, s: Scenario) -> usize {
+        let gk: GridKey = (s.soil.kind as u8, s.soil.sensitivity.to_bits());
+        let grid = match self.entries.iter().find(|e| {
+            let o = &e.scenario.soil;
+            (o.kind as u8, o.sensitivity.to_bits()) == gk
+        }) {
+            Some(e) => e.grid,
+            None => {
+                self.grids
+                    .push(StrengthGrid::new(&s, EnvelopeOptions::default().strength_step));
+                self.grids.len() - 1
+            }
+        };
+        self.entries.push(KeyEntry {
+            scenario: s,
+            grid,
+            slices: BTreeMap::new(),
         });
-        let mobile = grid_slice(s, pitch, grid, o.tolerance, Traction::Summed).mobile;
-        self.slices.insert((key, tenths), mobile.clone());
-        (pitch, mobile)
+        self.entries.len() - 1
+    }
+
+    fn add_plane(&mut self, entry: usize, j: i64) -> usize {
+        self.planes.push(Plane {
+            entry,
+            pitch_deg: j as f64 * LOOKUP_PITCH_STEP_DEG,
+            nodes: Vec::new(),
+            wanted: Vec::new(),
+            knots: Vec::new(),
+            tipping: false,
+            built: false,
+        });
+        self.planes.len() - 1
+    }
+
+    /// The window at a station's pitch (to 0.1°) for a set of inputs: the pitch and the mobile
+    /// intervals.
+    fn window(&mut self, entry: usize, pitch_deg: f64) -> (f64, Vec<[f64; 2]>) {
+        let t = tenths_of(pitch_deg);
+        let pitch = t as f64 / 10.0;
+        let Some(e) = self.entries.get_mut(entry) else {
+            return (pitch, Vec::new());
+        };
+        if let Some((m, _)) = e.slices.get(&t) {
+            return (pitch, m.clone());
+        }
+        // Trace from the nearest pitch of these inputs already computed.
+        let below = e.slices.range(..t).next_back();
+        let above = e.slices.range(t + 1..).next();
+        let none = GridBoundaries::default();
+        let hints = match (below, above) {
+            (Some((tb, (_, b))), Some((ta, (_, a)))) => {
+                if t - tb <= ta - t {
+                    b
+                } else {
+                    a
+                }
+            }
+            (Some((_, (_, b))), None) => b,
+            (None, Some((_, (_, a)))) => a,
+            (None, None) => &none,
+        };
+        let Some(grid) = self.grids.get(e.grid) else {
+            return (pitch, Vec::new());
+        };
+        let tol = EnvelopeOptions::default().tolerance;
+        let (sl, bounds) = slice_with(&e.scenario, pitch, grid, tol, Method::Traced, Traction::Summed, hints);
+        e.slices.insert(t, (sl.mobile.clone(), bounds));
+        (pitch, sl.mobile)
+    }
+
+    /// Evaluate a plane's nodes at its first use: every node the route's stations need there.
+    fn prepare(&mut self, plane: usize) {
+        let Some(pl) = self.planes.get_mut(plane) else { return };
+        if pl.built {
+            return;
+        }
+        let Some(entry) = self.entries.get(pl.entry) else {
+            return;
+        };
+        let Some(grid) = self.grids.get(entry.grid) else { return };
+        let pc = PitchCase::new(&entry.scenario, pl.pitch_deg);
+        pl.built = true;
+        pl.tipping = pc.tipping;
+        if pl.tipping {
+            return;
+        }
+        pl.knots = pc.traction_knots_with(&grid.knot_soil);
+        pl.nodes = pl
+            .wanted
+            .iter()
+            .zip(&grid.soils)
+            .map(|(&w, soil)| {
+                w.then(|| {
+                    let m = pc.margins(soil);
+                    Node {
+                        vertical_kn: m.vertical_kn,
+                        horizontal_kn: m.horizontal_kn,
+                        failure: m.failure,
+                    }
+                })
+            })
+            .collect();
+    }
+
+    /// The looked-up check at `pitch_deg` and strength `x` in a look-up cell, where the look-up
+    /// can give it.
+    fn look_up(&self, cell_index: usize, pitch_deg: f64, x: f64) -> Option<EndResult> {
+        let c = self.cells.get(cell_index)?;
+        if c.stations < LOOKUP_MIN_STATIONS {
+            return None;
+        }
+        let (p0, p1) = (self.planes.get(c.planes[0])?, self.planes.get(c.planes[1])?);
+        if !p0.built || !p1.built || p0.tipping || p1.tipping {
+            return None;
+        }
+        let entry = self.entries.get(p0.entry)?;
+        let grid = self.grids.get(entry.grid)?;
+        let k = cell(grid, x)?;
+        let node = |pl: &Plane, j: usize| pl.nodes.get(j).copied().flatten();
+        let n = [node(p0, k)?, node(p0, k + 1)?, node(p1, k)?, node(p1, k + 1)?];
+        let (xa, xb) = (*grid.strengths.get(k)?, *grid.strengths.get(k + 1)?);
+        let clear = |m: f64| m.is_finite() && m.abs() >= LOOKUP_CLEARANCE_KN;
+        let decided = |n: &Node| match n.failure {
+            // Sinking whatever the traction: the vertical margin alone decides.
+            Failure::Sinking => clear(n.vertical_kn),
+            _ => clear(n.vertical_kn) && clear(n.horizontal_kn),
+        };
+        if n.iter().any(|m| m.failure != n[0].failure || !decided(m)) {
+            return None;
+        }
+        let knot_near = |pl: &Plane| {
+            pl.knots
+                .iter()
+                .any(|&kn| kn > xa - KNOT_CLEARANCE && kn < xb + KNOT_CLEARANCE)
+        };
+        if entry.scenario.soil.kind == SoilKind::Cohesive && (knot_near(p0) || knot_near(p1)) {
+            return None;
+        }
+        let u = if xb > xa {
+            ((x - xa) / (xb - xa)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let v = ((pitch_deg - p0.pitch_deg) / (p1.pitch_deg - p0.pitch_deg)).clamp(0.0, 1.0);
+        let mix = |f: fn(&Node) -> f64| {
+            let lo = f(&n[0]) + u * (f(&n[1]) - f(&n[0]));
+            let hi = f(&n[2]) + u * (f(&n[3]) - f(&n[2]));
+            lo + v * (hi - lo)
+        };
+        Some(EndResult {
+            strength: x,
+            verdict: n[0].failure.into(),
+            vertical_margin_kn: mix(|n| n.vertical_kn),
+            horizontal_margin_kn: mix(|n| n.horizontal_kn),
+        })
+    }
+
+    /// Evaluate the stations `points[range]`, `points` being the route this cache was made for
+    /// (a station it was not made for is checked on its own).
+    pub fn evaluate(
+        &mut self,
+        points: &[StationPoint],
+        range: std::ops::Range<usize>,
+    ) -> Result<Vec<Station>, RouteError> {
+        let offset = range.start;
+        let points = points.get(range).unwrap_or(&[]);
+        let base = self.base.clone();
+        let mut out = Vec::with_capacity(points.len());
+        let mut k = 0;
+        while k < points.len() {
+            // A run of stations with the same inputs shares one scenario copy.
+            let inp = inputs(&base, &points[k], false);
+            let key = inp.key();
+            let mut end_run = k + 1;
+            while end_run < points.len() && inputs(&base, &points[end_run], false).key() == key {
+                end_run += 1;
+            }
+            let s = inp.apply(&base);
+            s.validate().map_err(|e| invalid(&points[k], e))?;
+            let mut cached: Option<PitchCase<'_>> = None;
+            for (i, p) in points.iter().enumerate().take(end_run).skip(k) {
+                if p.steep {
+                    out.push(not_assessed(p, &inp));
+                    continue;
+                }
+                let plan = self.plan.get(offset + i).copied().flatten();
+                let ranged = p.strength_low.is_some() || p.strength_high.is_some();
+                let wanted = [
+                    p.strength,
+                    p.strength_low.unwrap_or(p.strength),
+                    p.strength_high.unwrap_or(p.strength),
+                ];
+                let lookup = plan.filter(|pl| {
+                    self.cells
+                        .get(pl.cell)
+                        .is_some_and(|c| c.stations >= LOOKUP_MIN_STATIONS)
+                });
+                if let Some(pl) = lookup {
+                    if let Some(c) = self.cells.get(pl.cell) {
+                        let planes = c.planes;
+                        self.prepare(planes[0]);
+                        self.prepare(planes[1]);
+                    }
+                }
+                let mut own = |x: f64| -> EndResult {
+                    if let Some(r) = lookup.and_then(|pl| self.look_up(pl.cell, p.pitch_deg, x)) {
+                        return r;
+                    }
+                    let pc = match cached.take() {
+                        Some(pc) if pc.pitch_deg.to_bits() == p.pitch_deg.to_bits() => pc,
+                        _ => PitchCase::new(&s, p.pitch_deg),
+                    };
+                    let r = end(&pc, &s, x);
+                    cached = Some(pc);
+                    r
+                };
+                let m = own(p.strength);
+                let (low, high) = if ranged {
+                    (Some(own(wanted[1])), Some(own(wanted[2])))
+                } else {
+                    (None, None)
+                };
+                let entry = match plan {
+                    Some(pl) => pl.entry,
+                    None => self.entry_for(p),
+                };
+                let (window_pitch_deg, needed_intervals) = self.window(entry, p.pitch_deg);
+                let needed = match (needed_intervals.first(), needed_intervals.last()) {
+                    (Some(a), Some(b)) => Some([a[0], b[1]]),
+                    _ => None,
+                };
+                out.push(Station {
+                    verdict: m.verdict,
+                    vertical_margin_kn: m.vertical_margin_kn,
+                    horizontal_margin_kn: m.horizontal_margin_kn,
+                    mobile_over_range: match (low, high) {
+                        (Some(l), Some(h)) => Some(l.verdict == Verdict::Mobile && h.verdict == Verdict::Mobile),
+                        _ => None,
+                    },
+                    low,
+                    high,
+                    needed,
+                    needed_intervals,
+                    window_pitch_deg,
+                    ..station_inputs(p, &inp)
+                });
+            }
+            k = end_run;
+        }
+        Ok(out)
+    }
+
+    /// The rounded inputs' entry for a station the cache was not made for.
+    fn entry_for(&mut self, p: &StationPoint) -> usize {
+        let s = inputs(&self.base, p, true).apply(&self.base);
+        match self.entries.iter().position(|e| e.scenario == s) {
+            Some(e) => e,
+            None => self.add_entry(s),
+        }
     }
 }
 
-/// The needed-strength windows of one scenario computed so far, kept from one call of
-/// [`evaluate_with`] to the next: the app assesses a route in parts, a few per animation frame,
-/// and the windows (one pitch slice per rounded inputs and pitch) are most of the work. A call
-/// with another scenario starts afresh.
-#[derive(Default)]
-pub struct RouteCache {
-    base: Option<Scenario>,
-    windows: Windows,
+/// The grid cell (k, k + 1) that holds strength `x`; `None` off the grid.
+fn cell(grid: &StrengthGrid, x: f64) -> Option<usize> {
+    let n = grid.strengths.len();
+    let top = *grid.strengths.last()?;
+    if n < 2 || !(0.0..=top).contains(&x) {
+        return None;
+    }
+    let k = ((x / top) * (n - 1) as f64).floor() as usize;
+    Some(k.min(n - 2))
 }
 
 /// Evaluate every station (the scenario is validated first, and each station's copy of it).
 pub fn evaluate(base: &Scenario, points: &[StationPoint]) -> Result<Vec<Station>, RouteError> {
-    evaluate_with(&mut RouteCache::default(), base, points)
+    RouteCache::for_route(base, points)?.evaluate(points, 0..points.len())
 }
 
-/// [`evaluate`] on a part of a route, reusing the windows that `cache` holds for `base`: the
-/// parts of a route evaluated in turn give the stations `evaluate` gives for the whole.
-pub fn evaluate_with(
-    cache: &mut RouteCache,
-    base: &Scenario,
-    points: &[StationPoint],
-) -> Result<Vec<Station>, RouteError> {
-    base.validate()
-        .map_err(|e| RouteError::whole(format!("the scenario is not valid: {e}")))?;
-    if cache.base.as_ref() != Some(base) {
-        *cache = RouteCache {
-            base: Some(base.clone()),
-            windows: Windows::default(),
-        };
+/// Every station checked on its own, the way `mobility check` checks a point (no look-up; the
+/// windows as [`evaluate`] gives them): the reference the look-ups are tested against.
+pub fn evaluate_each(base: &Scenario, points: &[StationPoint]) -> Result<Vec<Station>, RouteError> {
+    RouteCache::empty(base)?.evaluate(points, 0..points.len())
+}
+
+/// A station's verdict and margins checked on its own (its pitch and inputs, exactly `check`),
+/// its windows as assessed: what the Route view reads out for a station, so that the readout's
+/// margins are the breakdown's whether or not the assessment looked them up.
+pub fn recheck(base: &Scenario, p: &StationPoint, assessed: &Station) -> Station {
+    let mut cache = match RouteCache::empty(base) {
+        Ok(c) => c,
+        Err(_) => return assessed.clone(),
+    };
+    match cache.evaluate(std::slice::from_ref(p), 0..1) {
+        Ok(mut v) => match v.pop() {
+            Some(st) => Station {
+                needed: assessed.needed,
+                needed_intervals: assessed.needed_intervals.clone(),
+                window_pitch_deg: assessed.window_pitch_deg,
+                ..st
+            },
+            None => assessed.clone(),
+        },
+        Err(_) => assessed.clone(),
     }
-    let windows = &mut cache.windows;
-    let mut out = Vec::with_capacity(points.len());
-    let mut k = 0;
-    while k < points.len() {
-        // A run of stations with the same inputs shares one scenario copy.
-        let inp = inputs(base, &points[k], false);
-        let key = inp.key();
-        let mut end_run = k + 1;
-        while end_run < points.len() && inputs(base, &points[end_run], false).key() == key {
-            end_run += 1;
-        }
-        let s = inp.apply(base);
-        s.validate().map_err(|e| invalid(&points[k], e))?;
-        let mut cached: Option<PitchCase<'_>> = None;
-        for p in &points[k..end_run] {
-            if p.steep {
-                out.push(not_assessed(p, &inp));
-                continue;
-            }
-            let pc = match cached.take() {
-                Some(pc) if pc.pitch_deg.to_bits() == p.pitch_deg.to_bits() => pc,
-                _ => PitchCase::new(&s, p.pitch_deg),
-            };
-            let m: Margins = pc.margins(&SoilState::new(&s, p.strength));
-            let ranged = p.strength_low.is_some() || p.strength_high.is_some();
-            let (low, high) = if ranged {
-                (
-                    Some(end(&pc, &s, p.strength_low.unwrap_or(p.strength))),
-                    Some(end(&pc, &s, p.strength_high.unwrap_or(p.strength))),
-                )
-            } else {
-                (None, None)
-            };
-            let (window_pitch_deg, needed_intervals) = windows.get(base, p);
-            let needed = match (needed_intervals.first(), needed_intervals.last()) {
-                (Some(a), Some(b)) => Some([a[0], b[1]]),
-                _ => None,
-            };
-            out.push(Station {
-                verdict: m.failure.into(),
-                vertical_margin_kn: m.vertical_kn,
-                horizontal_margin_kn: m.horizontal_kn,
-                mobile_over_range: match (low, high) {
-                    (Some(l), Some(h)) => Some(l.verdict == Verdict::Mobile && h.verdict == Verdict::Mobile),
-                    _ => None,
-                },
-                low,
-                high,
-                needed,
-                needed_intervals,
-                window_pitch_deg,
-                ..station_inputs(p, &inp)
-            });
-            cached = Some(pc);
-        }
-        k = end_run;
-    }
-    Ok(out)
 }

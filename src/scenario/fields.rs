@@ -77,11 +77,6 @@ impl FieldSpec {
 
     /// Why `value` is not allowed for this field, or `None` if it is.
     pub fn problem(&self, value: f64) -> Option<String> {
-        let unit = if self.unit == "-" {
-            String::new()
-        } else {
-            format!(" {}", self.unit)
-        };
         if !value.is_finite() {
             return Some(format!(
                 "{} must be a finite number; allowed {}",
@@ -90,6 +85,11 @@ impl FieldSpec {
             ));
         }
         if value < self.min || value > self.max {
+            let unit = if self.unit == "-" {
+                String::new()
+            } else {
+                format!(" {}", self.unit)
+            };
             return Some(format!(
                 "{} = {}{} is out of range; allowed {}",
                 self.label,
