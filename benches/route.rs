@@ -1,11 +1,13 @@
 //! `mobility route` on 100,000 stations: the synthetic example route (20 km) resampled every
 //! 0.2 m, on the granular preset (thesis §8.3; goal under 1 s natively). Also the parts: the
-//! file read, the stations (interpolation and pitch), and the assessment.
+//! file read, the stations (interpolation and pitch), and the assessment. And the look-up
+//! against the station-by-station check (issue 19 item 1), side by side: the example route
+//! (917 stations) and a 10,000-station route (the e2e's), on the example's preset.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use trencher_mobility::presets;
-use trencher_mobility::route::{self, RouteOptions};
+use trencher_mobility::route::{self, verdicts, RouteOptions};
 
 fn bench(c: &mut Criterion) {
     let text = include_bytes!("../assets/example-route.csv");
@@ -35,6 +37,44 @@ fn bench(c: &mut Criterion) {
         })
     });
     g.bench_function("read_only", |b| b.iter(|| route::read(black_box(text)).expect("route")));
+    g.finish();
+
+    let cohesive = presets::find(route::EXAMPLE_PRESET).expect("preset").scenario();
+    let mut sines = String::from("kp_km,depth_m,soil,strength,strength_low,strength_high\n");
+    for i in 0..10_000 {
+        let f = f64::from(i);
+        let depth = 40.0 + 3.0 * (f / 40.0).sin() + 0.5 * (f / 7.0).sin();
+        let granular = (i / 2500) % 2 == 1;
+        let x = if granular {
+            30.0 + 25.0 * (f / 300.0).sin()
+        } else {
+            35.0 + 20.0 * (f / 200.0).sin()
+        };
+        let soil = if granular { "granular" } else { "cohesive" };
+        sines += &format!(
+            "{:.4},{depth:.3},{soil},{x:.1},{:.1},{:.1}\n",
+            f * 0.002,
+            x * 0.8,
+            x * 1.2
+        );
+    }
+    let routes = [
+        ("example_917", r.clone()),
+        ("sines_10000", route::read(sines.as_bytes()).expect("sines")),
+    ];
+    let mut g = c.benchmark_group("route_lookup");
+    g.sample_size(20);
+    for (name, rt) in &routes {
+        let points = rt
+            .stations(cohesive.tracks.track_length_m, &RouteOptions::default())
+            .expect("stations");
+        g.bench_function(format!("{name}/look_up"), |b| {
+            b.iter(|| verdicts::evaluate(&cohesive, black_box(&points)).expect("look-up"))
+        });
+        g.bench_function(format!("{name}/each_station"), |b| {
+            b.iter(|| verdicts::evaluate_each(&cohesive, black_box(&points)).expect("each"))
+        });
+    }
     g.finish();
 }
 

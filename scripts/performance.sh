@@ -90,6 +90,40 @@ if [ "$what" != "--native-only" ]; then
     (cd tests/e2e && npm ci --no-audit --no-fund --silent)
     node tests/e2e/e2e.mjs dist --docs
     node tests/e2e/route.mjs dist --docs
+    python3 - "$doc" <<'PY'
+import json, os, sys, datetime
+doc = sys.argv[1]
+r = json.load(open("target/e2e/route-timings.json"))
+cpu = "unknown CPU"
+for line in open("/proc/cpuinfo"):
+    if line.startswith("model name"):
+        cpu = line.split(":", 1)[1].strip()
+        break
+rows = []
+for label, t in r["timing"].items():
+    met = "within" if t.get("budgetMet") else "**not within**"
+    rows.append(f"| {label} | {t['stations']} | {t['runs']} | {t['assessMsMedian']:.1f} / {t['assessMsP95']:.1f} ms | {t['framesMedian']:.0f} | {t['drawMsMedian']:.1f} ms | {t['changeToDrawnMsMedian']:.1f} / {t['changeToDrawnMsP95']:.1f} ms | {t.get('budgetMs', '?')} ms: {met} |")
+load = open("/proc/loadavg").read().split()[:3]
+out = ["<!-- route:start -->", "## Route view: slider step to drawn route (issue 19 item 1)", "",
+       "Written by `bash scripts/performance.sh` from `node tests/e2e/route.mjs dist --docs` (`target/e2e/route-timings.json`):",
+       "keyboard steps of the grouser-height slider with a route loaded, each waited for until the strip chart is drawn again;",
+       "the assessment is the route model's time over its frames, input → drawn the time from the change to the drawn strip chart",
+       f"(`window.__mobilityRouteTimings`), on {os.cpu_count()} × {cpu}, {r.get('chromium', 'Chromium')}, headless,",
+       f"{datetime.date.today().isoformat()}, load average {' '.join(load)}. Budgets: 16 ms (example route) and 50 ms (10,000 stations).", "",
+       "| Route | Stations | Steps | Assessment median / p95 | Frames | Strip chart draw | Input → drawn, median / p95 | Budget (p95) |",
+       "|---|---:|---:|---:|---:|---:|---:|---|", *rows, "", "<!-- route:end -->"]
+section = "\n".join(out) + "\n"
+text = open(doc).read()
+if "<!-- route:start -->" in text:
+    a = text.index("<!-- route:start -->")
+    b = text.index("<!-- route:end -->") + len("<!-- route:end -->\n")
+    text = text[:a] + section + text[b:]
+else:
+    at = text.index("## Route view: a slider step with a route loaded")
+    text = text[:at] + section + "\n" + text[at:]
+open(doc, "w").write(text)
+print(section)
+PY
     log "the floor build (trunk --features floor: computes and draws nothing) and the app against it, step by step"
     trunk build --release --offline --features floor --dist target/floor-dist
     node scripts/wasm-opt.mjs target/floor-dist

@@ -1,13 +1,13 @@
 //! The envelope chart on a canvas (plotters-canvas), sharp on high-DPI screens and as wide as
 //! its box; hovering names the point, clicking explains it.
 
+use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
 use crate::chart::{self, ChartExtras, Layers, StaticKey};
 use crate::model::shear::SoilState;
 use crate::model::stability::PitchCase;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use std::cell::RefCell;
 
 thread_local! {
@@ -52,7 +52,7 @@ pub fn draw(state: AppState) -> Drawn {
             .is_none_or(|(canvas, k)| canvas != bg_el || *k != key)
     });
     if stale {
-        if let Some(backend) = CanvasBackend::with_canvas_object(bg_el.clone()) {
+        if let Some(backend) = Canvas::with_canvas_object(bg_el.clone()) {
             let root = backend.into_drawing_area();
             if let Err(e) = chart::draw_layers(&root, &env, &extras, Layers::STATIC) {
                 state.notice.set(Some(format!("The chart could not be drawn: {e}")));
@@ -72,7 +72,7 @@ pub fn draw(state: AppState) -> Drawn {
     } else {
         Layers::DYNAMIC
     };
-    if let Some(backend) = CanvasBackend::with_canvas_object(fg_el.clone()) {
+    if let Some(backend) = Canvas::with_canvas_object(fg_el.clone()) {
         let root = backend.into_drawing_area();
         match chart::draw_layers(&root, &env, &extras, layers) {
             Ok(g) => {

@@ -2,12 +2,12 @@
 //! drawn to scale from its breakdown at every frame's work, and the pitch sweep that moves the
 //! point along the pitch axis for demos (Play / Pause, or the keyboard on the side view).
 
+use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
 use crate::chart::{self, front::FrontScene, side::SideScene};
 use crate::scenario::Scenario;
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use std::cell::Cell;
 
 /// Sweep speed [°/s] and range [°].
@@ -56,13 +56,13 @@ fn on_canvas(
     state: AppState,
     canvas: &web_sys::HtmlCanvasElement,
     dpr: f64,
-    f: impl FnOnce(&DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<(), String>,
+    f: impl FnOnce(&DrawingArea<Canvas, plotters::coord::Shift>) -> Result<(), String>,
 ) {
     if !observe::printing(canvas) && observe::css_size(canvas, move || state.schedule(false)).0 == 0 {
         return;
     }
     observe::fit(canvas, dpr, move || state.schedule(false));
-    if let Some(backend) = CanvasBackend::with_canvas_object(canvas.clone()) {
+    if let Some(backend) = Canvas::with_canvas_object(canvas.clone()) {
         let root = backend.into_drawing_area();
         // A drawing error leaves the view as it was; the chart above reports its own errors.
         let _ = f(&root);

@@ -3,6 +3,7 @@
 //! `state` computes and draws at the next animation frame.
 
 mod breakdown;
+mod canvas;
 mod chart_view;
 mod controls;
 mod figures;

@@ -5,14 +5,17 @@
 //! the breakdown, with the station's own soil, roll, current and sensitivity; every input
 //! change reassesses the route; the results go out as CSV and the chart as PNG.
 //!
-//! Speed: one assessment of the example route (917 stations) takes about 20 ms natively and
-//! more in the browser, more than a frame. So the assessment runs in slices of
-//! [`SLICE_BUDGET_MS`] per animation frame (the envelope keeps its own frame), with the latest
-//! scenario: a change during a running assessment waits for it to end and then starts one
-//! with the newest inputs, so states in between are dropped, never queued. The slices share
-//! one [`verdicts::RouteCache`] (the needed-strength windows, most of the work). Each finished
-//! assessment's timing goes on `window.__mobilityRouteTimings`.
+//! Speed: the route model reads most stations off a look-up ([`verdicts::RouteCache`]); the
+//! example route (917 stations) then takes about 5 ms natively and two to three times that in
+//! the browser, 10,000 stations about 25 ms natively. The assessment runs in slices of
+//! [`SLICE_BUDGET_MS`] per animation frame (so a route of 100,000 stations keeps the page
+//! alive), with the latest scenario: a change during a running assessment waits for it to end
+//! and then starts one with the newest inputs, so states in between are dropped, never queued.
+//! The slices share one [`verdicts::RouteCache`] (windows and look-ups); the stations of the
+//! route are kept from step to step while the route, the track length and the direction stay.
+//! Each finished //! assessment's timing goes on `window.__mobilityRouteTimings`.
 
+use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
 use crate::presets;
 use crate::route::chart::{self as strip, station_at, StripExtras, StripGeometry};
@@ -22,7 +25,6 @@ use crate::scenario::{Scenario, SoilKind};
 use js_sys::{Array, Object, Reflect};
 use leptos::prelude::*;
 use plotters::prelude::*;
-use plotters_canvas::CanvasBackend;
 use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 use wasm_bindgen::{JsCast, JsValue};
@@ -406,7 +408,7 @@ pub fn draw(rs: RouteState) {
         scale: dpr,
         marker: rs.hover.get_untracked().or(rs.picked.get_untracked()),
     };
-    if let Some(backend) = CanvasBackend::with_canvas_object(el.clone()) {
+    if let Some(backend) = Canvas::with_canvas_object(el.clone()) {
         let root = backend.into_drawing_area();
         match strip::draw(&root, &a.assessment, &extras) {
             Ok(g) => {
@@ -444,7 +446,7 @@ fn export_png(rs: RouteState, name: &str) -> Result<(), String> {
         .map_err(|e| format!("{e:?}"))?;
     out.set_width((w * PNG_SCALE).round() as u32);
     out.set_height((h * PNG_SCALE).round() as u32);
-    let backend = CanvasBackend::with_canvas_object(out.clone()).ok_or("no 2d context")?;
+    let backend = Canvas::with_canvas_object(out.clone()).ok_or("no 2d context")?;
     let extras = StripExtras {
         scale: PNG_SCALE,
         marker: rs.picked.get_untracked(),

@@ -11,8 +11,9 @@
 //! generated routes); the looked-up margins are within [`margin_tolerance_kn`].
 //!
 //! The needed-strength window is the traced slice (the app envelope's method) at the station's
-//! pitch and roll rounded to 0.1° (and a route-given sensitivity to 0.01, current to 0.01 m/s
-//! and 1°), so that stations share it; it is what the chart shows, the verdict does not use it.
+//! pitch rounded to 0.1° and a route-given roll to 0.5°, sensitivity to 0.1, current to
+//! 0.05 m/s and 5°, so that stations share it; it is what the chart shows, the verdict does not
+//! use it.
 //!
 //! A station on a seabed steeper than the model's pitch range ([`StationPoint::steep`]) is not
 //! run through the model: it is [`Verdict::NotAssessed`], without margins (NaN: `null` in JSON,
@@ -205,24 +206,42 @@ impl Station {
     }
 }
 
+/// `x` to a multiple of `step`; −0 comes out as 0, so that equal values have equal keys.
 fn round_to(x: f64, step: f64) -> f64 {
-    (x / step).round() * step
+    (x / step).round() * step + 0.0
 }
 
-fn inputs(base: &Scenario, p: &StationPoint, rounded: bool) -> Inputs {
-    let r = |x: Option<f64>, step: f64, own: f64| match x {
-        Some(v) if rounded => round_to(v, step),
-        Some(v) => v,
-        None => own,
+/// How a station's own inputs are taken.
+#[derive(Clone, Copy, PartialEq)]
+enum Rounding {
+    /// As the file and its interpolation give them: the station's own check.
+    Exact,
+    /// Sensitivity to 0.01, roll to 0.1°, current to 0.01 m/s and 1°: the look-up's planes.
+    Fine,
+    /// Sensitivity to 0.1, roll to 0.5°, current to 0.05 m/s and 5°: the needed-strength
+    /// windows, which the chart shows and the verdicts do not use.
+    Window,
+}
+
+fn inputs(base: &Scenario, p: &StationPoint, rounding: Rounding) -> Inputs {
+    let steps = match rounding {
+        Rounding::Exact => None,
+        Rounding::Fine => Some([0.01, 0.1, 0.01, 1.0]),
+        Rounding::Window => Some([0.1, 0.5, 0.05, 5.0]),
+    };
+    let r = |x: Option<f64>, k: usize, own: f64| match (x, steps) {
+        (Some(v), Some(st)) => round_to(v, st[k]),
+        (Some(v), None) => v,
+        (None, _) => own,
     };
     let e = &base.environment;
     Inputs {
         soil: p.soil,
         // Rounding never leaves the field's range: its ends are multiples of the steps.
-        sensitivity: r(p.sensitivity, 0.01, base.soil.sensitivity),
-        roll: r(p.roll_deg, 0.1, e.roll_deg),
-        speed: r(p.current_speed_ms, 0.01, e.current_speed_ms),
-        angle: r(p.current_angle_deg, 1.0, e.current_angle_deg),
+        sensitivity: r(p.sensitivity, 0, base.soil.sensitivity),
+        roll: r(p.roll_deg, 1, e.roll_deg),
+        speed: r(p.current_speed_ms, 2, e.current_speed_ms),
+        angle: r(p.current_angle_deg, 3, e.current_angle_deg),
     }
 }
 
@@ -349,7 +368,9 @@ struct KeyEntry {
 /// Where a station of the planned route stands.
 #[derive(Clone, Copy)]
 struct Plan {
+    /// The look-up's inputs (fine rounding) and the window's (coarse).
     entry: usize,
+    window: usize,
     cell: usize,
 }
 
@@ -357,14 +378,15 @@ struct Plan {
 /// [`RouteCache::evaluate`] to the next: the app assesses a route in parts, and the parts share
 /// the windows and the look-ups.
 ///
-/// It is made for one route's stations ([`RouteCache::for_route`]) and holds, per set of
-/// rounded inputs (sensitivity to 0.01, roll to 0.1°, current to 0.01 m/s and 1°):
-/// * the needed-strength windows, one per pitch to 0.1°: the traced slice ([`Method::Traced`],
-///   the method of the app's envelope), traced from the nearest pitch of the same inputs
-///   computed before it (the stations are taken in route order, so the parts and the whole
-///   trace alike);
-/// * a look-up: the check on the strength grid's nodes (every 1 kPa or 1 %) on planes every
-///   [`LOOKUP_PITCH_STEP_DEG`], evaluated as stations need them, where at least
+/// It is made for one route's stations ([`RouteCache::for_route`]) and holds:
+/// * the needed-strength windows, per set of inputs rounded for the window (sensitivity to 0.1,
+///   roll to 0.5°, current to 0.05 m/s and 5°) and pitch to 0.1°: the traced slice
+///   ([`Method::Traced`], the method of the app's envelope), traced from the nearest pitch of
+///   the same inputs computed before it (the stations are taken in route order, so the parts
+///   and the whole trace alike);
+/// * a look-up, per set of inputs rounded finely (sensitivity to 0.01, roll to 0.1°, current to
+///   0.01 m/s and 1°): the check on the strength grid's nodes (every 1 kPa or 1 %) on planes
+///   every [`LOOKUP_PITCH_STEP_DEG`], evaluated at a plane's first use, where at least
 ///   [`LOOKUP_MIN_STATIONS`] stations of the route lie between the same two planes. A
 ///   station's verdict is read off the four nodes around its pitch and strength when all four
 ///   give the same failure, every margin that decides it is at least [`LOOKUP_CLEARANCE_KN`]
@@ -413,13 +435,15 @@ impl RouteCache {
         let mut cell_at: HashMap<(usize, i64), usize> = HashMap::new();
         let mut plan = Vec::with_capacity(points.len());
         let mut last_entry: Option<(Key, usize)> = None;
+        let mut window_of: HashMap<Key, usize> = HashMap::new();
+        let mut last_window: Option<(Key, usize)> = None;
         let mut last_cell: Option<((usize, i64), usize)> = None;
         for p in points {
             if p.steep {
                 plan.push(None);
                 continue;
             }
-            let inp = inputs(base, p, true);
+            let inp = inputs(base, p, Rounding::Fine);
             let key = inp.key();
             // Neighbouring stations mostly share their inputs and cell: no hashing then.
             let entry = match last_entry {
@@ -434,6 +458,20 @@ impl RouteCache {
                 },
             };
             last_entry = Some((key, entry));
+            let wi = inputs(base, p, Rounding::Window);
+            let wkey = wi.key();
+            let window = match last_window {
+                Some((k, w)) if k == wkey => w,
+                _ => match window_of.get(&wkey) {
+                    Some(&w) => w,
+                    None => {
+                        let w = cache.add_entry(wi.apply(base));
+                        window_of.insert(wkey, w);
+                        w
+                    }
+                },
+            };
+            last_window = Some((wkey, window));
             let j = plane_index(p.pitch_deg);
             let mut plane = |j: i64, cache: &mut RouteCache| {
                 *plane_at.entry((entry, j)).or_insert_with(|| cache.add_plane(entry, j))
@@ -454,7 +492,7 @@ impl RouteCache {
             if let Some(c) = cache.cells.get_mut(cell) {
                 c.stations += 1;
             }
-            plan.push(Some(Plan { entry, cell }));
+            plan.push(Some(Plan { entry, window, cell }));
         }
         // The nodes each plane's stations need, so that a plane is evaluated in one go.
         for (p, pl) in points.iter().zip(&plan) {
@@ -681,10 +719,10 @@ impl RouteCache {
         let mut k = 0;
         while k < points.len() {
             // A run of stations with the same inputs shares one scenario copy.
-            let inp = inputs(&base, &points[k], false);
+            let inp = inputs(&base, &points[k], Rounding::Exact);
             let key = inp.key();
             let mut end_run = k + 1;
-            while end_run < points.len() && inputs(&base, &points[end_run], false).key() == key {
+            while end_run < points.len() && inputs(&base, &points[end_run], Rounding::Exact).key() == key {
                 end_run += 1;
             }
             let s = inp.apply(&base);
@@ -733,7 +771,7 @@ impl RouteCache {
                     (None, None)
                 };
                 let entry = match plan {
-                    Some(pl) => pl.entry,
+                    Some(pl) => pl.window,
                     None => self.entry_for(p),
                 };
                 let (window_pitch_deg, needed_intervals) = self.window(entry, p.pitch_deg);
@@ -764,7 +802,7 @@ impl RouteCache {
 
     /// The rounded inputs' entry for a station the cache was not made for.
     fn entry_for(&mut self, p: &StationPoint) -> usize {
-        let s = inputs(&self.base, p, true).apply(&self.base);
+        let s = inputs(&self.base, p, Rounding::Window).apply(&self.base);
         match self.entries.iter().position(|e| e.scenario == s) {
             Some(e) => e,
             None => self.add_entry(s),

@@ -252,9 +252,10 @@ try {
     check('the gap threshold is stated', (await text('#route-summary')).includes('over 60 m (10 track lengths)'));
   }
 
-  // --- A 10,000-station route: reassessment time on slider steps (measured, not asserted) ---
+  // --- The example and a 10,000-station route: slider step to drawn route (issue 19 item 1:
+  // 16 ms and 50 ms at the 95th percentile; measured and reported, not asserted) ---
   const timing = {};
-  async function timeSteps(label, key, n) {
+  async function timeSteps(label, key, n, budget) {
     const start = await timings();
     await page.focus(`#sl-${key}`);
     for (let i = 0; i < n; i += 1) {
@@ -271,11 +272,18 @@ try {
       changeToDrawnMsMedian: pct(f('changeToDrawnMs'), 50), changeToDrawnMsP95: pct(f('changeToDrawnMs'), 95),
     };
     console.log(`     ${label}: ${JSON.stringify(timing[label])}`);
+    // Measured, not asserted (a timed assertion fails on a slow phase of the machine): the
+    // budget's verdict is printed and written to target/e2e/route-timings.json.
+    const p95 = timing[label].changeToDrawnMsP95;
+    timing[label].budgetMs = budget;
+    timing[label].budgetMet = p95 <= budget;
+    console.log(`     ${label}: slider step to drawn route, 95th percentile ${p95?.toFixed(1)} ms: ${p95 <= budget ? 'within' : 'NOT within'} the ${budget} ms budget`);
+    check(`${label}: every slider step was timed`, list.length >= n && f('changeToDrawnMs').length >= n, JSON.stringify(list.slice(-3)));
   }
   t0 = await timings();
   await page.click('#route-example');
   await routeSettled(t0);
-  await timeSteps('example route (917 stations)', 'grouser_height_m', 20);
+  await timeSteps('example route (917 stations)', 'grouser_height_m', 40, 16);
   {
     let csv = 'kp_km,depth_m,soil,strength,strength_low,strength_high\n';
     for (let i = 0; i < 10000; i += 1) {
@@ -289,7 +297,7 @@ try {
     await upload('ten-thousand.csv', csv);
     await routeSettled(t0);
     check('a 10,000-station route is drawn', (await text('#route-name')).includes('10000 rows'));
-    await timeSteps('10,000 stations', 'grouser_height_m', 10);
+    await timeSteps('10,000 stations', 'grouser_height_m', 20, 50);
   }
   fs.writeFileSync(path.join(outDir, 'route-timings.json'), JSON.stringify({ chromium: browser.version(), timing }, null, 2));
 
