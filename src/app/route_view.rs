@@ -13,7 +13,7 @@
 //! and then starts one with the newest inputs, so states in between are dropped, never queued.
 //! The slices share one [`verdicts::RouteCache`] (windows and look-ups); the stations of the
 //! route are kept from step to step while the route, the track length and the direction stay.
-//! Each finished //! assessment's timing goes on `window.__mobilityRouteTimings`.
+//! Each finished assessment's timing goes on `window.__mobilityRouteTimings`.
 
 use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
