@@ -9,6 +9,9 @@ use std::hint::black_box;
 use trencher_mobility::presets;
 use trencher_mobility::route::{self, verdicts, RouteOptions};
 
+#[path = "../tests/support/routes.rs"]
+mod routes;
+
 fn bench(c: &mut Criterion) {
     let text = include_bytes!("../assets/example-route.csv");
     let scenario = presets::granular();
@@ -40,24 +43,7 @@ fn bench(c: &mut Criterion) {
     g.finish();
 
     let cohesive = presets::find(route::EXAMPLE_PRESET).expect("preset").scenario();
-    let mut sines = String::from("kp_km,depth_m,soil,strength,strength_low,strength_high\n");
-    for i in 0..10_000 {
-        let f = f64::from(i);
-        let depth = 40.0 + 3.0 * (f / 40.0).sin() + 0.5 * (f / 7.0).sin();
-        let granular = (i / 2500) % 2 == 1;
-        let x = if granular {
-            30.0 + 25.0 * (f / 300.0).sin()
-        } else {
-            35.0 + 20.0 * (f / 200.0).sin()
-        };
-        let soil = if granular { "granular" } else { "cohesive" };
-        sines += &format!(
-            "{:.4},{depth:.3},{soil},{x:.1},{:.1},{:.1}\n",
-            f * 0.002,
-            x * 0.8,
-            x * 1.2
-        );
-    }
+    let sines = routes::sines_csv();
     let routes = [
         ("example_917", r.clone()),
         ("sines_10000", route::read(sines.as_bytes()).expect("sines")),

@@ -40,14 +40,9 @@ for bench in glob.glob("target/criterion/**/new/benchmark.json", recursive=True)
     rows.setdefault(group, []).append((name, med["point_estimate"], med["confidence_interval"]["lower_bound"], med["confidence_interval"]["upper_bound"], os.path.getmtime(bench)))
 def ms(ns):
     return f"{ns / 1e6:.3f} ms" if ns < 1e9 else f"{ns / 1e9:.2f} s"
-cpu = "unknown CPU"
-try:
-    for line in open("/proc/cpuinfo"):
-        if line.startswith("model name"):
-            cpu = line.split(":", 1)[1].strip()
-            break
-except OSError:
-    pass
+sys.path.insert(0, "scripts")
+from doc_section import cpu, write_section
+cpu = cpu()
 rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
 out = ["<!-- native:start -->", "## Native: criterion", "",
        f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` and `--bench route` (criterion's median and its",
@@ -69,16 +64,7 @@ for group in sorted(rows):
         out.append(f"| {name or group} | {ms(m)} | {ms(lo)} – {ms(hi)} | {m / fastest:.2f}× |")
     out.append("")
 out.append("<!-- native:end -->")
-section = "\n".join(out) + "\n"
-text = open(doc).read()
-if "<!-- native:start -->" in text:
-    a = text.index("<!-- native:start -->")
-    b = text.index("<!-- native:end -->") + len("<!-- native:end -->\n")
-    text = text[:a] + section + text[b:]
-else:
-    text = text.rstrip() + "\n\n" + section
-open(doc, "w").write(text)
-print(section)
+write_section(doc, "native", "\n".join(out) + "\n")
 PY
 fi
 
@@ -94,11 +80,9 @@ if [ "$what" != "--native-only" ]; then
 import json, os, sys, datetime
 doc = sys.argv[1]
 r = json.load(open("target/e2e/route-timings.json"))
-cpu = "unknown CPU"
-for line in open("/proc/cpuinfo"):
-    if line.startswith("model name"):
-        cpu = line.split(":", 1)[1].strip()
-        break
+sys.path.insert(0, "scripts")
+from doc_section import cpu, write_section
+cpu = cpu()
 rows = []
 for label, t in r["timing"].items():
     met = "within" if t.get("budgetMet") else "**not within**"
@@ -112,17 +96,7 @@ out = ["<!-- route:start -->", "## Route view: slider step to drawn route (issue
        f"{datetime.date.today().isoformat()}, load average {' '.join(load)}. Budgets: 16 ms (example route) and 50 ms (10,000 stations).", "",
        "| Route | Stations | Steps | Assessment median / p95 | Frames | Strip chart draw | Input → drawn, median / p95 | Budget (p95) |",
        "|---|---:|---:|---:|---:|---:|---:|---|", *rows, "", "<!-- route:end -->"]
-section = "\n".join(out) + "\n"
-text = open(doc).read()
-if "<!-- route:start -->" in text:
-    a = text.index("<!-- route:start -->")
-    b = text.index("<!-- route:end -->") + len("<!-- route:end -->\n")
-    text = text[:a] + section + text[b:]
-else:
-    at = text.index("## Route view: a slider step with a route loaded")
-    text = text[:at] + section + "\n" + text[at:]
-open(doc, "w").write(text)
-print(section)
+write_section(doc, "route", "\n".join(out) + "\n", before="## The route look-up against the build before it")
 PY
     log "the floor build (trunk --features floor: computes and draws nothing) and the app against it, step by step"
     trunk build --release --offline --features floor --dist target/floor-dist
@@ -132,11 +106,9 @@ PY
 import json, os, sys, datetime, subprocess
 doc = sys.argv[1]
 r = json.load(open("target/e2e/compare.json"))
-cpu = "unknown CPU"
-for line in open("/proc/cpuinfo"):
-    if line.startswith("model name"):
-        cpu = line.split(":", 1)[1].strip()
-        break
+sys.path.insert(0, "scripts")
+from doc_section import cpu, write_section
+cpu = cpu()
 chromium = subprocess.run(["/usr/bin/chromium", "--version"], capture_output=True, text=True).stdout.strip()
 rows = []
 for name in ("base", "asymmetric"):
@@ -156,16 +128,7 @@ out = ["<!-- floor:start -->", "## The app's share over a do-nothing floor (issu
        "input to drawn is the app's own (the key press to the drawn chart and views).", "",
        "| Case | App − floor, median | App − floor, 95th percentile | App input → drawn, median / p95 |",
        "|---|---:|---:|---:|", *rows, "", "<!-- floor:end -->"]
-section = "\n".join(out) + "\n"
-text = open(doc).read()
-if "<!-- floor:start -->" in text:
-    a = text.index("<!-- floor:start -->")
-    b = text.index("<!-- floor:end -->") + len("<!-- floor:end -->\n")
-    text = text[:a] + section + text[b:]
-else:
-    text = text.rstrip() + "\n\n" + section
-open(doc, "w").write(text)
-print(section)
+write_section(doc, "floor", "\n".join(out) + "\n")
 PY
 fi
 log "done: git diff $doc docs/screenshot.png docs/screenshot-route.png"

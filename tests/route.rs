@@ -7,6 +7,9 @@ use std::process::{Command, Output};
 use trencher_mobility::presets;
 use trencher_mobility::route::{self, Direction, RouteOptions, Verdict};
 
+#[path = "support/routes.rs"]
+mod routes;
+
 fn mobility(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_mobility"))
         .args(args)
@@ -981,24 +984,7 @@ fn the_look_up_gives_the_station_by_station_verdicts() {
     // Generated routes: a seabed of two sines, soils in blocks, strengths with a ±20 % range
     // (the e2e's 10,000-station route); and a random walk of depth, soil, strength, roll and
     // current from a fixed seed.
-    let mut sines = String::from("kp_km,depth_m,soil,strength,strength_low,strength_high\n");
-    for i in 0..10_000 {
-        let f = f64::from(i);
-        let depth = 40.0 + 3.0 * (f / 40.0).sin() + 0.5 * (f / 7.0).sin();
-        let granular = (i / 2500) % 2 == 1;
-        let x = if granular {
-            30.0 + 25.0 * (f / 300.0).sin()
-        } else {
-            35.0 + 20.0 * (f / 200.0).sin()
-        };
-        sines += &format!(
-            "{:.4},{depth:.3},{},{x:.1},{:.1},{:.1}\n",
-            f * 0.002,
-            if granular { "granular" } else { "cohesive" },
-            x * 0.8,
-            x * 1.2
-        );
-    }
+    let sines = routes::sines_csv();
     let mut walk = String::from(
         "kp_km,depth_m,soil,strength,strength_low,strength_high,cross_slope_deg,current_speed_ms,current_angle_deg\n",
     );

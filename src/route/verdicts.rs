@@ -365,6 +365,27 @@ struct KeyEntry {
     slices: BTreeMap<i64, (Vec<[f64; 2]>, GridBoundaries)>,
 }
 
+/// The entries made so far per set of rounded inputs, with the last one asked for: neighbouring
+/// stations mostly share their inputs, and then nothing is hashed.
+#[derive(Default)]
+struct Memo {
+    of: HashMap<Key, usize>,
+    last: Option<(Key, usize)>,
+}
+
+impl Memo {
+    fn get(&mut self, key: Key, make: impl FnOnce() -> usize) -> usize {
+        if let Some((k, e)) = self.last {
+            if k == key {
+                return e;
+            }
+        }
+        let e = *self.of.entry(key).or_insert_with(make);
+        self.last = Some((key, e));
+        e
+    }
+}
+
 /// Where a station of the planned route stands.
 #[derive(Clone, Copy)]
 struct Plan {
@@ -430,48 +451,22 @@ impl RouteCache {
     /// give the stations the whole gives.
     pub fn for_route(base: &Scenario, points: &[StationPoint]) -> Result<RouteCache, RouteError> {
         let mut cache = RouteCache::empty(base)?;
-        let mut entry_of: HashMap<Key, usize> = HashMap::new();
         let mut plane_at: HashMap<(usize, i64), usize> = HashMap::new();
         let mut cell_at: HashMap<(usize, i64), usize> = HashMap::new();
         let mut plan = Vec::with_capacity(points.len());
-        let mut last_entry: Option<(Key, usize)> = None;
-        let mut window_of: HashMap<Key, usize> = HashMap::new();
-        let mut last_window: Option<(Key, usize)> = None;
+        let (mut entries, mut windows) = (Memo::default(), Memo::default());
         let mut last_cell: Option<((usize, i64), usize)> = None;
         for p in points {
             if p.steep {
                 plan.push(None);
                 continue;
             }
-            let inp = inputs(base, p, Rounding::Fine);
-            let key = inp.key();
-            // Neighbouring stations mostly share their inputs and cell: no hashing then.
-            let entry = match last_entry {
-                Some((k, e)) if k == key => e,
-                _ => match entry_of.get(&key) {
-                    Some(&e) => e,
-                    None => {
-                        let e = cache.add_entry(inp.apply(base));
-                        entry_of.insert(key, e);
-                        e
-                    }
-                },
+            let entry_in = |r: Rounding, memo: &mut Memo, cache: &mut RouteCache| {
+                let inp = inputs(base, p, r);
+                memo.get(inp.key(), || cache.add_entry(inp.apply(base)))
             };
-            last_entry = Some((key, entry));
-            let wi = inputs(base, p, Rounding::Window);
-            let wkey = wi.key();
-            let window = match last_window {
-                Some((k, w)) if k == wkey => w,
-                _ => match window_of.get(&wkey) {
-                    Some(&w) => w,
-                    None => {
-                        let w = cache.add_entry(wi.apply(base));
-                        window_of.insert(wkey, w);
-                        w
-                    }
-                },
-            };
-            last_window = Some((wkey, window));
+            let entry = entry_in(Rounding::Fine, &mut entries, &mut cache);
+            let window = entry_in(Rounding::Window, &mut windows, &mut cache);
             let j = plane_index(p.pitch_deg);
             let mut plane = |j: i64, cache: &mut RouteCache| {
                 *plane_at.entry((entry, j)).or_insert_with(|| cache.add_plane(entry, j))

@@ -76,3 +76,18 @@ export const drawnThenFrame = (k) => new Promise((resolve, reject) => {
   };
   poll();
 });
+
+// The e2e's 10,000-station route (route.mjs, route-compare.mjs; the same one as
+// tests/support/routes.rs): a seabed of two sines, clay and sand in blocks of 2,500 stations,
+// strengths with a ±20 % range.
+export function tenThousandRoute() {
+  let csv = 'kp_km,depth_m,soil,strength,strength_low,strength_high\n';
+  for (let i = 0; i < 10000; i += 1) {
+    const kp = (i * 0.002).toFixed(4);
+    const depth = (40 + 3 * Math.sin(i / 40) + 0.5 * Math.sin(i / 7)).toFixed(3);
+    const soil = Math.floor(i / 2500) % 2 ? 'granular' : 'cohesive';
+    const x = soil === 'granular' ? 30 + 25 * Math.sin(i / 300) : 35 + 20 * Math.sin(i / 200);
+    csv += `${kp},${depth},${soil},${x.toFixed(1)},${(x * 0.8).toFixed(1)},${(x * 1.2).toFixed(1)}\n`;
+  }
+  return csv;
+}

@@ -14,7 +14,7 @@
 // Usage: node tests/e2e/route.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default;
 // --docs, from scripts/performance.sh, also writes docs/screenshot-route.png)
 
-import { tally, serve, launch } from './harness.mjs';
+import { tally, serve, launch, tenThousandRoute } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
@@ -285,14 +285,7 @@ try {
   await routeSettled(t0);
   await timeSteps('example route (917 stations)', 'grouser_height_m', 40, 16);
   {
-    let csv = 'kp_km,depth_m,soil,strength,strength_low,strength_high\n';
-    for (let i = 0; i < 10000; i += 1) {
-      const kp = (i * 0.002).toFixed(4);
-      const depth = (40 + 3 * Math.sin(i / 40) + 0.5 * Math.sin(i / 7)).toFixed(3);
-      const soil = Math.floor(i / 2500) % 2 ? 'granular' : 'cohesive';
-      const x = soil === 'granular' ? 30 + 25 * Math.sin(i / 300) : 35 + 20 * Math.sin(i / 200);
-      csv += `${kp},${depth},${soil},${x.toFixed(1)},${(x * 0.8).toFixed(1)},${(x * 1.2).toFixed(1)}\n`;
-    }
+    const csv = tenThousandRoute();
     t0 = await timings();
     await upload('ten-thousand.csv', csv);
     await routeSettled(t0);
