@@ -1,4 +1,4 @@
-"""What scripts/performance.sh's writers share: the machine's CPU name and the replacement of a
+"""What scripts/performance.sh's writers share: the machine's CPU name and load, and the replacement of a
 generated section (between `<!-- NAME:start -->` and `<!-- NAME:end -->`) in a document."""
 
 
@@ -11,6 +11,11 @@ def cpu():
     except OSError:
         pass
     return "unknown CPU"
+
+
+def load_average():
+    """The 1, 5 and 15 minute load averages, as /proc/loadavg gives them."""
+    return open("/proc/loadavg").read().split()[:3]
 
 
 def write_section(doc, name, section, before=None):

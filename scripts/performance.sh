@@ -81,13 +81,13 @@ import json, os, sys, datetime
 doc = sys.argv[1]
 r = json.load(open("target/e2e/route-timings.json"))
 sys.path.insert(0, "scripts")
-from doc_section import cpu, write_section
+from doc_section import cpu, load_average, write_section
 cpu = cpu()
 rows = []
 for label, t in r["timing"].items():
     met = "within" if t.get("budgetMet") else "**not within**"
     rows.append(f"| {label} | {t['stations']} | {t['runs']} | {t['assessMsMedian']:.1f} / {t['assessMsP95']:.1f} ms | {t['framesMedian']:.0f} | {t['drawMsMedian']:.1f} ms | {t['changeToDrawnMsMedian']:.1f} / {t['changeToDrawnMsP95']:.1f} ms | {t.get('budgetMs', '?')} ms: {met} |")
-load = open("/proc/loadavg").read().split()[:3]
+load = load_average()
 out = ["<!-- route:start -->", "## Route view: slider step to drawn route (issue 19 item 1)", "",
        "Written by `bash scripts/performance.sh` from `node tests/e2e/route.mjs dist --docs` (`target/e2e/route-timings.json`):",
        "keyboard steps of the grouser-height slider with a route loaded, each waited for until the strip chart is drawn again;",
@@ -107,7 +107,7 @@ import json, os, sys, datetime, subprocess
 doc = sys.argv[1]
 r = json.load(open("target/e2e/compare.json"))
 sys.path.insert(0, "scripts")
-from doc_section import cpu, write_section
+from doc_section import cpu, load_average, write_section
 cpu = cpu()
 chromium = subprocess.run(["/usr/bin/chromium", "--version"], capture_output=True, text=True).stdout.strip()
 rows = []
@@ -118,7 +118,7 @@ for name in ("base", "asymmetric"):
     d, t = p["busy_difference_ms"], p["a_input_to_drawn_ms"]
     verdict = "met" if d["p95"] <= 8.0 else "**not met**"
     rows.append(f"| {name} | {d['median']:.1f} ms | {d['p95']:.1f} ms ({verdict}, budget 8 ms) | {t['median']:.1f} / {t['p95']:.1f} ms |")
-load = open("/proc/loadavg").read().split()[:3]
+load = load_average()
 out = ["<!-- floor:start -->", "## The app's share over a do-nothing floor (issue 19 item 3)", "",
        "Written by `bash scripts/performance.sh`: the release app and the floor build (`trunk build --features floor`:",
        "the same page, a slider step changes its input and its number box, the frame loop runs, nothing is",

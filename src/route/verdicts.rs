@@ -224,13 +224,14 @@ enum Rounding {
 }
 
 fn inputs(base: &Scenario, p: &StationPoint, rounding: Rounding) -> Inputs {
-    let steps = match rounding {
-        Rounding::Exact => None,
-        Rounding::Fine => Some([0.01, 0.1, 0.01, 1.0]),
-        Rounding::Window => Some([0.1, 0.5, 0.05, 5.0]),
+    // [sensitivity, roll °, current m/s, current angle °]
+    let [sensitivity, roll, speed, angle] = match rounding {
+        Rounding::Exact => [None; 4],
+        Rounding::Fine => [Some(0.01), Some(0.1), Some(0.01), Some(1.0)],
+        Rounding::Window => [Some(0.1), Some(0.5), Some(0.05), Some(5.0)],
     };
-    let r = |x: Option<f64>, k: usize, own: f64| match (x, steps) {
-        (Some(v), Some(st)) => round_to(v, st[k]),
+    let r = |x: Option<f64>, step: Option<f64>, own: f64| match (x, step) {
+        (Some(v), Some(step)) => round_to(v, step),
         (Some(v), None) => v,
         (None, _) => own,
     };
@@ -238,10 +239,10 @@ fn inputs(base: &Scenario, p: &StationPoint, rounding: Rounding) -> Inputs {
     Inputs {
         soil: p.soil,
         // Rounding never leaves the field's range: its ends are multiples of the steps.
-        sensitivity: r(p.sensitivity, 0, base.soil.sensitivity),
-        roll: r(p.roll_deg, 1, e.roll_deg),
-        speed: r(p.current_speed_ms, 2, e.current_speed_ms),
-        angle: r(p.current_angle_deg, 3, e.current_angle_deg),
+        sensitivity: r(p.sensitivity, sensitivity, base.soil.sensitivity),
+        roll: r(p.roll_deg, roll, e.roll_deg),
+        speed: r(p.current_speed_ms, speed, e.current_speed_ms),
+        angle: r(p.current_angle_deg, angle, e.current_angle_deg),
     }
 }
 
@@ -537,11 +538,6 @@ impl RouteCache {
         })
     }
 
-    /// The scenario the cache assesses with.
-    pub fn scenario(&self) -> &Scenario {
-        &self.base
-    }
-
     /// A set of rounded inputs: its grid is shared with every set of the same soil inputs.
     fn add_entry(&mut self, s: Scenario) -> usize {
         let gk: GridKey = (s.soil.kind as u8, s.soil.sensitivity.to_bits());
@@ -711,43 +707,31 @@ impl RouteCache {
         let points = points.get(range).unwrap_or(&[]);
         let base = self.base.clone();
         let mut out = Vec::with_capacity(points.len());
-        let mut k = 0;
-        while k < points.len() {
-            // A run of stations with the same inputs shares one scenario copy.
-            let inp = inputs(&base, &points[k], Rounding::Exact);
-            let key = inp.key();
-            let mut end_run = k + 1;
-            while end_run < points.len() && inputs(&base, &points[end_run], Rounding::Exact).key() == key {
-                end_run += 1;
-            }
+        let exact = |p: &StationPoint| inputs(&base, p, Rounding::Exact).key();
+        // A run of stations with the same inputs shares one scenario copy.
+        for run in points.chunk_by(|a, b| exact(a) == exact(b)) {
+            let Some(first) = run.first() else { continue };
+            let inp = inputs(&base, first, Rounding::Exact);
             let s = inp.apply(&base);
-            s.validate().map_err(|e| invalid(&points[k], e))?;
+            s.validate().map_err(|e| invalid(first, e))?;
             let mut cached: Option<PitchCase<'_>> = None;
-            for (i, p) in points.iter().enumerate().take(end_run).skip(k) {
+            for p in run {
+                // One station out per station in: its index in the route.
+                let plan = self.plan.get(offset + out.len()).copied().flatten();
                 if p.steep {
                     out.push(not_assessed(p, &inp));
                     continue;
                 }
-                let plan = self.plan.get(offset + i).copied().flatten();
-                let ranged = p.strength_low.is_some() || p.strength_high.is_some();
-                let wanted = [
-                    p.strength,
-                    p.strength_low.unwrap_or(p.strength),
-                    p.strength_high.unwrap_or(p.strength),
-                ];
                 let lookup = plan.filter(|pl| {
                     self.cells
                         .get(pl.cell)
                         .is_some_and(|c| c.stations >= LOOKUP_MIN_STATIONS)
                 });
-                if let Some(pl) = lookup {
-                    if let Some(c) = self.cells.get(pl.cell) {
-                        let planes = c.planes;
-                        self.prepare(planes[0]);
-                        self.prepare(planes[1]);
-                    }
+                if let Some(planes) = lookup.and_then(|pl| self.cells.get(pl.cell)).map(|c| c.planes) {
+                    self.prepare(planes[0]);
+                    self.prepare(planes[1]);
                 }
-                let mut own = |x: f64| -> EndResult {
+                let (m, low, high) = checks(p, |x| {
                     if let Some(r) = lookup.and_then(|pl| self.look_up(pl.cell, p.pitch_deg, x)) {
                         return r;
                     }
@@ -758,39 +742,14 @@ impl RouteCache {
                     let r = end(&pc, &s, x);
                     cached = Some(pc);
                     r
-                };
-                let m = own(p.strength);
-                let (low, high) = if ranged {
-                    (Some(own(wanted[1])), Some(own(wanted[2])))
-                } else {
-                    (None, None)
-                };
+                });
                 let entry = match plan {
                     Some(pl) => pl.window,
                     None => self.entry_for(p),
                 };
-                let (window_pitch_deg, needed_intervals) = self.window(entry, p.pitch_deg);
-                let needed = match (needed_intervals.first(), needed_intervals.last()) {
-                    (Some(a), Some(b)) => Some([a[0], b[1]]),
-                    _ => None,
-                };
-                out.push(Station {
-                    verdict: m.verdict,
-                    vertical_margin_kn: m.vertical_margin_kn,
-                    horizontal_margin_kn: m.horizontal_margin_kn,
-                    mobile_over_range: match (low, high) {
-                        (Some(l), Some(h)) => Some(l.verdict == Verdict::Mobile && h.verdict == Verdict::Mobile),
-                        _ => None,
-                    },
-                    low,
-                    high,
-                    needed,
-                    needed_intervals,
-                    window_pitch_deg,
-                    ..station_inputs(p, &inp)
-                });
+                let window = self.window(entry, p.pitch_deg);
+                out.push(assessed(p, &inp, m, low, high, window));
             }
-            k = end_run;
         }
         Ok(out)
     }
@@ -827,24 +786,60 @@ pub fn evaluate_each(base: &Scenario, points: &[StationPoint]) -> Result<Vec<Sta
     RouteCache::empty(base)?.evaluate(points, 0..points.len())
 }
 
-/// A station's verdict and margins checked on its own (its pitch and inputs, exactly `check`),
-/// its windows as assessed: what the Route view reads out for a station, so that the readout's
-/// margins are the breakdown's whether or not the assessment looked them up.
-pub fn recheck(base: &Scenario, p: &StationPoint, assessed: &Station) -> Station {
-    let mut cache = match RouteCache::empty(base) {
-        Ok(c) => c,
-        Err(_) => return assessed.clone(),
-    };
-    match cache.evaluate(std::slice::from_ref(p), 0..1) {
-        Ok(mut v) => match v.pop() {
-            Some(st) => Station {
-                needed: assessed.needed,
-                needed_intervals: assessed.needed_intervals.clone(),
-                window_pitch_deg: assessed.window_pitch_deg,
-                ..st
-            },
-            None => assessed.clone(),
-        },
-        Err(_) => assessed.clone(),
+/// The check at a station's strength and, where the file gives a range, at its two ends, by
+/// `at` (the look-up or the station's own check).
+fn checks(p: &StationPoint, mut at: impl FnMut(f64) -> EndResult) -> (EndResult, Option<EndResult>, Option<EndResult>) {
+    let m = at(p.strength);
+    if p.strength_low.is_none() && p.strength_high.is_none() {
+        return (m, None, None);
     }
+    let low = at(p.strength_low.unwrap_or(p.strength));
+    let high = at(p.strength_high.unwrap_or(p.strength));
+    (m, Some(low), Some(high))
+}
+
+/// A station with its checks and its window (the pitch it was computed at, the mobile
+/// intervals there).
+fn assessed(
+    p: &StationPoint,
+    inp: &Inputs,
+    m: EndResult,
+    low: Option<EndResult>,
+    high: Option<EndResult>,
+    (window_pitch_deg, needed_intervals): (f64, Vec<[f64; 2]>),
+) -> Station {
+    let needed = match (needed_intervals.first(), needed_intervals.last()) {
+        (Some(a), Some(b)) => Some([a[0], b[1]]),
+        _ => None,
+    };
+    Station {
+        verdict: m.verdict,
+        vertical_margin_kn: m.vertical_margin_kn,
+        horizontal_margin_kn: m.horizontal_margin_kn,
+        mobile_over_range: match (low, high) {
+            (Some(l), Some(h)) => Some(l.verdict == Verdict::Mobile && h.verdict == Verdict::Mobile),
+            _ => None,
+        },
+        low,
+        high,
+        needed,
+        needed_intervals,
+        window_pitch_deg,
+        ..station_inputs(p, inp)
+    }
+}
+
+/// A station's verdict and margins checked on its own (its pitch and inputs, exactly `check`),
+/// its window as assessed: what the Route view reads out for a station, so that the readout's
+/// margins are the breakdown's whether or not the assessment looked them up.
+pub fn recheck(base: &Scenario, p: &StationPoint, station: &Station) -> Station {
+    let inp = inputs(base, p, Rounding::Exact);
+    let s = inp.apply(base);
+    if p.steep || s.validate().is_err() {
+        return station.clone();
+    }
+    let pc = PitchCase::new(&s, p.pitch_deg);
+    let (m, low, high) = checks(p, |x| end(&pc, &s, x));
+    let window = (station.window_pitch_deg, station.needed_intervals.clone());
+    assessed(p, &inp, m, low, high, window)
 }
