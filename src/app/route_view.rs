@@ -138,7 +138,7 @@ struct Job {
     direction: Direction,
     points: Arc<Vec<StationPoint>>,
     done: Vec<Station>,
-    /// The windows computed so far, kept from slice to slice.
+    /// The windows and look-ups computed so far, kept from slice to slice.
     cache: verdicts::RouteCache,
     started_ms: f64,
     busy_ms: f64,
