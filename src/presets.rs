@@ -16,7 +16,10 @@
 //! `docs/validation.md` gives the residual figure by figure and case by case.
 
 use crate::scenario::fields::{FieldSpec, FIELDS};
-use crate::scenario::{AdhesionModel, Environment, Scenario, Soil, SoilKind, Tool, Tracks, Trencher};
+use crate::scenario::{
+    default_cutting_factor, default_sword_width_m, AdhesionModel, Environment, ForceTable, Scenario, Soil, SoilKind, Tool,
+    ToolForceModel, Tracks, Trencher,
+};
 
 /// Su₁ [kPa] of the adhesion curve (MODEL-NOTES §4: α = 1 up to Su₁), calibrated with the clay
 /// machine by `examples/calibrate.rs` within 0–30 kPa.
@@ -116,6 +119,10 @@ fn clay_machine() -> (Trencher, Tracks, Tool) {
             cutting_vertical_factor: 0.192,
             extra_force_kn: 0.0,
             tool_x_m: -4.98,
+            force_model: ToolForceModel::Constant,
+            sword_width_m: default_sword_width_m(),
+            cutting_factor: default_cutting_factor(),
+            force_table: ForceTable::default(),
         },
     )
 }
@@ -157,6 +164,10 @@ fn sand_machine() -> (Trencher, Tracks, Tool) {
             cutting_vertical_factor: 0.161,
             extra_force_kn: 0.0,
             tool_x_m: -3.834,
+            force_model: ToolForceModel::Constant,
+            sword_width_m: default_sword_width_m(),
+            cutting_factor: default_cutting_factor(),
+            force_table: ForceTable::default(),
         },
     )
 }

@@ -6,11 +6,13 @@
 //! browser's input panel all read. [`Scenario::validate`] reports every bad field at once.
 
 pub mod fields;
+pub mod tool_table;
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
 pub use fields::{FieldSpec, Group, FIELDS};
+pub use tool_table::ForceTable;
 
 /// Which soil model applies (thesis §2.1): cohesive (undrained, Su) or granular (drained, RD).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -104,6 +106,66 @@ impl AdhesionModel {
             AdhesionModel::Api1974 => "API (1974) pile α-method",
         }
     }
+}
+
+/// How the horizontal tool force follows the soil (issue 17 item 1; thesis §8.1, §8.3): the
+/// thesis's case study applies one maximum force everywhere, "the same force … in very loose
+/// granular soil as in firm cohesive soil. In reality, this will not be the case".
+/// Evaluated by [`crate::model::loads::tool_force_kn`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ToolForceModel {
+    /// One force at every strength, [`Tool::cutting_force_kn`]: the thesis's case study, and
+    /// every thesis case's model.
+    #[default]
+    Constant,
+    /// Clay: F_cut,hor = A_trench·N_c·Su (eq. 4.1), A_trench = trench depth × sword width,
+    /// capped at [`Tool::cutting_force_kn`]. Eq. 4.1 does not apply in sand: there the
+    /// table's granular curve gives the force.
+    #[serde(rename = "eq_4_1")]
+    Eq41,
+    /// The [`Tool::force_table`] curve of the scenario's soil, capped at
+    /// [`Tool::cutting_force_kn`].
+    Table,
+}
+
+impl ToolForceModel {
+    /// Every model, in the order a picker lists them.
+    pub const ALL: [ToolForceModel; 3] = [ToolForceModel::Constant, ToolForceModel::Eq41, ToolForceModel::Table];
+
+    /// The name used in JSON and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ToolForceModel::Constant => "constant",
+            ToolForceModel::Eq41 => "eq_4_1",
+            ToolForceModel::Table => "table",
+        }
+    }
+
+    /// The model of that name.
+    pub fn parse(name: &str) -> Option<ToolForceModel> {
+        ToolForceModel::ALL.into_iter().find(|m| m.as_str() == name)
+    }
+
+    /// A short human label.
+    pub fn label(self) -> &'static str {
+        match self {
+            ToolForceModel::Constant => "constant (the thesis's case study)",
+            ToolForceModel::Eq41 => "eq. 4.1: A_trench·N_c·Su (clay)",
+            ToolForceModel::Table => "table: force against strength",
+        }
+    }
+}
+
+/// The default sword width [m] of eq. 4.1's A_trench (a scenario file that predates the
+/// tool-force models gets it): an estimate for a jetting sword, not a thesis value.
+pub fn default_sword_width_m() -> f64 {
+    0.3
+}
+
+/// The default cutting factor N_c [-] of eq. 4.1: the middle of the thesis's 5–10.
+pub fn default_cutting_factor() -> f64 {
+    7.5
 }
 
 /// The default Su₁ of the adhesion curve [kPa]: the clay preset's calibrated value
@@ -246,7 +308,9 @@ pub struct Tool {
     pub active: bool,
     /// Trench depth: the horizontal tool force acts this far below the seabed [m].
     pub trench_depth_m: f64,
-    /// Horizontal cutting force F_cut,hor [kN], acting backwards (eq. 4.1 estimates it).
+    /// Horizontal cutting force F_cut,hor [kN], acting backwards: the force with the
+    /// `constant` model; with `eq_4_1` and `table` the most the tool can take or the machine
+    /// can pull, the cap of the force that follows the soil.
     pub cutting_force_kn: f64,
     /// Vertical cutting factor f_vert [-] (eq. 4.2); > 0 pushes the vehicle up.
     pub cutting_vertical_factor: f64,
@@ -254,6 +318,18 @@ pub struct Tool {
     pub extra_force_kn: f64,
     /// Longitudinal position of the tool, forward of the contact centre [m] (< 0: behind).
     pub tool_x_m: f64,
+    /// How the horizontal force follows the soil (`--set tool_force_model=…`).
+    #[serde(default)]
+    pub force_model: ToolForceModel,
+    /// The sword's width [m]: A_trench = trench depth × sword width in eq. 4.1.
+    #[serde(default = "default_sword_width_m")]
+    pub sword_width_m: f64,
+    /// Cutting factor N_c [-] of eq. 4.1 (5–10, thesis §4.1.3).
+    #[serde(default = "default_cutting_factor")]
+    pub cutting_factor: f64,
+    /// The force against strength per soil, for `table` (and for `eq_4_1` in sand).
+    #[serde(default, skip_serializing_if = "ForceTable::is_empty")]
+    pub force_table: ForceTable,
 }
 
 /// One bad input: which field, what it holds, and what is allowed.
@@ -300,6 +376,8 @@ pub enum SetError {
         value: String,
         expected: String,
     },
+    /// A tool-force table that does not read: every problem with its line and column.
+    BadTable(Vec<String>),
 }
 
 impl fmt::Display for SetError {
@@ -307,11 +385,14 @@ impl fmt::Display for SetError {
         match self {
             SetError::UnknownKey(k) => write!(
                 f,
-                "unknown key `{k}`; known keys: soil, adhesion, flat_track, tool_active, {}",
+                "unknown key `{k}`; known keys: soil, adhesion, flat_track, tool_active, tool_force_model, tool_force_table, {}",
                 FIELDS.iter().map(|s| s.key).collect::<Vec<_>>().join(", ")
             ),
             SetError::BadValue { key, value, expected } => {
                 write!(f, "bad value `{value}` for `{key}`: expected {expected}")
+            }
+            SetError::BadTable(problems) => {
+                write!(f, "tool_force_table: {}", problems.join("; "))
             }
         }
     }
@@ -395,6 +476,22 @@ impl Scenario {
             }
             "flat_track" => self.tracks.flat_track = parse_bool(key, value)?,
             "tool_active" => self.tool.active = parse_bool(key, value)?,
+            "tool_force_model" => {
+                self.tool.force_model =
+                    ToolForceModel::parse(value.trim()).ok_or_else(|| SetError::BadValue {
+                        key: key.into(),
+                        value: value.into(),
+                        expected: "constant, eq_4_1 or table".into(),
+                    })?
+            }
+            // The table as CSV text ([`ForceTable::from_csv`]); empty text removes it.
+            "tool_force_table" => {
+                self.tool.force_table = if value.trim().is_empty() {
+                    ForceTable::default()
+                } else {
+                    ForceTable::from_csv(value).map_err(SetError::BadTable)?
+                }
+            }
             _ => {
                 let spec = fields::find(key).ok_or_else(|| SetError::UnknownKey(key.into()))?;
                 let v: f64 = value.trim().parse().map_err(|_| SetError::BadValue {
@@ -482,9 +579,32 @@ impl Scenario {
             )
             },
         );
+        let kind = s.kind;
+        let tool = &self.tool;
+        let curve_missing = tool.force_table.curve(kind).is_empty();
+        combo(
+            "tool_force_model + tool_force_table",
+            !(tool.force_model == ToolForceModel::Table && curve_missing),
+            &|| {
+                format!(
+                    "the tool force model `table` needs a {} curve in the tool-force table ({} [{}] → horizontal force [kN]); the table has none",
+                    kind.as_str(),
+                    kind.strength_name(),
+                    kind.strength_unit()
+                )
+            },
+        );
+        combo(
+            "tool_force_model + tool_force_table",
+            !(tool.force_model == ToolForceModel::Eq41 && kind == SoilKind::Granular && curve_missing),
+            &|| {
+                "eq. 4.1 (F_cut,hor = A_trench·N_c·Su) does not apply in sand: with `eq_4_1` the sand's force comes from the tool-force table's granular curve (RD [%] → horizontal force [kN]), and the table has none".into()
+            },
+        );
         combo("name", self.name.chars().count() <= 200, &|| {
             "the name may hold at most 200 characters".into()
         });
+        errors.extend(self.tool.force_table.check());
         if errors.is_empty() {
             Ok(())
         } else {

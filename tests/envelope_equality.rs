@@ -6,7 +6,7 @@
 //! feature narrower than W only where it is traced from a neighbouring pitch, so neither is
 //! exact below W. Equal means, on both presets and on generated scenarios (roll, side current,
 //! sensitivity with a residual element, flat track, no current, tool off, granular and
-//! cohesive):
+//! cohesive, and each tool-force model: the constant force, eq. 4.1 and a table):
 //!
 //! * every resolved edge of a mobile interval (the interval and the gap or axis end beside the
 //!   edge both at least W wide) in either envelope has an edge of the same sense in the other
@@ -31,8 +31,9 @@
 use proptest::prelude::*;
 use trencher_mobility::model::envelope::{envelope_grid_scan, traced, Envelope};
 use trencher_mobility::model::shear::SoilState;
-use trencher_mobility::model::stability::{Margins, PitchCase};
-use trencher_mobility::scenario::SoilKind;
+use trencher_mobility::model::at_pitch::AtPitch;
+use trencher_mobility::model::stability::{Margins, Traction};
+use trencher_mobility::scenario::{ForceTable, SoilKind, ToolForceModel};
 use trencher_mobility::{envelope_with, presets, EnvelopeOptions, Scenario};
 
 /// Two edges may differ by the tolerance (each is within half of it of the model's root),
@@ -269,7 +270,7 @@ fn compare(s: &Scenario, o: &EnvelopeOptions) -> Vec<String> {
     let tol = o.tolerance;
     let step = o.strength_step;
     let sub_step = |pitch: f64, lo: f64, hi: f64| {
-        let pc = PitchCase::new(s, pitch);
+        let pc = AtPitch::new(s, pitch, Traction::Summed);
         let (a, b) = (
             ((lo / step).floor() * step).max(0.0),
             ((hi / step).ceil() * step).min(s.strength_max()),
@@ -291,6 +292,28 @@ fn presets_traced_equal_the_grid_scan() {
     for p in presets::all() {
         let d = compare(&p.scenario(), &EnvelopeOptions::default());
         assert!(d.is_empty(), "{}: {d:#?}", p.id);
+    }
+}
+
+/// A tool-force table with a curve for each soil: a force that rises with the strength, past
+/// the presets' caps (160 kN in clay, 500 kN in sand) on the axis.
+fn rising_table() -> ForceTable {
+    ForceTable {
+        cohesive: vec![[0.0, 20.0], [15.0, 60.0], [40.0, 150.0], [80.0, 260.0]],
+        granular: vec![[0.0, 30.0], [30.0, 120.0], [60.0, 350.0], [90.0, 600.0]],
+    }
+}
+
+#[test]
+fn presets_with_a_force_that_follows_the_soil_traced_equal_the_grid_scan() {
+    for p in presets::all() {
+        for model in [ToolForceModel::Eq41, ToolForceModel::Table] {
+            let mut s = p.scenario();
+            s.tool.force_model = model;
+            s.tool.force_table = rising_table();
+            let d = compare(&s, &EnvelopeOptions::default());
+            assert!(d.is_empty(), "{} {}: {d:#?}", p.id, model.as_str());
+        }
     }
 }
 
@@ -347,6 +370,7 @@ struct Variant {
     tool: bool,
     grouser_scale: f64,
     weight_scale: f64,
+    force_model: ToolForceModel,
 }
 
 fn arb_variant() -> impl Strategy<Value = Variant> {
@@ -361,9 +385,10 @@ fn arb_variant() -> impl Strategy<Value = Variant> {
         any::<bool>(),
         0.5f64..=1.5,
         0.7f64..=1.3,
+        prop::sample::select(ToolForceModel::ALL.to_vec()),
     )
         .prop_map(
-            |(granular, roll_deg, current_ms, current_dir_deg, sensitivity, residual_element, flat, tool, gs, ws)| {
+            |(granular, roll_deg, current_ms, current_dir_deg, sensitivity, residual_element, flat, tool, gs, ws, fm)| {
                 Variant {
                     granular,
                     roll_deg,
@@ -375,6 +400,7 @@ fn arb_variant() -> impl Strategy<Value = Variant> {
                     tool,
                     grouser_scale: gs,
                     weight_scale: ws,
+                    force_model: fm,
                 }
             },
         )
@@ -402,6 +428,8 @@ fn scenario_of(v: &Variant) -> Scenario {
     set("submerged_weight_t", &|w| w * v.weight_scale);
     s.tracks.flat_track = v.flat;
     s.tool.active = v.tool;
+    s.tool.force_model = v.force_model;
+    s.tool.force_table = rising_table();
     assert_eq!(s.soil.kind == SoilKind::Granular, v.granular);
     s
 }

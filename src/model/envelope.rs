@@ -25,8 +25,9 @@
 //! the area ratios within a bound computed from the narrow features
 //! (tests/envelope_equality.rs states each rule).
 
+use crate::model::at_pitch::AtPitch;
 use crate::model::shear::SoilState;
-use crate::model::stability::{Failure, PitchCase, Traction};
+use crate::model::stability::{Failure, Traction};
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
 use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
@@ -221,8 +222,8 @@ impl GridBoundaries {
 /// they were not, have the flags `here` gave them. Then tracing them again at this pitch finds
 /// nothing new; otherwise the slice is redone with them as hints (a boundary that appeared at
 /// the next pitch is followed back, where it may be narrower than a coarse cell).
-fn holds_traced(pc: &PitchCase, grid: &StrengthGrid, here: &mut GridBoundaries, next: &GridBoundaries) -> bool {
-    if pc.tipping {
+fn holds_traced(pc: &AtPitch, grid: &StrengthGrid, here: &mut GridBoundaries, next: &GridBoundaries) -> bool {
+    if pc.tips_everywhere() {
         return true;
     }
     let near = |own: &[usize], k: usize| {
@@ -270,7 +271,7 @@ pub fn slice_with(
     hints: &GridBoundaries,
 ) -> (PitchSlice, GridBoundaries) {
     slice_in(
-        &PitchCase::with_traction(s, pitch_deg, traction),
+        &AtPitch::new(s, pitch_deg, traction),
         grid,
         tol,
         method,
@@ -281,7 +282,7 @@ pub fn slice_with(
 
 /// [`slice_with`] on a pitch case already built, with the traced method's cache in `scratch`.
 fn slice_in(
-    pc: &PitchCase,
+    pc: &AtPitch,
     grid: &StrengthGrid,
     tol: f64,
     method: Method,
@@ -289,7 +290,7 @@ fn slice_in(
     scratch: &mut traced::Scratch,
 ) -> (PitchSlice, GridBoundaries) {
     let s = pc.scenario;
-    if pc.tipping {
+    if pc.tips_everywhere() {
         let empty = PitchSlice {
             vertical: vec![],
             horizontal: vec![],
@@ -384,8 +385,8 @@ fn slice_in(
 /// Whether any strength is mobile at `pitch_deg`: a mobile grid point answers at once, else
 /// the full refined slice decides (a narrow interval between grid points still counts).
 fn any_mobile(s: &Scenario, pitch_deg: f64, grid: &StrengthGrid, tol: f64, traction: Traction) -> bool {
-    let pc = PitchCase::with_traction(s, pitch_deg, traction);
-    if pc.tipping {
+    let pc = AtPitch::new(s, pitch_deg, traction);
+    if pc.tips_everywhere() {
         return false;
     }
     let hit = grid.soils.iter().any(|soil| {
@@ -474,15 +475,13 @@ pub fn envelope_by_traction(
     let none = GridBoundaries::default();
     let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
     let mut scratch = traced::Scratch::default();
-    let cases: Vec<PitchCase> = pitch
-        .iter()
-        .map(|&p| PitchCase::with_traction(s, p, traction))
-        .collect();
+    let cases: Vec<AtPitch> = pitch.iter().map(|&p| AtPitch::new(s, p, traction)).collect();
     for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
         let (sl, b) = slice_in(pc, &grid, tol, method, hints, &mut scratch);
         slices.push(sl);
         bounds.push(b);
+        pc.forget();
     }
     if method == Method::Traced {
         // Back again: a boundary that appeared at a pitch is traced to the pitches before it,
@@ -501,6 +500,7 @@ pub fn envelope_by_traction(
             let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints, &mut scratch);
             slices[k] = sl;
             bounds[k] = b;
+            cases[k].forget();
         }
     }
     let len: Vec<f64> = slices.iter().map(|sl| mobile_length(&sl.mobile)).collect();
@@ -557,7 +557,7 @@ pub fn envelope_by_traction(
         Method::GridScan => any_mobile(s, p, &grid, tol, traction),
         Method::Traced => {
             let hints = bounds[k].union(&bounds[j]);
-            let pc = PitchCase::with_traction(s, p, traction);
+            let pc = AtPitch::new(s, p, traction);
             // As the grid scan's `any_mobile`: a mobile grid point answers at once; here first
             // the grid point nearest the middle of each of the neighbouring pitches' mobile
             // intervals (where a shrinking region lasts longest), then the points beside their
@@ -585,7 +585,7 @@ pub fn envelope_by_traction(
                     .chain(&hints.vertical)
                     .flat_map(|&i| [i.saturating_sub(1), i]),
             );
-            let hit = !pc.tipping
+            let hit = !pc.tips_everywhere()
                 && near.filter_map(|i| grid.soils.get(i)).any(|soil| {
                     let m = pc.margins(soil);
                     m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
@@ -685,8 +685,8 @@ pub fn check(
     if !errors.is_empty() {
         return Err(ValidationErrors(errors));
     }
-    let pc = PitchCase::new(s, pitch_deg);
-    Ok(pc.explain(&SoilState::new(s, strength)))
+    let at = AtPitch::new(s, pitch_deg, Traction::Summed);
+    Ok(at.explain(&SoilState::new(s, strength)))
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! Axes (MODEL-NOTES §1): x forward along the track, y to starboard, z up from the seabed.
 //! Pitch > 0 is nose up, roll > 0 puts the starboard track lower.
 
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, SoilKind, ToolForceModel};
 
 /// Gravity [m/s²] for the weight (t → kN).
 pub const G: f64 = 9.81;
@@ -14,6 +14,44 @@ pub const G: f64 = 9.81;
 /// the sword's area A_trench [m²] and a cutting factor N_c of 5–10.
 pub fn cutting_force_estimate_kn(sword_area_m2: f64, cutting_factor: f64, su_kpa: f64) -> f64 {
     sword_area_m2 * cutting_factor * su_kpa
+}
+
+/// The horizontal tool force F_cut,hor [kN] at a soil strength (Su [kPa] or RD [%]) by the
+/// scenario's [`ToolForceModel`] (issue 17 item 1; thesis §8.1, §8.3):
+///
+/// * `constant`: [`Tool::cutting_force_kn`](crate::scenario::Tool::cutting_force_kn) at every
+///   strength (the thesis's case study);
+/// * `eq_4_1`, clay: eq. 4.1, A_trench·N_c·Su with A_trench = trench depth × sword width;
+///   sand, where eq. 4.1 does not apply: the table's granular curve;
+/// * `table`: the table's curve for the soil, linear between points, flat beyond the ends.
+///
+/// Every model but `constant` is capped at `cutting_force_kn`, which keeps its meaning: the
+/// most the tool can take or the machine can pull. A missing curve (refused by validation)
+/// gives the cap. The tool stowed gives 0. Eq. 4.2's vertical force follows as
+/// f_vert·F_cut,hor in [`Loads::with_tool_force`].
+pub fn tool_force_kn(s: &Scenario, strength: f64) -> f64 {
+    let tool = &s.tool;
+    if !tool.active {
+        return 0.0;
+    }
+    let cap = tool.cutting_force_kn;
+    let kind = s.soil.kind;
+    let force = match (tool.force_model, kind) {
+        (ToolForceModel::Constant, _) => return cap,
+        (ToolForceModel::Eq41, SoilKind::Cohesive) => {
+            cutting_force_estimate_kn(tool.trench_depth_m * tool.sword_width_m, tool.cutting_factor, strength)
+        }
+        (ToolForceModel::Eq41, SoilKind::Granular) | (ToolForceModel::Table, _) => {
+            tool.force_table.force_at(kind, strength).unwrap_or(cap)
+        }
+    };
+    force.clamp(0.0, cap.max(0.0))
+}
+
+/// Whether the tool force changes with the soil strength: the tool working with a model other
+/// than `constant`. Where it does, every strength has its own loads.
+pub fn tool_force_follows_soil(s: &Scenario) -> bool {
+    s.tool.active && s.tool.force_model != ToolForceModel::Constant
 }
 
 /// Eq. 4.3/4.4: current drag [kN] along x (positive = pushing backwards, against travel)
@@ -69,12 +107,20 @@ pub struct Loads {
 }
 
 impl Loads {
-    /// Reduce every force to the contact centre (MODEL-NOTES §2).
+    /// The loads with the tool force of the `constant` model, the scenario's
+    /// `cutting_force_kn` (see [`Loads::with_tool_force`]).
+    pub fn new(s: &Scenario, pitch_deg: f64) -> Loads {
+        Loads::with_tool_force(s, pitch_deg, s.tool.cutting_force_kn)
+    }
+
+    /// Reduce every force to the contact centre (MODEL-NOTES §2), with the horizontal tool
+    /// force `tool_force_kn` [kN] (eq. 4.1, or as [`tool_force_kn`] gives it at a strength)
+    /// and the vertical f_vert times it (eq. 4.2); no tool force when the tool is stowed.
     ///
     /// The seabed's normal reaction N at (x_r, y_r) balances the moments of the applied forces
     /// (r × F): x_r = Σ(z·F_x − x·F_z)/N, y_r = −Σ(y·F_z − z·F_y)/N. Traction acts in the
     /// contact plane and adds no moment about x or y.
-    pub fn new(s: &Scenario, pitch_deg: f64) -> Loads {
+    pub fn with_tool_force(s: &Scenario, pitch_deg: f64, tool_force_kn: f64) -> Loads {
         let p = pitch_deg.to_radians();
         let r = s.environment.roll_deg.to_radians();
         let t = &s.trencher;
@@ -89,8 +135,8 @@ impl Loads {
         forces.push(([0.0, 0.0, 0.5 * t.body_height_m], [-cx, cy, 0.0]));
         let (tool_h, tool_v, extra) = if s.tool.active {
             (
-                s.tool.cutting_force_kn,
-                s.tool.cutting_force_kn * s.tool.cutting_vertical_factor,
+                tool_force_kn,
+                tool_force_kn * s.tool.cutting_vertical_factor,
                 s.tool.extra_force_kn,
             )
         } else {

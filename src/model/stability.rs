@@ -203,10 +203,18 @@ impl<'a> PitchCase<'a> {
 
     /// [`PitchCase::new`] with the traction summed as `traction` says.
     pub fn with_traction(s: &'a Scenario, pitch_deg: f64, traction: Traction) -> PitchCase<'a> {
+        PitchCase::with_force(s, pitch_deg, traction, s.tool.cutting_force_kn)
+    }
+
+    /// [`PitchCase::with_traction`] with the horizontal tool force `tool_force_kn` [kN] in place
+    /// of the scenario's constant one: the pitch case at one strength when the tool force
+    /// follows the soil ([`crate::model::loads::tool_force_kn`], issue 17), see
+    /// [`crate::model::at_pitch::AtPitch`].
+    pub fn with_force(s: &'a Scenario, pitch_deg: f64, traction: Traction, tool_force_kn: f64) -> PitchCase<'a> {
         #[cfg(test)]
         counts::bump(&counts::PITCH_CASES);
         let t = &s.tracks;
-        let loads = Loads::new(s, pitch_deg);
+        let loads = Loads::with_tool_force(s, pitch_deg, tool_force_kn);
         let n = element_count(t.track_length_m, t.element_length_m);
         let le = t.track_length_m / n as f64;
         let geometry = ElementGeometry {

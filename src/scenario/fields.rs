@@ -187,7 +187,8 @@ macro_rules! field {
 }
 
 /// Every numeric input, in panel order. The booleans and choices (`soil`, `adhesion`,
-/// `flat_track`, `tool_active`) are handled by [`Scenario::set`] directly.
+/// `flat_track`, `tool_active`, `tool_force_model`) and the tool-force table
+/// (`tool_force_table`) are handled by [`Scenario::set`] directly.
 pub static FIELDS: &[FieldSpec] = &[
     // --- Trencher (§3.3, §3.4) ---
     field!(
@@ -602,8 +603,30 @@ pub static FIELDS: &[FieldSpec] = &[
         0.0,
         5000.0,
         Both,
-        "F_cut,hor (eq. 4.1): part of the force the tracks must deliver (eq. 5.38).",
+        "F_cut,hor: part of the force the tracks must deliver (eq. 5.38); with eq. 4.1 or a table, the most the tool takes.",
         tool.cutting_force_kn
+    ),
+    field!(
+        "sword_width_m",
+        Operation,
+        "Sword width",
+        "m",
+        0.05,
+        3.0,
+        Cohesive,
+        "A_trench = trench depth × sword width in eq. 4.1 (tool force model eq_4_1).",
+        tool.sword_width_m
+    ),
+    field!(
+        "cutting_factor",
+        Operation,
+        "Cutting factor N_c",
+        "-",
+        5.0,
+        10.0,
+        Cohesive,
+        "N_c in F_cut,hor = A_trench·N_c·Su (eq. 4.1, 5–10; tool force model eq_4_1).",
+        tool.cutting_factor
     ),
     field!(
         "cutting_vertical_factor",
