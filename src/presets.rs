@@ -17,8 +17,8 @@
 
 use crate::scenario::fields::{FieldSpec, FIELDS};
 use crate::scenario::{
-    default_cutting_factor, default_sword_width_m, AdhesionModel, Environment, ForceTable, Scenario, Soil, SoilKind, Tool,
-    ToolForceModel, Tracks, Trencher,
+    default_cutting_factor, default_sword_width_m, AdhesionModel, Environment, ForceTable, Scenario, Soil, SoilKind,
+    Tool, ToolForceModel, Tracks, Trencher,
 };
 
 /// Su₁ [kPa] of the adhesion curve (MODEL-NOTES §4: α = 1 up to Su₁), calibrated with the clay

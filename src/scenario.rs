@@ -477,12 +477,11 @@ impl Scenario {
             "flat_track" => self.tracks.flat_track = parse_bool(key, value)?,
             "tool_active" => self.tool.active = parse_bool(key, value)?,
             "tool_force_model" => {
-                self.tool.force_model =
-                    ToolForceModel::parse(value.trim()).ok_or_else(|| SetError::BadValue {
-                        key: key.into(),
-                        value: value.into(),
-                        expected: "constant, eq_4_1 or table".into(),
-                    })?
+                self.tool.force_model = ToolForceModel::parse(value.trim()).ok_or_else(|| SetError::BadValue {
+                    key: key.into(),
+                    value: value.into(),
+                    expected: "constant, eq_4_1 or table".into(),
+                })?
             }
             // The table as CSV text ([`ForceTable::from_csv`]); empty text removes it.
             "tool_force_table" => {

@@ -22,6 +22,10 @@ pub fn to_fragment(s: &Scenario) -> String {
     ser.append_pair("adhesion", s.soil.adhesion.as_str());
     ser.append_pair("flat_track", if s.tracks.flat_track { "true" } else { "false" });
     ser.append_pair("tool_active", if s.tool.active { "true" } else { "false" });
+    ser.append_pair("tool_force_model", s.tool.force_model.as_str());
+    if !s.tool.force_table.is_empty() {
+        ser.append_pair("tool_force_table", &s.tool.force_table.to_csv());
+    }
     for f in FIELDS {
         ser.append_pair(f.key, &format!("{}", (f.get)(s)));
     }
@@ -120,6 +124,13 @@ mod tests {
         s.tracks.flat_track = true;
         let back = from_fragment(&to_fragment(&s)).unwrap();
         assert_eq!(back, s);
+        // The tool-force model and its table travel too (issue 17).
+        s.tool.force_model = crate::scenario::ToolForceModel::Table;
+        s.tool.force_table = crate::scenario::ForceTable {
+            cohesive: vec![[0.0, 1.0 / 3.0]],
+            granular: vec![[10.0, 20.0], [80.5, 400.0]],
+        };
+        assert_eq!(from_fragment(&to_fragment(&s)).unwrap(), s);
         assert_eq!(from_fragment(&format!("#{}", to_fragment(&s))).unwrap(), s);
     }
 

@@ -5,7 +5,7 @@
 
 use crate::presets;
 use crate::scenario::fields::{fmt_num, FIELDS};
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, ToolForceModel};
 use crate::thesis;
 
 /// At most this many changed inputs are listed by name; the rest are counted.
@@ -105,6 +105,16 @@ pub fn changes(s: &Scenario, base: &Scenario) -> Vec<String> {
     }
     if s.tool.active != base.tool.active {
         out.push(format!("tool {}", if s.tool.active { "working" } else { "stowed" }));
+    }
+    if s.tool.force_model != base.tool.force_model {
+        out.push(match s.tool.force_model {
+            ToolForceModel::Constant => "tool force constant".to_string(),
+            ToolForceModel::Eq41 => "tool force by eq. 4.1".to_string(),
+            ToolForceModel::Table => "tool force from a table".to_string(),
+        });
+    }
+    if s.tool.force_table != base.tool.force_table {
+        out.push("tool-force table edited".to_string());
     }
     for f in FIELDS {
         let (v, b) = ((f.get)(s), (f.get)(base));

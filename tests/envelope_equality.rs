@@ -29,9 +29,9 @@
 //! * the needed strengths as the curves, except an end set by an interval narrower than W.
 
 use proptest::prelude::*;
+use trencher_mobility::model::at_pitch::AtPitch;
 use trencher_mobility::model::envelope::{envelope_grid_scan, traced, Envelope};
 use trencher_mobility::model::shear::SoilState;
-use trencher_mobility::model::at_pitch::AtPitch;
 use trencher_mobility::model::stability::{Margins, Traction};
 use trencher_mobility::scenario::{ForceTable, SoilKind, ToolForceModel};
 use trencher_mobility::{envelope_with, presets, EnvelopeOptions, Scenario};
@@ -388,7 +388,19 @@ fn arb_variant() -> impl Strategy<Value = Variant> {
         prop::sample::select(ToolForceModel::ALL.to_vec()),
     )
         .prop_map(
-            |(granular, roll_deg, current_ms, current_dir_deg, sensitivity, residual_element, flat, tool, gs, ws, fm)| {
+            |(
+                granular,
+                roll_deg,
+                current_ms,
+                current_dir_deg,
+                sensitivity,
+                residual_element,
+                flat,
+                tool,
+                gs,
+                ws,
+                fm,
+            )| {
                 Variant {
                     granular,
                     roll_deg,

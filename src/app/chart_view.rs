@@ -4,8 +4,9 @@
 use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
 use crate::chart::{self, ChartExtras, Layers, StaticKey};
+use crate::model::at_pitch::AtPitch;
 use crate::model::shear::SoilState;
-use crate::model::stability::PitchCase;
+use crate::model::stability::Traction;
 use leptos::prelude::*;
 use plotters::prelude::*;
 use std::cell::RefCell;
@@ -110,9 +111,16 @@ pub fn ChartView(state: AppState) -> impl IntoView {
         let text = data_at(state, &ev).and_then(|(p, x)| {
             let s = state.scenario.get_untracked();
             s.validate().ok()?;
-            let m = PitchCase::new(&s, p).margins(&SoilState::new(&s, x));
+            let at = AtPitch::new(&s, p, Traction::Summed);
+            let m = at.margins(&SoilState::new(&s, x));
+            // Where the tool force follows the soil the point's own force is part of the answer.
+            let force = if at.force_follows_soil() {
+                format!(" (tool force {:.1} kN)", at.tool_force_kn(x))
+            } else {
+                String::new()
+            };
             Some(format!(
-                "pitch {p:.1}°, {} {x:.1} {}: {}",
+                "pitch {p:.1}°, {} {x:.1} {}: {}{force}",
                 s.soil.kind.strength_name(),
                 s.soil.kind.strength_unit(),
                 m.failure.text()

@@ -103,6 +103,10 @@ mod cli {
         /// Override one input: KEY=VALUE, in the unit the key names (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// A tool-force table, CSV `soil,strength,horizontal_force_kn` (Su [kPa] or RD [%] →
+        /// kN), for `--set tool_force_model=table` (and `eq_4_1` in sand).
+        #[arg(long, value_name = "FILE.csv")]
+        tool_force_table: Option<PathBuf>,
     }
 
     #[derive(Clone, Copy, ValueEnum)]
@@ -141,6 +145,17 @@ mod cli {
             (None, None) => presets::cohesive(),
         };
         let mut errors = Vec::new();
+        if let Some(path) = &input.tool_force_table {
+            let meta = std::fs::metadata(path).map_err(|e| bad(format!("tool-force table {}: {e}", path.display())))?;
+            if meta.len() > MAX_SCENARIO_BYTES {
+                return Err(bad(format!("tool-force table {} is larger than 1 MiB", path.display())));
+            }
+            let text =
+                std::fs::read_to_string(path).map_err(|e| bad(format!("tool-force table {}: {e}", path.display())))?;
+            if let Err(e) = s.set("tool_force_table", &text) {
+                errors.push(format!("{}: {e}", path.display()));
+            }
+        }
         for kv in &input.set {
             match kv.split_once('=') {
                 Some((k, v)) => {

@@ -10,7 +10,7 @@
 //! the force is capped shares, and builds the others on demand, kept by force until
 //! [`AtPitch::forget`].
 
-use crate::model::loads::{tool_force_kn, tool_force_follows_soil};
+use crate::model::loads::{tool_force_follows_soil, tool_force_kn};
 use crate::model::shear::SoilState;
 use crate::model::stability::{Margins, PitchCase, PointReport, Traction};
 use crate::scenario::Scenario;

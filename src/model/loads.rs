@@ -48,6 +48,49 @@ pub fn tool_force_kn(s: &Scenario, strength: f64) -> f64 {
     force.clamp(0.0, cap.max(0.0))
 }
 
+/// Where the horizontal tool force at `strength` comes from, in words: the breakdown's, the
+/// hover's and `mobility check`'s (`breakdown.loads.tool_force_source`) one description, e.g.
+/// "eq. 4.1: A_trench·N_c·Su = 0.99 m² × 7.5 × 10 kPa" or "table (granular curve at RD 40 %),
+/// capped at the tool's maximum 500 kN".
+pub fn tool_force_source(s: &Scenario, strength: f64) -> String {
+    let tool = &s.tool;
+    if !tool.active {
+        return "tool stowed".into();
+    }
+    let kind = s.soil.kind;
+    let cap = tool.cutting_force_kn;
+    let (name, unit) = (kind.strength_name(), kind.strength_unit());
+    let (text, raw) = match (tool.force_model, kind) {
+        (ToolForceModel::Constant, _) => return "constant".into(),
+        (ToolForceModel::Eq41, SoilKind::Cohesive) => {
+            let area = tool.trench_depth_m * tool.sword_width_m;
+            (
+                format!(
+                    "eq. 4.1: A_trench·N_c·Su = {area:.3} m² × {} × {strength:.1} kPa",
+                    tool.cutting_factor
+                ),
+                cutting_force_estimate_kn(area, tool.cutting_factor, strength),
+            )
+        }
+        (model, _) => {
+            let note = if model == ToolForceModel::Eq41 {
+                "; eq. 4.1 does not apply in sand"
+            } else {
+                ""
+            };
+            (
+                format!("table ({} curve at {name} {strength:.1} {unit}{note})", kind.as_str()),
+                tool.force_table.force_at(kind, strength).unwrap_or(cap),
+            )
+        }
+    };
+    if raw > cap {
+        format!("{text}, capped at the tool's maximum {cap:.1} kN")
+    } else {
+        text
+    }
+}
+
 /// Whether the tool force changes with the soil strength: the tool working with a model other
 /// than `constant`. Where it does, every strength has its own loads.
 pub fn tool_force_follows_soil(s: &Scenario) -> bool {

@@ -629,6 +629,9 @@ pub struct LoadReport {
     pub current_y_kn: f64,
     pub tool_horizontal_kn: f64,
     pub tool_vertical_kn: f64,
+    /// Where the horizontal tool force comes from ([`crate::model::loads::tool_force_source`]):
+    /// "constant", eq. 4.1 with its terms, or the table's curve, and whether it is capped.
+    pub tool_force_source: String,
     pub extra_kn: f64,
     pub external_along_kn: f64,
     pub m_x_knm: f64,
@@ -771,6 +774,7 @@ impl PitchCase<'_> {
                     current_y_kn: l.current_y_kn,
                     tool_horizontal_kn: l.tool_horizontal_kn,
                     tool_vertical_kn: l.tool_vertical_kn,
+                    tool_force_source: crate::model::loads::tool_force_source(self.scenario, soil.strength),
                     extra_kn: l.extra_kn,
                     external_along_kn: l.external_along_kn,
                     m_x_knm: l.m_x_knm,

@@ -1,8 +1,9 @@
 //! The model at each station (thesis §8.3 step four; §5.7, §6.5 for the check itself).
 //!
-//! A station's verdict and margins are those of [`PitchCase::new`]`(scenario, pitch)` and
-//! [`PitchCase::margins`]`(&SoilState::new(scenario, strength))`, the code `mobility check`
-//! runs, on a copy of the scenario with the station's soil, sensitivity, roll and current.
+//! A station's verdict and margins are those of [`AtPitch::new`]`(scenario, pitch, …)` and
+//! [`AtPitch::margins`]`(&SoilState::new(scenario, strength))`, the code `mobility check`
+//! runs, on a copy of the scenario with the station's soil, sensitivity, roll and current
+//! (with a tool force that follows the soil, the force at the station's strength).
 //! Along a long route most stations are read off a look-up instead ([`RouteCache`], issue 19):
 //! the check on the strength grid's nodes on planes of pitch every
 //! [`LOOKUP_PITCH_STEP_DEG`], taken only where the four nodes around the station agree with a
@@ -21,9 +22,11 @@
 
 use super::stations::StationPoint;
 use super::RouteError;
+use crate::model::at_pitch::AtPitch;
 use crate::model::envelope::{slice_with, EnvelopeOptions, GridBoundaries, Method, StrengthGrid};
+use crate::model::loads::tool_force_follows_soil;
 use crate::model::shear::SoilState;
-use crate::model::stability::{Failure, PitchCase, Traction};
+use crate::model::stability::{Failure, Traction};
 use crate::scenario::{Scenario, SoilKind};
 use serde::Serialize;
 use std::collections::{BTreeMap, HashMap};
@@ -246,7 +249,7 @@ fn inputs(base: &Scenario, p: &StationPoint, rounding: Rounding) -> Inputs {
     }
 }
 
-fn end(pc: &PitchCase<'_>, s: &Scenario, x: f64) -> EndResult {
+fn end(pc: &AtPitch<'_>, s: &Scenario, x: f64) -> EndResult {
     let m = pc.margins(&SoilState::new(s, x));
     EndResult {
         strength: x,
@@ -619,9 +622,9 @@ impl RouteCache {
             return;
         };
         let Some(grid) = self.grids.get(entry.grid) else { return };
-        let pc = PitchCase::new(&entry.scenario, pl.pitch_deg);
+        let pc = AtPitch::new(&entry.scenario, pl.pitch_deg, Traction::Summed);
         pl.built = true;
-        pl.tipping = pc.tipping;
+        pl.tipping = pc.tips_everywhere();
         if pl.tipping {
             return;
         }
@@ -655,6 +658,11 @@ impl RouteCache {
             return None;
         }
         let entry = self.entries.get(p0.entry)?;
+        // With a tool force that follows the soil (issue 17) every station is checked on its
+        // own: the look-up's clearances were measured with the constant force only.
+        if tool_force_follows_soil(&entry.scenario) {
+            return None;
+        }
         let grid = self.grids.get(entry.grid)?;
         let k = cell(grid, x)?;
         let node = |pl: &Plane, j: usize| pl.nodes.get(j).copied().flatten();
@@ -714,7 +722,7 @@ impl RouteCache {
             let inp = inputs(&base, first, Rounding::Exact);
             let s = inp.apply(&base);
             s.validate().map_err(|e| invalid(first, e))?;
-            let mut cached: Option<PitchCase<'_>> = None;
+            let mut cached: Option<AtPitch<'_>> = None;
             for p in run {
                 // One station out per station in: its index in the route.
                 let plan = self.plan.get(offset + out.len()).copied().flatten();
@@ -737,7 +745,7 @@ impl RouteCache {
                     }
                     let pc = match cached.take() {
                         Some(pc) if pc.pitch_deg.to_bits() == p.pitch_deg.to_bits() => pc,
-                        _ => PitchCase::new(&s, p.pitch_deg),
+                        _ => AtPitch::new(&s, p.pitch_deg, Traction::Summed),
                     };
                     let r = end(&pc, &s, x);
                     cached = Some(pc);
@@ -838,7 +846,7 @@ pub fn recheck(base: &Scenario, p: &StationPoint, station: &Station) -> Station 
     if p.steep || s.validate().is_err() {
         return station.clone();
     }
-    let pc = PitchCase::new(&s, p.pitch_deg);
+    let pc = AtPitch::new(&s, p.pitch_deg, Traction::Summed);
     let (m, low, high) = checks(p, |x| end(&pc, &s, x));
     let window = (station.window_pitch_deg, station.needed_intervals.clone());
     assessed(p, &inp, m, low, high, window)

@@ -90,17 +90,10 @@ impl ForceTable {
                 "the tool-force table is empty: give a header `{HEADER}` and one point per line"
             )]);
         };
-        let delimiter = [';', '\t']
-            .into_iter()
-            .find(|d| header.contains(*d))
-            .unwrap_or(',');
-        let names: Vec<String> = header
-            .split(delimiter)
-            .map(|c| c.trim().to_ascii_lowercase())
-            .collect();
+        let delimiter = [';', '\t'].into_iter().find(|d| header.contains(*d)).unwrap_or(',');
+        let names: Vec<String> = header.split(delimiter).map(|c| c.trim().to_ascii_lowercase()).collect();
         let col = |name: &str| names.iter().position(|n| n == name);
-        let (Some(soil_col), Some(x_col), Some(f_col)) =
-            (col("soil"), col("strength"), col("horizontal_force_kn"))
+        let (Some(soil_col), Some(x_col), Some(f_col)) = (col("soil"), col("strength"), col("horizontal_force_kn"))
         else {
             return Err(vec![format!(
                 "line {header_line}: the header `{}` must name the columns soil, strength and horizontal_force_kn",
@@ -200,7 +193,9 @@ impl ForceTable {
 fn point_problem(kind: SoilKind, x: f64, f: f64, before: Option<&[f64; 2]>) -> Option<String> {
     let (name, unit, max) = (kind.strength_name(), kind.strength_unit(), kind.strength_max());
     if !(x.is_finite() && (0.0..=max).contains(&x)) {
-        return Some(format!("strength {name} = {x} {unit} is out of range; allowed 0 … {max} {unit}"));
+        return Some(format!(
+            "strength {name} = {x} {unit} is out of range; allowed 0 … {max} {unit}"
+        ));
     }
     if let Some(b) = before {
         if x <= b[0] {
@@ -273,11 +268,23 @@ mod tests {
         let text = "soil,strength,horizontal_force_kn\ncohesive,10,50\ncohesive,10,60\ncohesive,20,-5\nloam,3,4\ngranular,120,1\ncohesive,x,1\n";
         let errors = ForceTable::from_csv(text).unwrap_err();
         let all = errors.join("\n");
-        assert!(all.contains("line 3, column 2: strength Su = 10 kPa does not increase"), "{all}");
-        assert!(all.contains("line 4, column 3: horizontal force -5 kN is out of range; allowed 0 … 5000 kN"), "{all}");
+        assert!(
+            all.contains("line 3, column 2: strength Su = 10 kPa does not increase"),
+            "{all}"
+        );
+        assert!(
+            all.contains("line 4, column 3: horizontal force -5 kN is out of range; allowed 0 … 5000 kN"),
+            "{all}"
+        );
         assert!(all.contains("line 5, column 1 (soil): `loam` is not a soil"), "{all}");
-        assert!(all.contains("line 6, column 2: strength RD = 120 % is out of range; allowed 0 … 100 %"), "{all}");
-        assert!(all.contains("line 7, column 2 (strength): `x` is not a number"), "{all}");
+        assert!(
+            all.contains("line 6, column 2: strength RD = 120 % is out of range; allowed 0 … 100 %"),
+            "{all}"
+        );
+        assert!(
+            all.contains("line 7, column 2 (strength): `x` is not a number"),
+            "{all}"
+        );
         assert_eq!(errors.len(), 5, "{all}");
         assert!(ForceTable::from_csv("").unwrap_err()[0].contains("empty"));
         assert!(ForceTable::from_csv("a,b,c\n").unwrap_err()[0].contains("must name the columns"));
