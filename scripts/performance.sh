@@ -76,6 +76,7 @@ if [ "$what" != "--native-only" ]; then
     (cd tests/e2e && npm ci --no-audit --no-fund --silent)
     node tests/e2e/e2e.mjs dist --docs
     node tests/e2e/route.mjs dist --docs
+    node tests/e2e/tool-force.mjs dist --docs
     python3 - "$doc" <<'PY'
 import json, os, sys, datetime
 doc = sys.argv[1]

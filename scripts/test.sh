@@ -33,3 +33,4 @@ log "end-to-end test in headless Chromium against the release build on 127.0.0.1
 node tests/e2e/e2e.mjs dist
 node tests/e2e/route.mjs dist
 node tests/e2e/offline.mjs dist
+node tests/e2e/tool-force.mjs dist

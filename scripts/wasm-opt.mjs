@@ -4,7 +4,7 @@
 // browser accepts it. Trunk's own wasm-opt step is off (`data-wasm-opt="0"`): it would download
 // a binary.
 //
-// Usage: node scripts/wasm-opt.mjs DIST [LEVEL]   (LEVEL: -Oz by default)
+// Usage: node scripts/wasm-opt.mjs DIST [LEVEL]   (LEVEL: -Oz by default, repeated to convergence)
 import { execFileSync } from 'node:child_process';
 import crypto from 'node:crypto';
 import fs from 'node:fs';
@@ -27,7 +27,9 @@ const before = fs.readFileSync(file);
 const features = ['--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext',
   '--enable-reference-types', '--enable-multivalue', '--enable-mutable-globals'];
 const tmp = `${file}.opt`;
-execFileSync(bin, [level, ...features, file, '-o', tmp], { stdio: 'inherit' });
+// --converge repeats the passes until the file stops shrinking: 3 kB less gzip than one round
+// (431,094 → 428,121 bytes on 2026-12-16), for about a minute and a half more of build time.
+execFileSync(bin, [level, '--converge', ...features, file, '-o', tmp], { stdio: 'inherit' });
 fs.renameSync(tmp, file);
 const after = fs.readFileSync(file);
 const sri = (b) => `sha384-${crypto.createHash('sha384').update(b).digest('base64')}`;

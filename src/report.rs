@@ -1,6 +1,7 @@
 //! Text renderings of an envelope: CSV (the browser's export too) and a readable table.
 
 use crate::model::envelope::{Envelope, Governing};
+use crate::scenario::{Scenario, SoilKind, ToolForceModel};
 use std::fmt::Write;
 
 fn opt(v: Option<f64>) -> String {
@@ -241,6 +242,42 @@ pub fn presets_text() -> String {
     out
 }
 
+/// What the tool-force model on screen does, in words (the app's Tool force box; issue 17).
+pub fn tool_force_note(s: &Scenario) -> String {
+    let t = &s.tool;
+    let cap = t.cutting_force_kn;
+    if !t.active {
+        return "The tool is stowed: no tool forces, whatever the model.".into();
+    }
+    match (t.force_model, s.soil.kind) {
+        (ToolForceModel::Constant, _) => format!(
+            "One force at every strength: {cap:.1} kN (the thesis's case study, §8.1: \"the same force … in very loose granular soil as in firm cohesive soil\")."
+        ),
+        (ToolForceModel::Eq41, SoilKind::Cohesive) => {
+            let per_kpa = t.trench_depth_m * t.sword_width_m * t.cutting_factor;
+            let reach = if per_kpa > 0.0 { cap / per_kpa } else { f64::INFINITY };
+            let capped = if reach <= s.strength_max() {
+                format!("reached at Su = {reach:.1} kPa")
+            } else {
+                "not reached on the chart".to_string()
+            };
+            format!(
+                "Eq. 4.1: F_cut,hor = A_trench·N_c·Su = {:.1} m × {:.2} m × {} × Su = {per_kpa:.3} kN per kPa, capped at the tool's maximum {cap:.1} kN ({capped}).",
+                t.trench_depth_m, t.sword_width_m, t.cutting_factor
+            )
+        }
+        (ToolForceModel::Eq41, SoilKind::Granular) => format!(
+            "Eq. 4.1 does not apply in sand (it scales the clay's undrained strength Su): the force comes from the table's granular curve, capped at {cap:.1} kN."
+        ),
+        (ToolForceModel::Table, k) => format!(
+            "The table's {} curve ({} [{}] → kN), linear between points and flat beyond them, capped at the tool's maximum {cap:.1} kN.",
+            k.as_str(),
+            k.strength_name(),
+            k.strength_unit()
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -278,6 +315,23 @@ mod tests {
         let expect = format!("{:+.1}", b.total_area_ratio_pct - a.total_area_ratio_pct);
         assert_eq!(total.difference.as_deref(), Some(expect.as_str()));
         assert!(figure_rows(&a, None).iter().all(|r| r.baseline.is_none()));
+    }
+
+    #[test]
+    fn the_tool_force_note_says_what_the_model_does() {
+        use crate::scenario::{SoilKind, ToolForceModel};
+        let mut s = crate::presets::cohesive();
+        assert!(tool_force_note(&s).contains("One force at every strength: 160.0 kN"));
+        s.tool.force_model = ToolForceModel::Eq41;
+        let n = tool_force_note(&s);
+        assert!(
+            n.contains("7.425 kN per kPa") && n.contains("reached at Su = 21.6 kPa"),
+            "{n}"
+        );
+        s.soil.kind = SoilKind::Granular;
+        assert!(tool_force_note(&s).contains("does not apply in sand"));
+        s.tool.active = false;
+        assert!(tool_force_note(&s).contains("stowed"));
     }
 
     #[test]

@@ -263,7 +263,7 @@ pub fn FieldPanel(state: AppState) -> impl IntoView {
                             <legend>{g.title()}</legend>
                             {FIELDS
                                 .iter()
-                                .filter(|f| f.group == g)
+                                .filter(|f| f.group == g && !crate::app::tool_force::TOOL_FORCE_KEYS.contains(&f.key))
                                 .map(|f| view! { <NumberInput state=state key=f.key/> })
                                 .collect_view()}
                         </fieldset>

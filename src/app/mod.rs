@@ -17,6 +17,7 @@ mod share_bar;
 mod state;
 mod teach;
 mod thesis_cases;
+pub mod tool_force;
 pub mod trust;
 
 pub use state::AppState;
@@ -94,6 +95,9 @@ pub fn App() -> impl IntoView {
                     <controls::Switches state=state/>
                 </form>
                 <controls::Sliders state=state/>
+                <form class="own-form" on:submit=|ev: web_sys::SubmitEvent| ev.prevent_default()>
+                    <tool_force::ToolForce state=state/>
+                </form>
                 <controls::FieldPanel state=state/>
                 <form class="own-form" on:submit=|ev: web_sys::SubmitEvent| ev.prevent_default()>
                     <thesis_cases::ThesisPicker state=state/>

@@ -1,5 +1,6 @@
 //! "How far to trust it": the validation summary of `mobility validate` (docs/validation.md),
-//! built into the app at compile time and shown in the app itself. The document is read as
+//! built into the app at compile time (up to its case-by-case section, which the app links)
+//! and shown in the app itself. The document is read as
 //! plain Markdown (headings, paragraphs, lists, tables), so it may change freely: the summary
 //! is the document's opening up to its second section, plus each later section's one-line
 //! verdict ("… within the aim"); the whole document follows one click away.
@@ -10,8 +11,55 @@ use crate::model::shear::ADHESION_ZERO_SU_KPA;
 use crate::scenario::AdhesionModel;
 use leptos::prelude::*;
 
-/// docs/validation.md as it was when the app was built.
-pub const VALIDATION_MD: &str = include_str!("../../docs/validation.md");
+/// docs/validation.md as it was when the app was built: the whole document, for the const
+/// evaluation below only (so it is not in the app's binary).
+const FULL_MD: &str = include_str!("../../docs/validation.md");
+
+/// The heading of the document's last section, every case figure by figure: tables of numbers
+/// (41 kB of text, 4.5 kB of the gzipped app) that the app links (`validation.md`, copied
+/// beside the app by index.html and kept offline by the service worker) instead of building in.
+pub const CASES_HEADING: &str = "\n## Every case, figure by figure";
+
+/// Where [`CASES_HEADING`] starts in the document (its length when there is none).
+const fn find(hay: &[u8], needle: &[u8]) -> usize {
+    let mut i = 0;
+    while i + needle.len() <= hay.len() {
+        let mut j = 0;
+        while j < needle.len() && hay[i + j] == needle[j] {
+            j += 1;
+        }
+        if j == needle.len() {
+            return i;
+        }
+        i += 1;
+    }
+    hay.len()
+}
+
+const CUT: usize = find(FULL_MD.as_bytes(), CASES_HEADING.as_bytes());
+
+/// The first `N` bytes of `b`, as an array of their own.
+const fn head<const N: usize>(b: &[u8]) -> [u8; N] {
+    let mut a = [0u8; N];
+    let mut i = 0;
+    while i < N {
+        a[i] = b[i];
+        i += 1;
+    }
+    a
+}
+
+/// The document's bytes before its case-by-case section (a newline precedes the heading, so
+/// the cut falls between characters).
+static HEAD_MD: [u8; CUT] = head::<CUT>(FULL_MD.as_bytes());
+
+/// docs/validation.md as it was when the app was built, up to its case-by-case section.
+pub fn validation_md() -> &'static str {
+    std::str::from_utf8(&HEAD_MD).unwrap_or("")
+}
+
+/// Whether the document has a case-by-case section, which the app links.
+pub const HAS_CASES: bool = CUT < FULL_MD.len();
 
 /// One block of the document.
 #[derive(Clone, Debug, PartialEq)]
@@ -239,7 +287,7 @@ pub fn AdhesionPlot(state: AppState) -> impl IntoView {
 
 #[component]
 pub fn Trust(state: AppState) -> impl IntoView {
-    let blocks = parse(VALIDATION_MD);
+    let blocks = parse(validation_md());
     let short = summary(&blocks);
     view! {
         <section class="trust" id="trust" aria-label="How far to trust it">
@@ -250,6 +298,13 @@ pub fn Trust(state: AppState) -> impl IntoView {
                 <summary>"Every figure beside the thesis's, and why"</summary>
                 // The rest of the document: the summary above is not repeated (issue 16 item 15).
                 {render(rest(&blocks))}
+                {HAS_CASES.then(|| view! {
+                    <p class="validation-cases" id="validation-cases">
+                        "Every case, figure by figure (the thesis's tables beside the model's, case by case): "
+                        <a href="validation.md" target="_blank" rel="noopener">"validation.md"</a>
+                        ", the document this summary comes from, written by "<code>"mobility validate"</code>"."
+                    </p>
+                })}
             </details>
         </section>
     }

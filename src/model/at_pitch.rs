@@ -15,11 +15,11 @@ use crate::model::shear::SoilState;
 use crate::model::stability::{Margins, PitchCase, PointReport, Traction};
 use crate::scenario::Scenario;
 use std::cell::RefCell;
-use std::collections::HashMap;
 
 /// Most pitch cases kept by force before the memo starts again (each holds the element loads
-/// of both tracks, about 2 kB with 30 elements a track).
-const MEMO_LIMIT: usize = 512;
+/// of both tracks, about 2 kB with 30 elements a track). A traced slice evaluates some 20–60
+/// strengths below the cap, so a linear search over the kept forces costs less than one margin.
+const MEMO_LIMIT: usize = 256;
 
 /// Everything at one pitch, for any strength.
 #[derive(Debug)]
@@ -32,8 +32,8 @@ pub struct AtPitch<'a> {
     fixed: PitchCase<'a>,
     /// The force follows the strength ([`tool_force_follows_soil`]).
     follows: bool,
-    /// Pitch cases at other forces, by the force's bits.
-    by_force: RefCell<HashMap<u64, PitchCase<'a>>>,
+    /// Pitch cases at other forces, with the force's bits.
+    by_force: RefCell<Vec<(u64, PitchCase<'a>)>>,
 }
 
 impl<'a> AtPitch<'a> {
@@ -45,7 +45,7 @@ impl<'a> AtPitch<'a> {
             traction,
             fixed: PitchCase::with_traction(s, pitch_deg, traction),
             follows: tool_force_follows_soil(s),
-            by_force: RefCell::new(HashMap::new()),
+            by_force: RefCell::new(Vec::new()),
         }
     }
 
@@ -85,14 +85,18 @@ impl<'a> AtPitch<'a> {
         if force.to_bits() == self.fixed.loads.tool_horizontal_kn.to_bits() {
             return f(&self.fixed);
         }
+        let key = force.to_bits();
         let mut memo = self.by_force.borrow_mut();
+        if let Some((_, pc)) = memo.iter().find(|(k, _)| *k == key) {
+            return f(pc);
+        }
         if memo.len() >= MEMO_LIMIT {
             memo.clear();
         }
-        let pc = memo
-            .entry(force.to_bits())
-            .or_insert_with(|| PitchCase::with_force(self.scenario, self.pitch_deg, self.traction, force));
-        f(pc)
+        let pc = PitchCase::with_force(self.scenario, self.pitch_deg, self.traction, force);
+        let r = f(&pc);
+        memo.push((key, pc));
+        r
     }
 
     /// The pitch case at `strength` on its own (for a breakdown).

@@ -91,6 +91,16 @@ pub fn tool_force_source(s: &Scenario, strength: f64) -> String {
     }
 }
 
+/// Whether the tool-force table gives the force with this scenario's model and soil: `table`,
+/// and `eq_4_1` in sand.
+pub fn tool_force_uses_table(s: &Scenario) -> bool {
+    match s.tool.force_model {
+        ToolForceModel::Constant => false,
+        ToolForceModel::Eq41 => s.soil.kind == SoilKind::Granular,
+        ToolForceModel::Table => true,
+    }
+}
+
 /// Whether the tool force changes with the soil strength: the tool working with a model other
 /// than `constant`. Where it does, every strength has its own loads.
 pub fn tool_force_follows_soil(s: &Scenario) -> bool {

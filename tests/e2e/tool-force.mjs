@@ -1,0 +1,242 @@
+// End-to-end test of the tool-force models (issue 17 item 1) against the release build
+// (dist/), served on 127.0.0.1, in headless Chromium: the model picker changes the chart, the
+// figures, the hover and the explained point's breakdown; in sand eq. 4.1 says it does not
+// apply and the problems box asks for the table's granular curve; the example table is
+// loaded; a bad table is refused with its line and column and the table in use stays; the
+// model and the table travel in the link; the preset brings the constant force back and the
+// chart drawn before. Times a model switch against a slider step, in turn in one run (the
+// app's input-to-drawn and Chrome's main-thread busy time): written under
+// target/e2e/tool-force-timings.json (and with --docs the tool-force section of
+// docs/performance.md), never asserted.
+//
+// Usage: node tests/e2e/tool-force.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
+
+import { tally, serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+import crypto from 'node:crypto';
+import os from 'node:os';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const root = path.resolve(here, '..', '..');
+const args = process.argv.slice(2);
+const writeDocs = args.includes('--docs');
+const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
+const outDir = path.join(root, 'target', 'e2e');
+fs.mkdirSync(outDir, { recursive: true });
+const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'tool-force-e2e-'));
+const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
+
+const t = tally();
+const check = t.check;
+const { server, base } = await serve(dist);
+const browser = await launch(browserPath);
+const consoleErrors = [];
+
+async function open(url) {
+  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
+  page.on('pageerror', (e) => consoleErrors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+  return page;
+}
+const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).length);
+async function settle(page, before) {
+  await page.waitForFunction((n) => (window.__mobilityTimings || []).length > n, before, { timeout: 10000 }).catch(() => {});
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+}
+const hash = (page, id) => page.evaluate((i) => document.getElementById(i).toDataURL(), id)
+  .then((d) => crypto.createHash('sha256').update(d).digest('hex'));
+const text = (page, sel) => page.evaluate((q) => document.querySelector(q)?.innerText ?? '', sel);
+async function pick(page, model) {
+  const n = await frames(page);
+  await page.selectOption('#tool-force-model', model);
+  await settle(page, n);
+}
+async function explain(page, pitch, strength) {
+  await page.fill('#pt-pitch', String(pitch));
+  await page.fill('#pt-strength', String(strength));
+  await page.click('.point-form button[type=submit]');
+  await page.waitForTimeout(150);
+}
+
+try {
+  const page = await open(base);
+  const h0 = await hash(page, 'envelope');
+  const f0 = await text(page, '#figures');
+  check('the tool force starts constant', (await page.inputValue('#tool-force-model')) === 'constant');
+  check('the note says one force at every strength', (await text(page, '#tool-force-note')).includes('One force at every strength: 160.0 kN'));
+  await explain(page, 0, 10);
+  const b0 = await text(page, '.loads-line');
+  const side0 = await hash(page, 'side-view');
+
+  // --- eq. 4.1 changes the chart, the figures, the hover and the point ---
+  await pick(page, 'eq_4_1');
+  const h1 = await hash(page, 'envelope');
+  check('eq. 4.1 redraws the chart', h1 !== h0);
+  check('eq. 4.1 changes the figures', (await text(page, '#figures')) !== f0);
+  const note = await text(page, '#tool-force-note');
+  check('the note gives eq. 4.1 with its terms and cap', note.includes('Eq. 4.1') && note.includes('7.425 kN per kPa') && note.includes('160.0 kN'), note);
+  const chart = await page.evaluate(() => { const r = document.getElementById('envelope').getBoundingClientRect(); return { x: r.left, y: r.top, w: r.width, h: r.height }; });
+  await page.mouse.move(chart.x + chart.w * 0.5, chart.y + chart.h * 0.8);
+  await page.waitForTimeout(100);
+  const hover = await text(page, '.chart .hover');
+  check('the hover gives the point\'s tool force', /tool force \d+(\.\d)? kN/.test(hover), hover);
+  await explain(page, 0, 10);
+  const b1 = await text(page, '.loads-line');
+  check('the breakdown gives the point\'s force and where it comes from', b1.includes('tool 74.2 kN (eq. 4.1: A_trench·N_c·Su = 0.990 m² × 7.5 × 10.0 kPa') || b1.includes('tool 74.3 kN (eq. 4.1: A_trench·N_c·Su = 0.990 m² × 7.5 × 10.0 kPa'), b1.match(/Loads:[^\n]*/)?.[0] ?? b1.slice(0, 300));
+  check('the breakdown changed with the model', b1 !== b0);
+  check('the side view draws the point\'s force', (await hash(page, 'side-view')) !== side0);
+  check('eq. 4.1\'s inputs are live', !(await page.evaluate(() => document.querySelector('.eq41-inputs').classList.contains('inactive'))));
+  {
+    const n = await frames(page);
+    await page.fill('#in-cutting_factor', '10');
+    await settle(page, n);
+    check('N_c moves the chart', (await hash(page, 'envelope')) !== h1);
+    const n2 = await frames(page);
+    await page.fill('#in-cutting_factor', '11');
+    await page.waitForTimeout(200);
+    const err = await text(page, '#err-cutting_factor');
+    check('N_c outside 5–10 is refused with its range', err.includes('5 … 10'), err);
+    check('a refused N_c computes nothing', (await frames(page)) === n2);
+    await page.fill('#in-cutting_factor', '7.5');
+    await settle(page, n2);
+  }
+
+  // --- In sand eq. 4.1 does not apply: the table's granular curve ---
+  const hSand0 = await hash(page, 'envelope');
+  await page.click('#soil-granular');
+  await page.waitForTimeout(300);
+  const problems = await text(page, '#problems');
+  check('in sand eq. 4.1 says it does not apply and asks for the table', problems.includes('does not apply in sand') && problems.includes('granular curve'), problems.slice(0, 300));
+  check('the chart keeps the last valid case', (await hash(page, 'envelope')) === hSand0);
+  check('the note says so too', (await text(page, '#tool-force-note')).includes('does not apply in sand'));
+  {
+    const n = await frames(page);
+    await page.click('#tool-force-example');
+    await settle(page, n);
+    check('the example table clears the problem', !(await page.$('#problems')));
+    check('the sand envelope is drawn with the table', (await hash(page, 'envelope')) !== hSand0);
+    const box = await page.inputValue('#tool-force-table');
+    check('the table box shows the table in use', box.startsWith('soil,strength,horizontal_force_kn') && box.includes('granular,70,160'), box.slice(0, 120));
+  }
+
+  // --- A bad table is refused with its line and column; the table in use stays ---
+  {
+    const before = await hash(page, 'envelope');
+    const n = await frames(page);
+    await page.fill('#tool-force-table', 'soil,strength,horizontal_force_kn\ngranular,50,10\ngranular,40,20\ngranular,60,-3\n');
+    await page.click('#tool-force-apply');
+    await page.waitForTimeout(200);
+    const errs = await text(page, '#tool-force-table-errors');
+    check('non-increasing strengths are refused with line and column', errs.includes('line 3, column 2') && errs.includes('must increase'), errs);
+    check('a negative force is refused with its range', errs.includes('line 4, column 3') && errs.includes('0 … 5000 kN'), errs);
+    check('nothing is recomputed and the chart stays', (await frames(page)) === n && (await hash(page, 'envelope')) === before);
+    // Uploaded: a file with a missing soil column.
+    const file = path.join(tmp, 'no-soil.csv');
+    fs.writeFileSync(file, 'strength,horizontal_force_kn\n10,20\n');
+    await page.setInputFiles('#tool-force-file', file);
+    await page.waitForFunction(() => (document.getElementById('tool-force-table-errors')?.innerText || '').includes('must name the columns'), null, { timeout: 5000 }).catch(() => {});
+    check('an uploaded table without a soil column is refused', (await text(page, '#tool-force-table-errors')).includes('must name the columns soil, strength and horizontal_force_kn'));
+    check('the chart still stays', (await hash(page, 'envelope')) === before);
+  }
+
+  // --- The model and the table travel in the link ---
+  {
+    await page.waitForTimeout(400); // the URL is written once the inputs rest
+    const url = page.url();
+    check('the link holds the model and the table', url.includes('tool_force_model=eq_4_1') && url.includes('tool_force_table='), url.slice(0, 200));
+    const before = await hash(page, 'envelope');
+    const p2 = await open(url);
+    check('the link opens with the model', (await p2.inputValue('#tool-force-model')) === 'eq_4_1');
+    check('the link opens with the same chart', (await hash(p2, 'envelope')) === before);
+    await p2.context().close();
+  }
+
+  // --- The preset brings back the constant force and its chart ---
+  {
+    const n = await frames(page);
+    await page.selectOption('#preset', 'cbt2400-cohesive');
+    await settle(page, n);
+    check('the preset is constant again', (await page.inputValue('#tool-force-model')) === 'constant');
+    check('and draws the chart it drew at first', (await hash(page, 'envelope')) === h0);
+  }
+
+  // --- Speed: a model switch beside a slider step, in turn in one run ---
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
+  async function timed(act) {
+    const n = await frames(page);
+    const m0 = await taskMetrics(cdp);
+    await act();
+    await page.evaluate(drawnThenFrame, n);
+    const m1 = await taskMetrics(cdp);
+    const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
+    return x && x.total !== null ? { ...x, busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) } : null;
+  }
+  const switches = [];
+  const steps = [];
+  const models = ['eq_4_1', 'constant'];
+  for (let i = 0; i < 40; i += 1) {
+    const s = await timed(() => page.selectOption('#tool-force-model', models[i % 2]));
+    if (s) switches.push(s);
+    await page.focus('#sl-current_speed_ms');
+    const k = await timed(() => page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight'));
+    if (k) steps.push(k);
+  }
+  check('every switch and step was timed', switches.length >= 36 && steps.length >= 36, `${switches.length}, ${steps.length}`);
+  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+  const stat = (ts, k) => ({ median: q(ts.map((x) => x[k]), 0.5), p95: q(ts.map((x) => x[k]), 0.95) });
+  const ms = (x) => `${x.toFixed(1)} ms`;
+  const cpu = os.cpus();
+  const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
+  const rows = [['Tool model switch (constant ↔ eq. 4.1)', switches], ['Slider step (current speed ± 0.05 m/s)', steps]];
+  const line = ([label, ts]) => `| ${label} | ${ts.length} | ${ms(stat(ts, 'total').median)} | ${ms(stat(ts, 'total').p95)} | ${ms(stat(ts, 'compute').median)} | ${ms(stat(ts, 'busy').median)} | ${ms(stat(ts, 'busy').p95)} |`;
+  const ratio = (k, p) => stat(switches, k)[p] / stat(steps, k)[p];
+  const section = `<!-- tool-force:start -->
+## Browser: switching the tool-force model
+
+Measured by \`node tests/e2e/tool-force.mjs dist --docs\` (run by \`bash scripts/performance.sh\`)
+on the release build in headless Chromium ${browser.version()} (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}:
+a switch of the tool-force model between constant and eq. 4.1 on the cohesive base case and a
+step of the current-speed slider, in turn, 40 of each in one run. Input to drawn is the app's
+own record (from the change or key event to the end of drawing), busy is Chrome's main-thread
+TaskDuration less the test's DevTools commands.
+
+| Update | n | Input to drawn, median | 95th percentile | Compute, median | Busy, median | Busy, 95th percentile |
+|---|---:|---:|---:|---:|---:|---:|
+${rows.map(line).join('\n')}
+
+Switch / step: input to drawn ${ratio('total', 'median').toFixed(2)} at the median and ${ratio('total', 'p95').toFixed(2)} at the 95th
+percentile; compute ${ratio('compute', 'median').toFixed(2)} at the median (half the switches go to eq. 4.1, where each strength
+below the cap has its own loads; the other half back to the constant force).
+<!-- tool-force:end -->
+`;
+  fs.writeFileSync(path.join(outDir, 'tool-force-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, switches, steps }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'tool-force-section.md'), section);
+  if (writeDocs) {
+    const perfFile = path.join(root, 'docs', 'performance.md');
+    let doc = fs.readFileSync(perfFile, 'utf8');
+    doc = doc.includes('<!-- tool-force:start -->')
+      ? doc.replace(/<!-- tool-force:start -->[\s\S]*<!-- tool-force:end -->\n?/, section)
+      : `${doc.trimEnd()}\n\n${section}`;
+    fs.writeFileSync(perfFile, doc);
+  }
+  for (const [label, ts] of rows) {
+    console.log(`${label}: input→drawn median ${ms(stat(ts, 'total').median)}, p95 ${ms(stat(ts, 'total').p95)}; busy median ${ms(stat(ts, 'busy').median)}`);
+  }
+  console.log(`switch / step, input→drawn: ${ratio('total', 'median').toFixed(2)} (median), ${ratio('total', 'p95').toFixed(2)} (p95)`);
+  check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
+} catch (e) {
+  check('end-to-end run completed', false, String(e && e.stack || e));
+} finally {
+  await browser.close();
+  server.close();
+  fs.rmSync(tmp, { recursive: true, force: true });
+}
+
+console.log(`tool-force e2e: ${t.passed} passed, ${t.failed} failed`);
+process.exit(t.failed ? 1 : 0);
