@@ -16,6 +16,9 @@
 //!   `traction_knots` each, the costs that the envelope's evaluation counts multiply
 //!   (`cargo test --release --lib evaluation_counts -- --nocapture` prints the counts).
 //!
+//! * `tool_force/<preset>/…`: the envelope with each tool-force model (`constant`, `eq_4_1`,
+//!   `table` with the example table), side by side.
+//!
 //! After the run the medians and their ratios are written to
 //! `target/criterion/methods-summary.txt` (read from criterion's `estimates.json`).
 
@@ -27,6 +30,7 @@ use std::time::Duration;
 use trencher_mobility::model::envelope::{envelope_by_traction, envelope_grid_scan, Method};
 use trencher_mobility::model::shear::SoilState;
 use trencher_mobility::model::stability::{PitchCase, Traction};
+use trencher_mobility::scenario::{ForceTable, ToolForceModel};
 use trencher_mobility::{presets, EnvelopeOptions, Scenario};
 
 fn envelopes(c: &mut Criterion) {
@@ -168,7 +172,27 @@ fn write_summary() {
     }
 }
 
-criterion_group!(benches, envelopes, methods, parts);
+/// The envelope with each tool-force model, side by side in one run (issue 17): `constant`
+/// (one pitch case per pitch), `eq_4_1` and `table` (the example table,
+/// assets/tool-force-table.csv; a pitch case per strength below the cap).
+fn tool_force(c: &mut Criterion) {
+    let table = ForceTable::from_csv(include_str!("../assets/tool-force-table.csv")).expect("the example table");
+    for p in presets::all() {
+        let mut g = c.benchmark_group(format!("tool_force/{}", p.id));
+        g.measurement_time(Duration::from_secs(3));
+        for model in ToolForceModel::ALL {
+            let mut s = p.scenario();
+            s.tool.force_model = model;
+            s.tool.force_table = table.clone();
+            g.bench_function(model.as_str(), |b| {
+                b.iter(|| trencher_mobility::envelope(black_box(&s)))
+            });
+        }
+        g.finish();
+    }
+}
+
+criterion_group!(benches, envelopes, methods, parts, tool_force);
 
 fn main() {
     benches();

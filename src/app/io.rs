@@ -174,6 +174,22 @@ pub async fn read_file(file: web_sys::File) -> Result<Vec<u8>, String> {
     Ok(js_sys::Uint8Array::new(&buf).to_vec())
 }
 
+/// A file served beside the app (or kept by the service worker), as text.
+pub async fn fetch_text(url: &str) -> Result<String, String> {
+    let w = web_sys::window().ok_or("no window")?;
+    let r = wasm_bindgen_futures::JsFuture::from(w.fetch_with_str(url))
+        .await
+        .map_err(|e| format!("{e:?}"))?;
+    let r: web_sys::Response = r.dyn_into().map_err(|_| "not a response".to_string())?;
+    if !r.ok() {
+        return Err(format!("HTTP {}", r.status()));
+    }
+    let text = wasm_bindgen_futures::JsFuture::from(r.text().map_err(|e| format!("{e:?}"))?)
+        .await
+        .map_err(|e| format!("{e:?}"))?;
+    text.as_string().ok_or_else(|| "not text".to_string())
+}
+
 /// Set the page's title (the tab, and the default file name of a printed PDF).
 pub fn set_document_title(title: &str) {
     if let Some(d) = web_sys::window().and_then(|w| w.document()) {

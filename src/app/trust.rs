@@ -1,6 +1,7 @@
 //! "How far to trust it": the validation summary of `mobility validate` (docs/validation.md),
-//! built into the app at compile time (up to its case-by-case section, which the app links)
-//! and shown in the app itself. The document is read as
+//! built into the app at compile time up to its summary, and shown in the app itself; the rest
+//! (the cases of each soil, calibration, the reasons, the soak, every case figure by figure) is
+//! read from the copy served beside the app when the reader opens it. The document is read as
 //! plain Markdown (headings, paragraphs, lists, tables), so it may change freely: the summary
 //! is the document's opening up to its second section, plus each later section's one-line
 //! verdict ("… within the aim"); the whole document follows one click away.
@@ -15,12 +16,14 @@ use leptos::prelude::*;
 /// evaluation below only (so it is not in the app's binary).
 const FULL_MD: &str = include_str!("../../docs/validation.md");
 
-/// The heading of the document's last section, every case figure by figure: tables of numbers
-/// (41 kB of text, 4.5 kB of the gzipped app) that the app links (`validation.md`, copied
-/// beside the app by index.html and kept offline by the service worker) instead of building in.
-pub const CASES_HEADING: &str = "\n## Every case, figure by figure";
+/// The heading of the first section the app does not build in: from there on (the cases of
+/// each soil, how the presets were calibrated, why the cases outside the aim stay outside, the
+/// soak, every case figure by figure: 64 kB of text) the document is read from `validation.md`
+/// (copied beside the app by index.html, kept offline by the service worker) when "Every figure
+/// beside the thesis's, and why" is opened. The summary is the part before it.
+pub const LINKED_FROM: &str = "\n## Cohesive cases";
 
-/// Where [`CASES_HEADING`] starts in the document (its length when there is none).
+/// Where `needle` starts in `hay` (the length of `hay` when it does not occur).
 const fn find(hay: &[u8], needle: &[u8]) -> usize {
     let mut i = 0;
     while i + needle.len() <= hay.len() {
@@ -36,7 +39,7 @@ const fn find(hay: &[u8], needle: &[u8]) -> usize {
     hay.len()
 }
 
-const CUT: usize = find(FULL_MD.as_bytes(), CASES_HEADING.as_bytes());
+const CUT: usize = find(FULL_MD.as_bytes(), LINKED_FROM.as_bytes());
 
 /// The first `N` bytes of `b`, as an array of their own.
 const fn head<const N: usize>(b: &[u8]) -> [u8; N] {
@@ -49,17 +52,17 @@ const fn head<const N: usize>(b: &[u8]) -> [u8; N] {
     a
 }
 
-/// The document's bytes before its case-by-case section (a newline precedes the heading, so
-/// the cut falls between characters).
+/// The document's bytes before [`LINKED_FROM`] (a newline precedes the heading, so the cut
+/// falls between characters).
 static HEAD_MD: [u8; CUT] = head::<CUT>(FULL_MD.as_bytes());
 
-/// docs/validation.md as it was when the app was built, up to its case-by-case section.
+/// docs/validation.md as it was when the app was built, up to [`LINKED_FROM`].
 pub fn validation_md() -> &'static str {
     std::str::from_utf8(&HEAD_MD).unwrap_or("")
 }
 
-/// Whether the document has a case-by-case section, which the app links.
-pub const HAS_CASES: bool = CUT < FULL_MD.len();
+/// Whether the document goes on after the part built in.
+pub const HAS_MORE: bool = CUT < FULL_MD.len();
 
 /// One block of the document.
 #[derive(Clone, Debug, PartialEq)]
@@ -289,22 +292,48 @@ pub fn AdhesionPlot(state: AppState) -> impl IntoView {
 pub fn Trust(state: AppState) -> impl IntoView {
     let blocks = parse(validation_md());
     let short = summary(&blocks);
+    // The rest of the document, read when the reader first opens the details.
+    let more: RwSignal<Option<Result<Vec<Block>, String>>> = RwSignal::new(None);
+    let on_toggle = move |ev: web_sys::Event| {
+        let open = event_target::<web_sys::HtmlElement>(&ev).has_attribute("open");
+        if !HAS_MORE || !open || more.with_untracked(Option::is_some) {
+            return;
+        }
+        more.set(Some(Ok(Vec::new())));
+        leptos::task::spawn_local(async move {
+            // The served document whole, less its opening (shown above as the summary).
+            let r = crate::app::io::fetch_text("validation.md").await.and_then(|doc| {
+                let part = rest(&parse(&doc));
+                if part.is_empty() {
+                    Err("the served document is empty".into())
+                } else {
+                    Ok(part)
+                }
+            });
+            more.set(Some(r));
+        });
+    };
     view! {
         <section class="trust" id="trust" aria-label="How far to trust it">
             <h2>"How far to trust it"</h2>
             <div class="trust-summary" id="trust-summary">{render(short)}</div>
             <AdhesionPlot state=state/>
-            <details class="trust-all no-print">
+            <details class="trust-all no-print" on:toggle=on_toggle>
                 <summary>"Every figure beside the thesis's, and why"</summary>
                 // The rest of the document: the summary above is not repeated (issue 16 item 15).
-                {render(rest(&blocks))}
-                {HAS_CASES.then(|| view! {
-                    <p class="validation-cases" id="validation-cases">
-                        "Every case, figure by figure (the thesis's tables beside the model's, case by case): "
-                        <a href="validation.md" target="_blank" rel="noopener">"validation.md"</a>
-                        ", the document this summary comes from, written by "<code>"mobility validate"</code>"."
-                    </p>
-                })}
+                <div id="trust-more">
+                    {move || match more.get() {
+                        Some(Ok(b)) if !b.is_empty() => render(b).into_any(),
+                        Some(Err(e)) => view! {
+                            <p class="validation-more" id="validation-more">
+                                "The rest of the document could not be read here ("{e}"): "
+                                <a href="validation.md" target="_blank" rel="noopener">"validation.md"</a>"."
+                            </p>
+                        }
+                        .into_any(),
+                        _ => ().into_any(),
+                    }}
+                </div>
             </details>
         </section>
     }

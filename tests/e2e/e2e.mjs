@@ -96,6 +96,13 @@ try {
     check('the preset picker shows the case on screen', (await page.inputValue('#preset')) === 'cbt2400-cohesive');
     const trust = (await page.textContent('#trust-summary')) || '';
     check('the validation summary is in the app', trust.includes('within the aim') && trust.toLowerCase().includes('cohesive'), trust.slice(0, 200));
+    // The rest of the document is read from validation.md beside the app when it is opened.
+    await page.click('.trust-all > summary');
+    await page.waitForFunction(() => (document.getElementById('trust-more')?.innerText || '').includes('Every case, figure by figure'), null, { timeout: 5000 }).catch(() => {});
+    const more = await page.evaluate(() => document.getElementById('trust-more')?.innerText || '');
+    check('the whole validation document opens in the app, without repeating the summary',
+      more.includes('Cohesive cases') && more.includes('Why the cases outside the aim stay outside') && more.includes('Every case, figure by figure') && !more.includes('Total area ratio reversed by > 3 points'), more.slice(0, 200));
+    await page.click('.trust-all > summary');
     const side = (await page.textContent('#machine-verdict')) || '';
     check('the side view explains the default point', side.includes('pitch 0.0°'), side);
     // The adhesion curve in use beside the API pile curve (issue 15, MODEL-NOTES §4).

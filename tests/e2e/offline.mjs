@@ -144,6 +144,10 @@ try {
     check('offline, the example route is drawn', draws > 0, `${draws} draws`);
     const stretches = await text('#route-stretches');
     check('offline, the example route lists its stretches', /KP \d+\.\d+–\d+\.\d+ km/.test(stretches), stretches.slice(0, 200));
+    // The validation document beyond its summary is read from validation.md, kept by the worker.
+    await page.click('.trust-all > summary');
+    await page.waitForFunction(() => (document.getElementById('trust-more')?.innerText || '').includes('Every case, figure by figure'), null, { timeout: 5000 }).catch(() => {});
+    check('offline, the whole validation document opens', (await text('#trust-more')).includes('Every case, figure by figure'));
     check('offline, nothing reached the server', served === 0, `${served} requests`);
     fs.rmSync(site, { recursive: true });
     fs.renameSync(stash, site);
