@@ -59,6 +59,23 @@ mod cli {
             #[arg(long)]
             out: Option<PathBuf>,
         },
+        /// A stop explained (thesis §8.3): the strengths at the stop's pitch consistent with what
+        /// happened, and the inputs that move them most (a tornado, each input ± 10 %). Roll,
+        /// current and the tool go in as `--set` (roll_deg, current_speed_ms,
+        /// current_angle_deg, tool_active).
+        ExplainStop {
+            #[command(flatten)]
+            input: Input,
+            /// The pitch where it stopped [°], > 0 uphill (−40 … 40).
+            #[arg(long, allow_hyphen_values = true)]
+            pitch: f64,
+            /// What happened.
+            #[arg(long, value_enum)]
+            observed: ObservedArg,
+            /// json (the default) or table.
+            #[arg(long, value_enum, default_value_t = StopFormat::Json)]
+            format: StopFormat,
+        },
         /// Print the thesis's base-case figures beside the model's (Markdown).
         Validate,
         /// Run the model along a route (thesis §8.3): verdict per station, stretches at risk.
@@ -82,6 +99,25 @@ mod cli {
             #[arg(long)]
             out: Option<PathBuf>,
         },
+    }
+
+    /// What happened at a stop (`back_analysis::Observed`).
+    #[derive(Clone, Copy, ValueEnum)]
+    enum ObservedArg {
+        /// It sank.
+        Sank,
+        /// It dug itself in (grousers in the soil).
+        DugIn,
+        /// It slid on the surface, "on ice".
+        OnIce,
+        /// It drove on.
+        Drove,
+    }
+
+    #[derive(Clone, Copy, ValueEnum)]
+    enum StopFormat {
+        Json,
+        Table,
     }
 
     #[derive(Clone, Copy, ValueEnum)]
@@ -208,6 +244,27 @@ mod cli {
                 let s = load(&input)?;
                 let r = trencher_mobility::check(&s, pitch, strength).map_err(|e| bad(e.to_string()))?;
                 emit(&json(&r)?, None)
+            }
+            Command::ExplainStop {
+                input,
+                pitch,
+                observed,
+                format,
+            } => {
+                use trencher_mobility::model::back_analysis::{explain_stop, stop_table, Observed};
+                let s = load(&input)?;
+                let observed = match observed {
+                    ObservedArg::Sank => Observed::Sank,
+                    ObservedArg::DugIn => Observed::DugIn,
+                    ObservedArg::OnIce => Observed::OnIce,
+                    ObservedArg::Drove => Observed::Drove,
+                };
+                let a = explain_stop(&s, pitch, observed).map_err(|e| bad(e.to_string()))?;
+                let text = match format {
+                    StopFormat::Json => json(&a)?,
+                    StopFormat::Table => stop_table(&a),
+                };
+                emit(&text, None)
             }
             Command::Envelope { input, format, out } => {
                 let s = load(&input)?;

@@ -33,7 +33,7 @@ use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
-mod intervals;
+pub(crate) mod intervals;
 pub mod traced;
 
 /// How finely to compute.

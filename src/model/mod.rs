@@ -7,10 +7,12 @@
 //! 4. [`stability`]: both margins and the failure mode (§5.7, §6.5)
 //! 5. [`envelope`]: the iteration over pitch and strength, and the figures (§6.6, §7.1); [`at_pitch`]
 //!    gives it a pitch at any strength, with a tool force that may follow the soil (eq. 4.1, §8.3)
+//! 6. [`back_analysis`]: a stop explained, the strengths consistent with what happened (§8.3)
 //!
 //! Pure Rust: no web or I/O dependency, so it runs natively and in WebAssembly alike.
 
 pub mod at_pitch;
+pub mod back_analysis;
 pub mod bearing;
 pub mod envelope;
 pub mod loads;
