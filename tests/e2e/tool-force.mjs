@@ -177,23 +177,27 @@ try {
     const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
     return x && x.total !== null ? { ...x, busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) } : null;
   }
+  // In turn: a switch to eq. 4.1, a slider step with it, a switch back, a slider step with the
+  // constant force.
   const switches = [];
+  const stepsEq = [];
   const steps = [];
   const models = ['eq_4_1', 'constant'];
   for (let i = 0; i < 40; i += 1) {
     const s = await timed(() => page.selectOption('#tool-force-model', models[i % 2]));
     if (s) switches.push(s);
     await page.focus('#sl-current_speed_ms');
-    const k = await timed(() => page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight'));
-    if (k) steps.push(k);
+    const k = await timed(() => page.keyboard.press(i % 4 < 2 ? 'ArrowRight' : 'ArrowLeft'));
+    if (k) (i % 2 ? steps : stepsEq).push(k);
   }
-  check('every switch and step was timed', switches.length >= 36 && steps.length >= 36, `${switches.length}, ${steps.length}`);
+  check('every switch and step was timed', switches.length >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${steps.length}, ${stepsEq.length}`);
   const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
   const stat = (ts, k) => ({ median: q(ts.map((x) => x[k]), 0.5), p95: q(ts.map((x) => x[k]), 0.95) });
   const ms = (x) => `${x.toFixed(1)} ms`;
   const cpu = os.cpus();
   const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
-  const rows = [['Tool model switch (constant ↔ eq. 4.1)', switches], ['Slider step (current speed ± 0.05 m/s)', steps]];
+  const rows = [['Tool model switch (constant ↔ eq. 4.1)', switches], ['Slider step, constant force (current speed ± 0.05 m/s)', steps],
+    ['Slider step, eq. 4.1', stepsEq]];
   const line = ([label, ts]) => `| ${label} | ${ts.length} | ${ms(stat(ts, 'total').median)} | ${ms(stat(ts, 'total').p95)} | ${ms(stat(ts, 'compute').median)} | ${ms(stat(ts, 'busy').median)} | ${ms(stat(ts, 'busy').p95)} |`;
   const ratio = (k, p) => stat(switches, k)[p] / stat(steps, k)[p];
   const section = `<!-- tool-force:start -->
@@ -202,7 +206,7 @@ try {
 Measured by \`node tests/e2e/tool-force.mjs dist --docs\` (run by \`bash scripts/performance.sh\`)
 on the release build in headless Chromium ${browser.version()} (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}:
 a switch of the tool-force model between constant and eq. 4.1 on the cohesive base case and a
-step of the current-speed slider, in turn, 40 of each in one run. Input to drawn is the app's
+step of the current-speed slider after each (20 with each model), in turn in one run. Input to drawn is the app's
 own record (from the change or key event to the end of drawing), busy is Chrome's main-thread
 TaskDuration less the test's DevTools commands.
 
@@ -210,12 +214,13 @@ TaskDuration less the test's DevTools commands.
 |---|---:|---:|---:|---:|---:|---:|
 ${rows.map(line).join('\n')}
 
-Switch / step: input to drawn ${ratio('total', 'median').toFixed(2)} at the median and ${ratio('total', 'p95').toFixed(2)} at the 95th
+Switch / step with the constant force: input to drawn ${ratio('total', 'median').toFixed(2)} at the median and ${ratio('total', 'p95').toFixed(2)} at the 95th
 percentile; compute ${ratio('compute', 'median').toFixed(2)} at the median (half the switches go to eq. 4.1, where each strength
-below the cap has its own loads; the other half back to the constant force).
+below the cap has its own loads; the other half back to the constant force). A slider step with
+eq. 4.1 computes ${(stat(stepsEq, 'compute').median / stat(steps, 'compute').median).toFixed(2)}× as long as one with the constant force (median).
 <!-- tool-force:end -->
 `;
-  fs.writeFileSync(path.join(outDir, 'tool-force-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, switches, steps }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'tool-force-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, switches, steps, stepsEq }, null, 1));
   fs.writeFileSync(path.join(outDir, 'tool-force-section.md'), section);
   if (writeDocs) {
     const perfFile = path.join(root, 'docs', 'performance.md');
