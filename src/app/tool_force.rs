@@ -98,7 +98,7 @@ pub fn ToolForce(state: AppState) -> impl IntoView {
             // Eq. 4.1's own inputs live here only (the all-inputs panel leaves them out, see
             // [`TOOL_FORCE_KEYS`]); dimmed unless eq. 4.1 is the model.
             <div class="eq41-inputs" class:inactive=move || !eq41_on.get()>
-                {TOOL_FORCE_KEYS.into_iter().map(|key| view! { <NumberInput state=state key=key compact=true/> }).collect_view()}
+                {TOOL_FORCE_KEYS.into_iter().map(|key| view! { <NumberInput state=state key=key/> }).collect_view()}
             </div>
             // Shown and hidden by a class, not built and dropped: the box keeps what was typed.
             <div class="tool-table" class:hidden=move || !table_on.get()>

@@ -91,6 +91,8 @@ try {
   check('the breakdown changed with the model', b1 !== b0);
   check('the side view draws the point\'s force', (await hash(page, 'side-view')) !== side0);
   check('eq. 4.1\'s inputs are live', !(await page.evaluate(() => document.querySelector('.eq41-inputs').classList.contains('inactive'))));
+  const labels = await page.evaluate(() => ['sword_width_m', 'cutting_factor'].map((k) => document.querySelector(`label[for="in-${k}"]`)?.innerText || ''));
+  check('eq. 4.1\'s inputs are labelled with their units', labels[0].includes('Sword width') && labels[0].includes('m') && labels[1].includes('N_c'), JSON.stringify(labels));
   {
     const n = await frames(page);
     await page.fill('#in-cutting_factor', '10');
