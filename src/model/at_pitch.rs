@@ -93,7 +93,11 @@ impl<'a> AtPitch<'a> {
         if memo.len() >= MEMO_LIMIT {
             memo.clear();
         }
-        let pc = PitchCase::with_force(self.scenario, self.pitch_deg, self.traction, force);
+        // A pitch case at one force serves one strength (its vertical and horizontal checks,
+        // a few probes): summing its traction element by element costs less than preparing the
+        // closed form's pressure sums (callgrind, 5 eq. 4.1 envelopes of the clay preset:
+        // 111 against 67 million instructions; docs/performance.md).
+        let pc = PitchCase::with_force(self.scenario, self.pitch_deg, Traction::ByElement, force);
         let r = f(&pc);
         memo.push((key, pc));
         r
