@@ -26,7 +26,6 @@ const MEMO_LIMIT: usize = 256;
 pub struct AtPitch<'a> {
     pub scenario: &'a Scenario,
     pub pitch_deg: f64,
-    traction: Traction,
     /// The pitch case at the scenario's `cutting_force_kn`: every strength's with the
     /// `constant` model, the capped strengths' otherwise.
     fixed: PitchCase<'a>,
@@ -37,12 +36,12 @@ pub struct AtPitch<'a> {
 }
 
 impl<'a> AtPitch<'a> {
-    /// The pitch at `pitch_deg`, its traction summed as `traction` says.
+    /// The pitch at `pitch_deg`, the one pitch case's traction summed as `traction` says (the
+    /// pitch cases at other forces sum theirs element by element, see [`AtPitch::with_case`]).
     pub fn new(s: &'a Scenario, pitch_deg: f64, traction: Traction) -> AtPitch<'a> {
         AtPitch {
             scenario: s,
             pitch_deg,
-            traction,
             fixed: PitchCase::with_traction(s, pitch_deg, traction),
             follows: tool_force_follows_soil(s),
             by_force: RefCell::new(Vec::new()),
@@ -70,12 +69,6 @@ impl<'a> AtPitch<'a> {
         !self.follows && self.fixed.tipping
     }
 
-    /// The pitch case at the constant force (the cap): the one pitch case where the force does
-    /// not follow the soil.
-    pub fn fixed(&self) -> &PitchCase<'a> {
-        &self.fixed
-    }
-
     /// `f` of the pitch case at `strength`'s tool force.
     pub fn with_case<R>(&self, strength: f64, f: impl FnOnce(&PitchCase<'a>) -> R) -> R {
         if !self.follows {
@@ -101,11 +94,6 @@ impl<'a> AtPitch<'a> {
         let r = f(&pc);
         memo.push((key, pc));
         r
-    }
-
-    /// The pitch case at `strength` on its own (for a breakdown).
-    pub fn case_at(&self, strength: f64) -> PitchCase<'a> {
-        self.with_case(strength, PitchCase::clone)
     }
 
     /// Both margins at `soil` ([`PitchCase::margins`] at its force).
