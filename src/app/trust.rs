@@ -23,7 +23,9 @@ const FULL_MD: &str = include_str!("../../docs/validation.md");
 /// beside the thesis's, and why" is opened. The summary is the part before it.
 pub const LINKED_FROM: &str = "\n## Cohesive cases";
 
-/// Where `needle` starts in `hay` (the length of `hay` when it does not occur).
+/// Where `needle` starts in `hay` (the length of `hay` when it does not occur). Evaluated at
+/// compile time only (for [`CUT`]); its indices stay below `hay.len()` by the loop bounds, and
+/// an index out of range would fail the build, not the app.
 const fn find(hay: &[u8], needle: &[u8]) -> usize {
     let mut i = 0;
     while i + needle.len() <= hay.len() {
@@ -41,7 +43,8 @@ const fn find(hay: &[u8], needle: &[u8]) -> usize {
 
 const CUT: usize = find(FULL_MD.as_bytes(), LINKED_FROM.as_bytes());
 
-/// The first `N` bytes of `b`, as an array of their own.
+/// The first `N` bytes of `b`, as an array of their own. Evaluated at compile time only, with
+/// `N` = [`CUT`] ≤ `b.len()`: `b[i]` cannot be out of range at run time.
 const fn head<const N: usize>(b: &[u8]) -> [u8; N] {
     let mut a = [0u8; N];
     let mut i = 0;
