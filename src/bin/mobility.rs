@@ -93,6 +93,12 @@ mod cli {
             /// Resample the route every this many metres (default: the file's rows).
             #[arg(long)]
             step_m: Option<f64>,
+            /// Compare set-ups (up to 4, repeatable): NAME=FILE.json, a scenario (as `mobility
+            /// show` writes it) or a set-up file `{"preset": ID, "set": {KEY: VALUE}}`. `--set`
+            /// then changes every set-up; the output is the comparison (table, csv, json) or
+            /// the strip chart with one lane per set-up (svg).
+            #[arg(long = "setup", value_name = "NAME=FILE.json", conflicts_with_all = ["preset", "scenario"])]
+            setups: Vec<String>,
             #[arg(long, value_enum, default_value_t = Format::Table)]
             format: Format,
             /// Write to this file instead of standard output.
@@ -101,14 +107,16 @@ mod cli {
         },
     }
 
-    /// What happened at a stop (`back_analysis::Observed`).
+    /// What happened at a stop (`back_analysis::Observed`; the names of its JSON).
     #[derive(Clone, Copy, ValueEnum)]
     enum ObservedArg {
         /// It sank.
         Sank,
         /// It dug itself in (grousers in the soil).
+        #[value(name = "dug_in", alias = "dug-in")]
         DugIn,
         /// It slid on the surface, "on ice".
+        #[value(name = "on_ice", alias = "on-ice")]
         OnIce,
         /// It drove on.
         Drove,
@@ -164,7 +172,7 @@ mod cli {
     const MAX_SCENARIO_BYTES: u64 = 1 << 20;
 
     fn load(input: &Input) -> Result<Scenario, Fail> {
-        let mut s = match (&input.preset, &input.scenario) {
+        let s = match (&input.preset, &input.scenario) {
             (_, Some(path)) => {
                 let meta =
                     std::fs::metadata(path).map_err(|e| bad(format!("scenario file {}: {e}", path.display())))?;
@@ -180,6 +188,11 @@ mod cli {
                 .scenario(),
             (None, None) => presets::cohesive(),
         };
+        apply_input(s, input)
+    }
+
+    /// `--tool-force-table` and every `--set` applied to `s`, then validated.
+    fn apply_input(mut s: Scenario, input: &Input) -> Result<Scenario, Fail> {
         let mut errors = Vec::new();
         if let Some(path) = &input.tool_force_table {
             let meta = std::fs::metadata(path).map_err(|e| bad(format!("tool-force table {}: {e}", path.display())))?;
@@ -210,6 +223,25 @@ mod cli {
         } else {
             Err(bad(errors.join("\n")))
         }
+    }
+
+    /// One `--setup NAME=FILE.json`: its name and its scenario with `--set` (and
+    /// `--tool-force-table`) applied.
+    fn load_setup(spec: &str, input: &Input) -> Result<(String, Scenario), Fail> {
+        let Some((name, path)) = spec.split_once('=') else {
+            return Err(bad(format!("--setup `{spec}`: expected NAME=FILE.json")));
+        };
+        let path = PathBuf::from(path.trim());
+        let meta = std::fs::metadata(&path).map_err(|e| bad(format!("set-up `{name}`: {}: {e}", path.display())))?;
+        if meta.len() > MAX_SCENARIO_BYTES {
+            return Err(bad(format!("set-up file {} is larger than 1 MiB", path.display())));
+        }
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| bad(format!("set-up `{name}`: {}: {e}", path.display())))?;
+        let s = trencher_mobility::route::compare::scenario_from_setup_json(&text)
+            .map_err(|e| bad(format!("set-up `{name}` ({}): {e}", path.display())))?;
+        let s = apply_input(s, input).map_err(|Fail(c, m)| Fail(c, format!("set-up `{name}`: {m}")))?;
+        Ok((name.trim().to_string(), s))
     }
 
     fn json<T: serde::Serialize>(v: &T) -> Result<String, Fail> {
@@ -291,10 +323,19 @@ mod cli {
                 route,
                 direction,
                 step_m,
+                setups,
                 format,
                 out,
             } => {
-                let s = load(&input)?;
+                // Each set-up's scenario, `--set` applied to it; or the one scenario.
+                let scenarios: Vec<(String, Scenario)> = if setups.is_empty() {
+                    vec![(String::new(), load(&input)?)]
+                } else {
+                    setups
+                        .iter()
+                        .map(|spec| load_setup(spec, &input))
+                        .collect::<Result<_, _>>()?
+                };
                 let meta =
                     std::fs::metadata(&route).map_err(|e| bad(format!("route file {}: {e}", route.display())))?;
                 if meta.len() > trencher_mobility::route::MAX_ROUTE_BYTES as u64 {
@@ -313,9 +354,27 @@ mod cli {
                     },
                     step_m,
                 };
+                use trencher_mobility::route::{chart as strip, compare, output};
+                if !setups.is_empty() {
+                    let list: Vec<compare::Setup> = scenarios
+                        .into_iter()
+                        .map(|(name, scenario)| compare::Setup { name, scenario })
+                        .collect();
+                    let c =
+                        compare::compare(&list, &r, &options).map_err(|e| bad(format!("{}: {e}", route.display())))?;
+                    let text = match format {
+                        Format::Json => compare::json(&c).map_err(|e| Fail(1, e))?,
+                        Format::Csv => compare::csv(&c).map_err(|e| Fail(1, e))?,
+                        Format::Table => compare::table(&c),
+                        Format::Svg => compare::svg(&c, 1200, 760).map_err(|e| Fail(1, e))?,
+                    };
+                    return emit(&text, out.as_ref());
+                }
+                let Some((_, s)) = scenarios.into_iter().next() else {
+                    return Err(bad("no scenario"));
+                };
                 let a = trencher_mobility::route::assess(&s, &r, &options)
                     .map_err(|e| bad(format!("{}: {e}", route.display())))?;
-                use trencher_mobility::route::{chart as strip, output};
                 let text = match format {
                     Format::Json => output::json(&a).map_err(|e| Fail(1, e))?,
                     Format::Csv => output::csv(&a).map_err(|e| Fail(1, e))?,

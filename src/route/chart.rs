@@ -111,8 +111,12 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
 /// A pixel column being collected: its index, lowest and highest point.
 type Column = (usize, (f64, f64), (f64, f64));
 
-/// A ribbon row: its label and which verdict it shows.
-type RibbonRow = (&'static str, fn(&Station) -> Verdict);
+/// A ribbon row: its label, its stations and which of their verdicts it shows.
+struct RibbonRow<'a> {
+    label: String,
+    stations: &'a [Station],
+    pick: fn(&Station) -> Verdict,
+}
 
 fn thin(points: impl Iterator<Item = (f64, f64)>, x0: f64, x1: f64, columns: usize) -> Vec<(f64, f64)> {
     let mut out: Vec<(f64, f64)> = Vec::new();
@@ -182,6 +186,33 @@ pub fn draw<DB: DrawingBackend>(
     a: &Assessment,
     extras: &StripExtras,
 ) -> Result<StripGeometry, String> {
+    draw_with(root, a, &[], extras)
+}
+
+/// The strip chart of set-ups compared along one route ([`super::compare`]): the seabed, the
+/// pitch and the needed window of the first set-up (the title and the panel's note say
+/// whose), and one risk lane per set-up at its interpreted strength, the first on top, each
+/// labelled with its name, on the same KP axis.
+pub fn draw_lanes<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    lanes: &[(&str, &Assessment)],
+    extras: &StripExtras,
+) -> Result<StripGeometry, String> {
+    let Some(&(_, first)) = lanes.first() else {
+        return Err("no set-up to draw".into());
+    };
+    draw_with(root, first, lanes, extras)
+}
+
+/// Widest lane label [backend pixels] before a name is cut with "…".
+const MAX_LANE_LABEL_PX: f64 = 150.0;
+
+fn draw_with<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Assessment,
+    lanes: &[(&str, &Assessment)],
+    extras: &StripExtras,
+) -> Result<StripGeometry, String> {
     let k = if extras.scale > 0.0 { extras.scale } else { 1.0 };
     let px = |v: f64| (v * k).round().max(1.0) as u32;
     let font = |size: f64| ("sans-serif", size * k).into_font();
@@ -199,13 +230,24 @@ pub fn draw<DB: DrawingBackend>(
     let (title, body) = root.split_vertically(title_h);
     title
         .draw_text(
-            &format!(
-                "Route risk, driven {} (KP {:.3} … {:.3} km) — {}",
-                a.direction.as_str(),
-                kp0,
-                kp1,
-                a.scenario
-            ),
+            &if lanes.is_empty() {
+                format!(
+                    "Route risk, driven {} (KP {:.3} … {:.3} km) — {}",
+                    a.direction.as_str(),
+                    kp0,
+                    kp1,
+                    a.scenario
+                )
+            } else {
+                format!(
+                    "Route risk of {} set-ups, driven {} (KP {:.3} … {:.3} km): {}",
+                    lanes.len(),
+                    a.direction.as_str(),
+                    kp0,
+                    kp1,
+                    lanes.iter().map(|l| l.0).collect::<Vec<_>>().join(" · ")
+                )
+            },
             &font(15.0).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
             ((w / 2) as i32, (6.0 * k) as i32),
         )
@@ -215,7 +257,24 @@ pub fn draw<DB: DrawingBackend>(
     let (p_depth, rest) = body.split_vertically((body_h * heights[0]) as u32);
     let (p_pitch, rest) = rest.split_vertically((body_h * heights[1]) as u32);
     let (p_strength, p_ribbon) = rest.split_vertically((body_h * heights[2]) as u32);
-    let y_area = px(62.0);
+    // Lane labels: each name cut with "…" to fit, the label area as wide as the widest.
+    let label_w = |t: &str| {
+        root.estimate_text_size(t, &font(10.5).into())
+            .map_or(7.0 * k * t.chars().count() as f64, |(tw, _)| f64::from(tw))
+    };
+    let lane_labels: Vec<String> = lanes
+        .iter()
+        .map(|(name, _)| {
+            let mut t = name.to_string();
+            while label_w(&t) > MAX_LANE_LABEL_PX * k && t.chars().count() > 1 {
+                t.pop();
+                t = format!("{}…", t.trim_end_matches('…'));
+            }
+            t
+        })
+        .collect();
+    let widest = lane_labels.iter().map(|t| label_w(t)).fold(0.0, f64::max);
+    let y_area = px(62.0).max((widest + 8.0 * k).ceil() as u32);
     // Room on the right for half the last KP label, so that it is never cut off.
     let last_label = root
         .estimate_text_size(&format!("{kp1:.1}"), &font(11.0).into())
@@ -346,8 +405,14 @@ pub fn draw<DB: DrawingBackend>(
         .map_err(err)?;
         from = to;
     }
+    let note = match lanes.first() {
+        None => "shaded green: needed window · grey: CPT range · purple clay, orange sand".to_string(),
+        Some((name, _)) => {
+            format!("shaded green: needed window of {name} · grey: CPT range · purple clay, orange sand")
+        }
+    };
     c.draw_series(std::iter::once(Text::new(
-        "shaded green: needed window · grey: CPT range · purple clay, orange sand",
+        note,
         (kp0, smax),
         font(10.5)
             .color(&RGBColor(70, 70, 70))
@@ -357,14 +422,29 @@ pub fn draw<DB: DrawingBackend>(
 
     // Risk ribbon: rows low end, interpreted, high end (top to bottom: high, interpreted, low).
     let ranged = a.summary.low.is_some();
-    let rows: Vec<RibbonRow> = if ranged {
+    fn row<'a>(label: &str, stations: &'a [Station], pick: fn(&Station) -> Verdict) -> RibbonRow<'a> {
+        RibbonRow {
+            label: label.to_string(),
+            stations,
+            pick,
+        }
+    }
+    let rows: Vec<RibbonRow> = if !lanes.is_empty() {
+        // The first set-up on top.
+        lanes
+            .iter()
+            .zip(&lane_labels)
+            .rev()
+            .map(|((_, l), label)| row(label, &l.stations, |s| s.verdict))
+            .collect()
+    } else if ranged {
         vec![
-            ("low", |s| s.low.map_or(s.verdict, |e| e.verdict)),
-            ("CPT", |s| s.verdict),
-            ("high", |s| s.high.map_or(s.verdict, |e| e.verdict)),
+            row("low", st, |s| s.low.map_or(s.verdict, |e| e.verdict)),
+            row("CPT", st, |s| s.verdict),
+            row("high", st, |s| s.high.map_or(s.verdict, |e| e.verdict)),
         ]
     } else {
-        vec![("CPT", |s| s.verdict)]
+        vec![row("CPT", st, |s| s.verdict)]
     };
     let nrows = rows.len() as f64;
     let mut c = ChartBuilder::on(&p_ribbon)
@@ -388,7 +468,15 @@ pub fn draw<DB: DrawingBackend>(
             .bold_line_style(RGBColor(220, 220, 220));
         m.draw().map_err(err)?;
     }
-    for (r, (label, pick)) in rows.iter().enumerate() {
+    for (
+        r,
+        RibbonRow {
+            label,
+            stations: st,
+            pick,
+        },
+    ) in rows.iter().enumerate()
+    {
         let y0 = r as f64 + 0.12;
         let y1 = r as f64 + 0.88;
         let mut i = 0;

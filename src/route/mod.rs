@@ -14,6 +14,7 @@
 //!    assessed).
 
 pub mod chart;
+pub mod compare;
 pub mod output;
 pub mod parse;
 pub mod seabed;
