@@ -89,6 +89,21 @@ fn each_lane_is_the_setups_own_assessment_and_the_table_adds_up() {
 }
 
 #[test]
+fn the_apps_example_setups_are_the_files_in_assets() {
+    let files = [
+        "grousers-13cm.json",
+        "grousers-5cm.json",
+        "flat-tracks.json",
+        "jetting-1.3m.json",
+    ];
+    for ((name, changes), file) in compare::EXAMPLE_SETUPS.iter().zip(files) {
+        let from_app = compare::apply_changes(&presets::cohesive(), changes).unwrap();
+        let from_file = compare::scenario_from_setup_json(&std::fs::read_to_string(setup_file(file)).unwrap()).unwrap();
+        assert_eq!(from_app, from_file, "{name} vs {file}");
+    }
+}
+
+#[test]
 fn bad_setups_are_refused() {
     let r = example();
     let o = RouteOptions::default();

@@ -13,6 +13,7 @@ mod machine_note;
 mod observe;
 mod print;
 pub mod route_view;
+pub mod setups;
 mod share_bar;
 mod state;
 mod teach;

@@ -19,6 +19,7 @@ use crate::app::canvas::Canvas;
 use crate::app::{io, observe, AppState};
 use crate::presets;
 use crate::route::chart::{self as strip, station_at, StripExtras, StripGeometry};
+use crate::route::compare::{self, Comparison, Lane};
 use crate::route::stations::StationPoint;
 use crate::route::{self, summary, verdicts, Assessment, Direction, Route, RouteOptions, Station, Verdict};
 use crate::scenario::{Scenario, SoilKind};
@@ -100,10 +101,23 @@ pub struct LoadedRoute {
 /// One finished assessment with the stations it was made from.
 #[derive(Clone, Debug)]
 pub struct Assessed {
+    /// The route with the inputs on screen, or with the first set-up's when set-ups are
+    /// compared: the readouts and the explained station are its.
     pub assessment: Assessment,
     /// The inputs it was assessed with (a station read out is checked again with them).
     pub scenario: Scenario,
     pub points: Arc<Vec<StationPoint>>,
+    /// Set-ups compared ([`compare`]): every set-up's lane (the first is `assessment`) and the
+    /// summary table; `None` without a comparison.
+    pub compared: Option<Comparison>,
+}
+
+/// A set-up as the user typed it: its name and its changes to the inputs on screen, one
+/// `KEY=VALUE` per line ([`compare::apply_changes`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SetupDraft {
+    pub name: String,
+    pub changes: String,
 }
 
 /// The Route view's signals (arena handles: `Copy`).
@@ -126,20 +140,30 @@ pub struct RouteState {
     pub busy: RwSignal<bool>,
     /// Strip charts drawn so far (tests wait on it).
     pub draws: RwSignal<u64>,
+    /// The set-ups compared along the route (empty: the inputs on screen alone).
+    pub setups: RwSignal<Vec<SetupDraft>>,
     pub canvas: NodeRef<leptos::html::Canvas>,
 }
 
-/// A running assessment, sliced over frames.
-struct Job {
-    generation: u64,
-    /// The route assessed (its seabed report goes into the summary).
-    loaded: Arc<LoadedRoute>,
+/// One set-up's share of a running assessment (the inputs on screen alone: one lane).
+struct LaneJob {
+    /// The set-up's name (empty without a comparison).
+    name: String,
     scenario: Scenario,
-    direction: Direction,
     points: Arc<Vec<StationPoint>>,
     done: Vec<Station>,
     /// The windows and look-ups computed so far, kept from slice to slice.
     cache: verdicts::RouteCache,
+}
+
+/// A running assessment, sliced over frames: its lanes one after the other.
+struct Job {
+    generation: u64,
+    /// The route assessed (its seabed report goes into the summary).
+    loaded: Arc<LoadedRoute>,
+    direction: Direction,
+    lanes: Vec<LaneJob>,
+    comparing: bool,
     started_ms: f64,
     busy_ms: f64,
     frames: u32,
@@ -214,6 +238,23 @@ fn want(rs: RouteState, state: AppState) {
     }
 }
 
+/// The scenarios to assess: the inputs on screen alone, or each set-up's (its changes applied
+/// to them), with its name; or why a set-up cannot be assessed.
+pub fn lane_scenarios(base: &Scenario, setups: &[SetupDraft]) -> Result<Vec<(String, Scenario)>, String> {
+    if setups.is_empty() {
+        return Ok(vec![(String::new(), base.clone())]);
+    }
+    compare::check_names(setups.iter().map(|d| d.name.as_str())).map_err(|e| e.to_string())?;
+    setups
+        .iter()
+        .map(|d| {
+            compare::apply_changes(base, &d.changes)
+                .map(|s| (d.name.trim().to_string(), s))
+                .map_err(|e| format!("set-up “{}”: {}", d.name.trim(), e.join("; ")))
+        })
+        .collect()
+}
+
 /// Start an assessment with the current inputs (nothing without a route or with an invalid
 /// scenario: the last assessment stays, and the problems box says what is wrong).
 fn start(rs: RouteState, state: AppState) {
@@ -221,10 +262,11 @@ fn start(rs: RouteState, state: AppState) {
         CHANGED_AT.with(|c| c.set(None));
         let _ = rs.busy.try_set(false);
     };
-    let (Some(loaded), Some(scenario), Some(direction)) = (
+    let (Some(loaded), Some(scenario), Some(direction), Some(setups)) = (
         rs.route.try_get_untracked().flatten(),
         state.scenario.try_get_untracked(),
         rs.direction.try_get_untracked(),
+        rs.setups.try_get_untracked(),
     ) else {
         idle();
         return;
@@ -238,31 +280,49 @@ fn start(rs: RouteState, state: AppState) {
         step_m: None,
     };
     let t0 = io::now_ms();
-    let points = match stations_of(&loaded, scenario.tracks.track_length_m, &options) {
-        Ok(p) => p,
+    let scenarios = match lane_scenarios(&scenario, &setups) {
+        Ok(s) => s,
         Err(e) => {
-            rs.assess_error.set(Some(format!("The route cannot be assessed: {e}")));
+            rs.assess_error.set(Some(format!(
+                "The set-ups cannot be compared: {e}. The last result stays on screen."
+            )));
             idle();
             return;
         }
     };
-    let cache = match verdicts::RouteCache::for_route(&scenario, &points) {
-        Ok(c) => c,
-        Err(e) => {
-            rs.assess_error
-                .set(Some(format!("The route cannot be assessed with these inputs: {e}")));
-            idle();
-            return;
-        }
-    };
+    let mut lanes = Vec::with_capacity(scenarios.len());
+    for (name, scenario) in scenarios {
+        let points = match stations_of(&loaded, scenario.tracks.track_length_m, &options) {
+            Ok(p) => p,
+            Err(e) => {
+                rs.assess_error.set(Some(format!("The route cannot be assessed: {e}")));
+                idle();
+                return;
+            }
+        };
+        let cache = match verdicts::RouteCache::for_route(&scenario, &points) {
+            Ok(c) => c,
+            Err(e) => {
+                rs.assess_error
+                    .set(Some(format!("The route cannot be assessed with these inputs: {e}")));
+                idle();
+                return;
+            }
+        };
+        lanes.push(LaneJob {
+            name,
+            scenario,
+            done: Vec::with_capacity(points.len()),
+            points,
+            cache,
+        });
+    }
     let job = Job {
         generation: WANTED.with(|w| w.get()),
         loaded,
-        scenario,
         direction,
-        done: Vec::with_capacity(points.len()),
-        cache,
-        points,
+        comparing: !setups.is_empty(),
+        lanes,
         started_ms: t0,
         busy_ms: io::now_ms() - t0,
         frames: 0,
@@ -287,12 +347,16 @@ fn slice(rs: RouteState, state: AppState) {
             return Step::NoJob;
         };
         job.frames += 1;
-        while job.done.len() < job.points.len() && io::now_ms() - t0 < SLICE_BUDGET_MS {
-            let from = job.done.len();
-            let to = (from + CHUNK).min(job.points.len());
+        // The lanes one after the other.
+        while let Some(lane) = job.lanes.iter_mut().find(|l| l.done.len() < l.points.len()) {
+            if io::now_ms() - t0 >= SLICE_BUDGET_MS {
+                break;
+            }
+            let from = lane.done.len();
+            let to = (from + CHUNK).min(lane.points.len());
             // `from < to <= len`: the range is in bounds.
-            match job.cache.evaluate(&job.points, from..to) {
-                Ok(mut st) => job.done.append(&mut st),
+            match lane.cache.evaluate(&lane.points, from..to) {
+                Ok(mut st) => lane.done.append(&mut st),
                 Err(e) => {
                     failed = Some(format!("The route cannot be assessed with these inputs: {e}"));
                     break;
@@ -300,7 +364,8 @@ fn slice(rs: RouteState, state: AppState) {
             }
         }
         job.busy_ms += io::now_ms() - t0;
-        if failed.is_some() || job.done.len() >= job.points.len() {
+        let all_done = job.lanes.iter().all(|l| l.done.len() >= l.points.len());
+        if failed.is_some() || all_done {
             guard.take().map_or(Step::NoJob, |j| Step::Done(Box::new(j)))
         } else {
             Step::Continue
@@ -327,35 +392,70 @@ fn slice(rs: RouteState, state: AppState) {
         None => request_animation_frame(move || slice(rs, state)),
         Some(job) => {
             let t1 = io::now_ms();
-            let seabed = job
-                .loaded
-                .route
-                .seabed_report(job.scenario.tracks.track_length_m, job.direction);
-            let summary = summary::summarise(&job.done, seabed);
-            let assessment = Assessment {
-                scenario: job.scenario.name.clone(),
-                direction: job.direction,
-                step_m: None,
-                stations: job.done,
-                summary,
-            };
+            let Job {
+                loaded,
+                direction,
+                lanes,
+                comparing,
+                generation,
+                frames,
+                busy_ms,
+                started_ms,
+            } = *job;
+            let nlanes = lanes.len();
+            let mut assessed: Vec<(Lane, Scenario, Arc<Vec<StationPoint>>)> = lanes
+                .into_iter()
+                .map(|l| {
+                    let seabed = loaded.route.seabed_report(l.scenario.tracks.track_length_m, direction);
+                    let summary = summary::summarise(&l.done, seabed);
+                    let lane = Lane {
+                        name: l.name,
+                        assessment: Assessment {
+                            scenario: if comparing {
+                                crate::title::title(&l.scenario).text()
+                            } else {
+                                l.scenario.name.clone()
+                            },
+                            direction,
+                            step_m: None,
+                            stations: l.done,
+                            summary,
+                        },
+                    };
+                    (lane, l.scenario, l.points)
+                })
+                .collect();
+            if assessed.is_empty() {
+                return;
+            }
+            let (first, scenario, points) = assessed.remove(0);
+            let compared = comparing.then(|| {
+                compare::from_lanes(
+                    std::iter::once(first.clone())
+                        .chain(assessed.into_iter().map(|(l, _, _)| l))
+                        .collect(),
+                )
+            });
+            let assessment = first.assessment;
             let n = assessment.stations.len();
             rs.assessed.set(Some(Arc::new(Assessed {
                 assessment,
-                scenario: job.scenario,
-                points: job.points,
+                scenario,
+                points,
+                compared,
             })));
             rs.assess_error.set(None);
             let t2 = io::now_ms();
             draw(rs);
             let t3 = io::now_ms();
-            let current = WANTED.with(|w| w.get()) == job.generation;
+            let current = WANTED.with(|w| w.get()) == generation;
             record_timing(&[
                 ("stations", n as f64),
-                ("frames", f64::from(job.frames)),
-                ("assessMs", job.busy_ms + (t2 - t1)),
+                ("lanes", nlanes as f64),
+                ("frames", f64::from(frames)),
+                ("assessMs", busy_ms + (t2 - t1)),
                 ("drawMs", t3 - t2),
-                ("wallMs", t3 - job.started_ms),
+                ("wallMs", t3 - started_ms),
                 (
                     "changeToDrawnMs",
                     CHANGED_AT.with(|c| c.take()).map_or(f64::NAN, |t| t3 - t),
@@ -410,7 +510,7 @@ pub fn draw(rs: RouteState) {
     };
     if let Some(backend) = Canvas::with_canvas_object(el.clone()) {
         let root = backend.into_drawing_area();
-        match strip::draw(&root, &a.assessment, &extras) {
+        match draw_assessed(&root, &a, &extras) {
             Ok(g) => {
                 if rs.geometry.get_untracked() != Some(g) {
                     rs.geometry.set(Some(g));
@@ -421,6 +521,21 @@ pub fn draw(rs: RouteState) {
                 .assess_error
                 .set(Some(format!("The route chart could not be drawn: {e}"))),
         }
+    }
+}
+
+/// The strip chart of an assessment: one risk lane per set-up when set-ups are compared.
+fn draw_assessed<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    a: &Assessed,
+    extras: &StripExtras,
+) -> Result<StripGeometry, String> {
+    match &a.compared {
+        Some(c) => {
+            let lanes: Vec<(&str, &Assessment)> = c.lanes.iter().map(|l| (l.name.as_str(), &l.assessment)).collect();
+            strip::draw_lanes(root, &lanes, extras)
+        }
+        None => strip::draw(root, &a.assessment, extras),
     }
 }
 
@@ -451,7 +566,7 @@ fn export_png(rs: RouteState, name: &str) -> Result<(), String> {
         scale: PNG_SCALE,
         marker: rs.picked.get_untracked(),
     };
-    strip::draw(&backend.into_drawing_area(), &a.assessment, &extras)?;
+    draw_assessed(&backend.into_drawing_area(), &a, &extras)?;
     io::download_canvas_png(name, std::slice::from_ref(&out))
 }
 
@@ -790,6 +905,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         geometry: RwSignal::new(None),
         busy: RwSignal::new(false),
         draws: RwSignal::new(0),
+        setups: RwSignal::new(Vec::new()),
         canvas: NodeRef::new(),
     };
     // Every change the route depends on reassesses it.
@@ -797,6 +913,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         state.scenario.track();
         rs.route.track();
         rs.direction.track();
+        rs.setups.track();
         want(rs, state);
     });
     Effect::new(move |_| {
@@ -844,22 +961,33 @@ pub fn RouteView(state: AppState) -> impl IntoView {
             state.notice.set(Some(format!("The download failed: {e}")));
         }
     };
-    let download_csv =
-        move |_| {
-            if let Some(a) = rs.assessed.get_untracked() {
-                report(route::output::csv(&a.assessment).and_then(|t| {
-                    io::download_text(&format!("{}-route-results.csv", title_stem(state)), "text/csv", &t)
-                }));
-            }
-        };
+    // With set-ups compared, the summary table; else every station.
+    let download_csv = move |_| {
+        if let Some(a) = rs.assessed.get_untracked() {
+            let (text, what) = match &a.compared {
+                Some(c) => (compare::csv(c), "setups-compared"),
+                None => (route::output::csv(&a.assessment), "route-results"),
+            };
+            report(text.and_then(|t| io::download_text(&format!("{}-{what}.csv", title_stem(state)), "text/csv", &t)));
+        }
+    };
     let download_png = move |_| report(export_png(rs, &format!("{}-route.png", title_stem(state))));
     let has_route = move || rs.assessed.with(|a| a.is_some());
     let hover_text = move || {
         let i = rs.hover.get();
         rs.assessed.with(|a| {
             a.as_ref()
-                .and_then(|a| i.and_then(|i| checked(a, i)))
-                .map(|s| station_text(&s))
+                .and_then(|a| {
+                    let s = i.and_then(|i| checked(a, i))?;
+                    Some(match &a.compared {
+                        Some(c) => format!(
+                            "{} — {}",
+                            crate::app::setups::verdicts_at(c, s.kp_km),
+                            station_text(&s)
+                        ),
+                        None => station_text(&s),
+                    })
+                })
                 .unwrap_or_else(|| {
                     "Point at the strip chart to read a station; click to pick it: its verdict and margins stay below, and the breakdown explains it.".into()
                 })
@@ -927,7 +1055,9 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                         "Reverse (KP down)"
                     </label>
                 </div>
-                <button id="route-csv" disabled=move || !has_route() on:click=download_csv>"Results (CSV)"</button>
+                <button id="route-csv" disabled=move || !has_route() on:click=download_csv>
+                    {move || if rs.setups.with(|s| s.is_empty()) { "Results (CSV)" } else { "Comparison (CSV)" }}
+                </button>
                 <button id="route-png" disabled=move || !has_route() on:click=download_png>"Chart (PNG)"</button>
             </div>
             <p class="route-help">
@@ -959,6 +1089,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                     role="img"
                     aria-label="Route strip chart along KP: seabed, pitch, strength against the needed window, risk ribbon"
                     data-draws=move || rs.draws.get().to_string()
+                    // The plot span in canvas pixels and its KP range, for the e2e's geometry checks.
+                    data-plot=move || rs.geometry.get().map(|g| format!("{},{},{},{},{},{}", g.left, g.top, g.right, g.bottom, g.kp_min, g.kp_max)).unwrap_or_default()
                     on:mousemove=on_move
                     on:mouseleave=move |_| rs.hover.set(None)
                     on:click=on_click
@@ -977,8 +1109,16 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                     }>"The breakdown ↑"</button>
                 })}
             </div>
+            <crate::app::setups::SetupsBox rs=rs state=state/>
             <div class="route-summary" id="route-summary">
-                {move || rs.assessed.get().map(|a| summary_view(&a.assessment))}
+                {move || rs.assessed.get().map(|a| {
+                    let first = a.compared.as_ref().and_then(|c| c.lanes.first()).map(|l| l.name.clone());
+                    view! {
+                        {a.compared.as_ref().map(crate::app::setups::comparison_table)}
+                        {first.map(|n| view! { <p class="route-details-of" id="route-details-of">{format!("The details below are the first set-up's, “{n}”.")}</p> })}
+                        {summary_view(&a.assessment)}
+                    }
+                })}
             </div>
         </section>
     }

@@ -24,6 +24,17 @@ pub const MAX_SETUPS: usize = 4;
 /// Longest set-up name [characters] (it labels a lane and a table row).
 pub const MAX_NAME_CHARS: usize = 40;
 
+/// The example comparison, as changes to the clay preset (the app's "Example set-ups"; the
+/// files of `assets/setups/` are the same set-ups, a test holds them equal): the thesis's 13 cm
+/// grousers and 5 cm grousers (§7.2.2, its Table 7.25 case), flat tracks, and jetting at
+/// 1.3 m instead of 3.3 m.
+pub const EXAMPLE_SETUPS: [(&str, &str); 4] = [
+    ("13 cm grousers", ""),
+    ("5 cm grousers", "grouser_length_m=0.05"),
+    ("flat tracks", "flat_track=true"),
+    ("jetting at 1.3 m", "trench_depth_m=1.3"),
+];
+
 /// One set-up: its name and its inputs.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Setup {
