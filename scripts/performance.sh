@@ -77,6 +77,8 @@ if [ "$what" != "--native-only" ]; then
     node tests/e2e/e2e.mjs dist --docs
     node tests/e2e/route.mjs dist --docs
     node tests/e2e/tool-force.mjs dist --docs
+    cargo build --locked --release --bin mobility   # setups.mjs compares the app with the CLI
+    node tests/e2e/setups.mjs dist --docs
     python3 - "$doc" <<'PY'
 import json, os, sys, datetime
 doc = sys.argv[1]

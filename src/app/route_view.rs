@@ -30,8 +30,13 @@ use std::cell::{Cell, RefCell};
 use std::sync::Arc;
 use wasm_bindgen::{JsCast, JsValue};
 
-/// The synthetic example route shipped with the app.
-pub const EXAMPLE_ROUTE: &str = include_str!("../../assets/example-route.csv");
+/// Where the synthetic example route is, beside the app (index.html copies
+/// `assets/example-route.csv` there; the service worker keeps it for offline use). It is
+/// fetched on the first click, not built in: 4.5 KB of the gzipped wasm (issue 19 item 4).
+pub const EXAMPLE_ROUTE_URL: &str = "example-route.csv";
+
+/// What a route file holds (static HTML: cheaper in the wasm than the same elements as views).
+const ROUTE_HELP_HTML: &str = "A CSV with <code>kp_km</code>, <code>depth_m</code> (water depth, positive down) or <code>elevation_m</code> (positive up, negative below sea level), <code>soil</code> (cohesive | granular) and <code>strength</code> (Su kPa or RD %), optionally <code>strength_low</code>, <code>strength_high</code>, <code>sensitivity</code>, <code>cross_slope_deg</code>, <code>current_speed_ms</code>, <code>current_angle_deg</code>, <code>note</code>. Drop it here or upload it. The machine, the tool and every other input come from the case on screen.";
 
 /// Time given to the route assessment per animation frame [ms].
 pub const SLICE_BUDGET_MS: f64 = 12.0;
@@ -112,13 +117,8 @@ pub struct Assessed {
     pub compared: Option<Comparison>,
 }
 
-/// A set-up as the user typed it: its name and its changes to the inputs on screen, one
-/// `KEY=VALUE` per line ([`compare::apply_changes`]).
-#[derive(Clone, Debug, PartialEq)]
-pub struct SetupDraft {
-    pub name: String,
-    pub changes: String,
-}
+/// A set-up as the user typed it ([`compare::parse_setups`]).
+pub type SetupDraft = compare::SetupText;
 
 /// The Route view's signals (arena handles: `Copy`).
 #[derive(Clone, Copy)]
@@ -182,6 +182,8 @@ thread_local! {
     static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
     /// Time stamp of the oldest change not yet drawn [ms].
     static CHANGED_AT: Cell<Option<f64>> = const { Cell::new(None) };
+    /// The example route's text once fetched (or given by [`provide_example_route`]).
+    static EXAMPLE_TEXT: RefCell<Option<std::rc::Rc<str>>> = const { RefCell::new(None) };
     /// The stations of the last route assessed, kept while the route, the track length and
     /// the direction stay (a slider step changes none of them mostly): the interpolation is
     /// not redone at each step.
@@ -245,14 +247,14 @@ pub fn lane_scenarios(base: &Scenario, setups: &[SetupDraft]) -> Result<Vec<(Str
         return Ok(vec![(String::new(), base.clone())]);
     }
     compare::check_names(setups.iter().map(|d| d.name.as_str())).map_err(|e| e.to_string())?;
-    setups
-        .iter()
-        .map(|d| {
-            compare::apply_changes(base, &d.changes)
-                .map(|s| (d.name.trim().to_string(), s))
-                .map_err(|e| format!("set-up “{}”: {}", d.name.trim(), e.join("; ")))
-        })
-        .collect()
+    let mut out = Vec::with_capacity(setups.len());
+    for d in setups {
+        match compare::apply_changes_at(base, &d.changes, d.first_line) {
+            Ok(s) => out.push((d.name.trim().to_string(), s)),
+            Err(e) => return Err(format!("set-up “{}”: {}", d.name.trim(), e.join("; "))),
+        }
+    }
+    Ok(out)
 }
 
 /// Start an assessment with the current inputs (nothing without a route or with an invalid
@@ -403,39 +405,38 @@ fn slice(rs: RouteState, state: AppState) {
                 started_ms,
             } = *job;
             let nlanes = lanes.len();
-            let mut assessed: Vec<(Lane, Scenario, Arc<Vec<StationPoint>>)> = lanes
-                .into_iter()
-                .map(|l| {
-                    let seabed = loaded.route.seabed_report(l.scenario.tracks.track_length_m, direction);
-                    let summary = summary::summarise(&l.done, seabed);
-                    let lane = Lane {
-                        name: l.name,
-                        assessment: Assessment {
-                            scenario: if comparing {
-                                crate::title::title(&l.scenario).text()
-                            } else {
-                                l.scenario.name.clone()
-                            },
-                            direction,
-                            step_m: None,
-                            stations: l.done,
-                            summary,
-                        },
-                    };
-                    (lane, l.scenario, l.points)
-                })
-                .collect();
-            if assessed.is_empty() {
-                return;
+            // Each lane's assessment; the first one's scenario and stations are kept for the
+            // readouts.
+            let mut kept: Option<(Scenario, Arc<Vec<StationPoint>>)> = None;
+            let mut done: Vec<Lane> = Vec::with_capacity(nlanes);
+            for l in lanes {
+                let seabed = loaded.route.seabed_report(l.scenario.tracks.track_length_m, direction);
+                let summary = summary::summarise(&l.done, seabed);
+                let scenario = if comparing {
+                    crate::title::title(&l.scenario).text()
+                } else {
+                    l.scenario.name.clone()
+                };
+                done.push(Lane {
+                    name: l.name,
+                    assessment: Assessment {
+                        scenario,
+                        direction,
+                        step_m: None,
+                        stations: l.done,
+                        summary,
+                    },
+                });
+                if kept.is_none() {
+                    kept = Some((l.scenario, l.points));
+                }
             }
-            let (first, scenario, points) = assessed.remove(0);
-            let compared = comparing.then(|| {
-                compare::from_lanes(
-                    std::iter::once(first.clone())
-                        .chain(assessed.into_iter().map(|(l, _, _)| l))
-                        .collect(),
-                )
-            });
+            // Without a comparison the one lane moves; with one, the first is also a lane.
+            let first = if comparing { done.first().cloned() } else { done.pop() };
+            let (Some((scenario, points)), Some(first)) = (kept, first) else {
+                return;
+            };
+            let compared = comparing.then(|| compare::from_lanes(done));
             let assessment = first.assessment;
             let n = assessment.stations.len();
             rs.assessed.set(Some(Arc::new(Assessed {
@@ -595,9 +596,36 @@ pub fn load_bytes(rs: RouteState, name: &str, bytes: &[u8]) {
     }
 }
 
+/// Give the example route's text, so that it is not fetched (the component tests, whose
+/// runner serves no files beside the app).
+pub fn provide_example_route(text: &str) {
+    EXAMPLE_TEXT.with(|t| *t.borrow_mut() = Some(text.into()));
+}
+
 /// Load the synthetic example with the preset it is written for ([`route::EXAMPLE_PRESET`]):
 /// the case on screen becomes that preset unless it is already, and the view says which.
+/// The text is fetched from beside the app on the first click ([`EXAMPLE_ROUTE_URL`]).
 pub fn load_example(rs: RouteState, state: AppState) {
+    if let Some(text) = EXAMPLE_TEXT.with(|t| t.borrow().clone()) {
+        show_example(rs, state, &text);
+        return;
+    }
+    leptos::task::spawn_local(async move {
+        match io::fetch_text(EXAMPLE_ROUTE_URL).await {
+            Ok(text) => {
+                provide_example_route(&text);
+                show_example(rs, state, &text);
+            }
+            Err(e) => {
+                let _ = rs.file_error.try_set(Some(format!(
+                    "The example route could not be loaded ({e}); reload the page."
+                )));
+            }
+        }
+    });
+}
+
+fn show_example(rs: RouteState, state: AppState, text: &str) {
     let Some(p) = presets::find(route::EXAMPLE_PRESET) else {
         return;
     };
@@ -606,7 +634,7 @@ pub fn load_example(rs: RouteState, state: AppState) {
     if !on_screen {
         state.replace(wanted);
     }
-    load_bytes(rs, "example-route.csv (synthetic)", EXAMPLE_ROUTE.as_bytes());
+    load_bytes(rs, "example-route.csv (synthetic)", text.as_bytes());
     rs.example_note.set(Some(if on_screen {
         format!(
             "The example route is written for the preset on screen, {}: its notes hold there.",
@@ -1060,13 +1088,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 </button>
                 <button id="route-png" disabled=move || !has_route() on:click=download_png>"Chart (PNG)"</button>
             </div>
-            <p class="route-help">
-                "A CSV with "<code>"kp_km"</code>", "<code>"depth_m"</code>" (water depth, positive down) or "<code>"elevation_m"</code>
-                " (positive up, negative below sea level), "<code>"soil"</code>" (cohesive | granular) and "<code>"strength"</code>
-                " (Su kPa or RD %), optionally "<code>"strength_low"</code>", "<code>"strength_high"</code>", "<code>"sensitivity"</code>", "
-                <code>"cross_slope_deg"</code>", "<code>"current_speed_ms"</code>", "<code>"current_angle_deg"</code>", "<code>"note"</code>
-                ". Drop it here or upload it. The machine, the tool and every other input come from the case on screen."
-            </p>
+            <p class="route-help" inner_html=ROUTE_HELP_HTML></p>
             <Show when=move || rs.file_error.with(|e| e.is_some())>
                 <div class="route-error" id="route-error" role="alert">
                     <span>{move || rs.file_error.get().unwrap_or_default()}</span>
@@ -1110,15 +1132,19 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 })}
             </div>
             <crate::app::setups::SetupsBox rs=rs state=state/>
+            // The comparison's table and whose details follow, as one HTML string
+            // (`setups::comparison_table_html` escapes the names).
+            <div class="setup-compared" id="setup-compared" inner_html=move || rs.assessed.with(|a| {
+                a.as_ref().and_then(|a| a.compared.as_ref()).map(|c| {
+                    let first = c.lanes.first().map(|l| compare::escape(&l.name)).unwrap_or_default();
+                    format!(
+                        "{}<p class=\"route-details-of\" id=\"route-details-of\">The details below are the first set-up's, “{first}”.</p>",
+                        compare::html_table(c)
+                    )
+                }).unwrap_or_default()
+            })></div>
             <div class="route-summary" id="route-summary">
-                {move || rs.assessed.get().map(|a| {
-                    let first = a.compared.as_ref().and_then(|c| c.lanes.first()).map(|l| l.name.clone());
-                    view! {
-                        {a.compared.as_ref().map(crate::app::setups::comparison_table)}
-                        {first.map(|n| view! { <p class="route-details-of" id="route-details-of">{format!("The details below are the first set-up's, “{n}”.")}</p> })}
-                        {summary_view(&a.assessment)}
-                    }
-                })}
+                {move || rs.assessed.get().map(|a| summary_view(&a.assessment))}
             </div>
         </section>
     }

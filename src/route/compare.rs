@@ -243,9 +243,14 @@ fn preset_ids() -> String {
 /// applied to `base`; every problem is reported at once with its line and the key's message
 /// (unit and range), and the result is validated.
 pub fn apply_changes(base: &Scenario, changes: &str) -> Result<Scenario, Vec<String>> {
+    apply_changes_at(base, changes, 1)
+}
+
+/// [`apply_changes`] for changes whose first line is line `first_line` of a longer text.
+pub fn apply_changes_at(base: &Scenario, changes: &str, first_line: usize) -> Result<Scenario, Vec<String>> {
     let mut s = base.clone();
     let mut errors = Vec::new();
-    for (i, line) in changes.lines().enumerate() {
+    for (i, line) in changes.lines().enumerate().map(|(i, l)| (i + first_line - 1, l)) {
         let line = line.trim();
         if line.is_empty() || line.starts_with('#') {
             continue;
@@ -272,6 +277,74 @@ pub fn apply_changes(base: &Scenario, changes: &str) -> Result<Scenario, Vec<Str
     } else {
         Err(errors)
     }
+}
+
+/// One set-up as typed: its name, its changes (`KEY=VALUE` lines) and the line they start on.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SetupText {
+    pub name: String,
+    pub changes: String,
+    /// Line of the text where the changes start (1 = the first).
+    pub first_line: usize,
+}
+
+/// The set-ups of one text: each starts with its name in brackets on a line of its own, then
+/// its changes to the inputs on screen, one `KEY=VALUE` per line (blank lines and `#` comments
+/// skipped):
+///
+/// ```text
+/// [13 cm grousers]
+/// [flat tracks]
+/// flat_track=true
+/// ```
+///
+/// A change before the first name, or a name left open, is refused with its line.
+pub fn parse_setups(text: &str) -> Result<Vec<SetupText>, String> {
+    let mut out: Vec<SetupText> = Vec::new();
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(rest) = line.strip_prefix('[') {
+            let Some(name) = rest.strip_suffix(']') else {
+                return Err(format!(
+                    "line {}: `{line}`: a set-up's name goes in brackets, `[name]`",
+                    i + 1
+                ));
+            };
+            out.push(SetupText {
+                name: name.trim().to_string(),
+                changes: String::new(),
+                first_line: i + 2,
+            });
+            continue;
+        }
+        match out.last_mut() {
+            Some(s) => {
+                s.changes.push_str(raw);
+                s.changes.push('\n');
+            }
+            None if line.is_empty() || line.starts_with('#') => {}
+            None => {
+                return Err(format!(
+                    "line {}: `{line}` comes before the first set-up's name: start each set-up with `[name]`",
+                    i + 1
+                ))
+            }
+        }
+    }
+    check_names(out.iter().map(|s| s.name.as_str())).map_err(|e| e.message)?;
+    Ok(out)
+}
+
+/// The set-ups as text ([`parse_setups`] reads it back).
+pub fn setups_text(setups: &[(&str, &str)]) -> String {
+    let mut out = String::new();
+    for (name, changes) in setups {
+        let _ = writeln!(out, "[{name}]");
+        for l in changes.lines().filter(|l| !l.trim().is_empty()) {
+            let _ = writeln!(out, "{l}");
+        }
+    }
+    out
 }
 
 /// The worst stretch in words: "KP 11.50–14.00 sinking (2.10 km in mode)".
@@ -383,6 +456,67 @@ pub fn csv(c: &Comparison) -> Result<String, String> {
     String::from_utf8(bytes).map_err(|e| format!("CSV: {e}"))
 }
 
+/// Text for HTML: `&`, `<`, `>`, `"` and `'` escaped (a set-up's name is the user's).
+pub fn escape(t: &str) -> String {
+    let mut out = String::with_capacity(t.len());
+    for c in t.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// The summary table as HTML, for the app (one string: a table built of views costs the wasm
+/// more than its text): per set-up the km mobile and at risk per mode, the worst stretch; each row carries
+/// `data-setup`, each number cell `data-col`.
+pub fn html_table(c: &Comparison) -> String {
+    use super::chart::{css_color, verdict_color};
+    let mut h = String::from(
+        "<table class=\"setup-summary\" id=\"setup-summary\"><caption>Set-ups compared along the route, at the interpreted strength [km]</caption><thead><tr><th scope=\"col\">set-up</th>",
+    );
+    let cols = [
+        (Verdict::Mobile, "mobile"),
+        (Verdict::Sinking, "sinking"),
+        (Verdict::DiggingIn, "digging in"),
+        (Verdict::SlippingOnSurface, "on ice"),
+        (Verdict::Tipping, "tipping"),
+    ];
+    for (v, label) in cols {
+        let _ = write!(
+            h,
+            "<th scope=\"col\"><span class=\"swatch\" style=\"background:{}\" aria-hidden=\"true\"></span>{label}</th>",
+            css_color(verdict_color(v))
+        );
+    }
+    h.push_str("<th scope=\"col\">worst stretch</th></tr></thead><tbody>");
+    for r in &c.rows {
+        let name = escape(&r.name);
+        let _ = write!(
+            h,
+            "<tr data-setup=\"{name}\"><th scope=\"row\" title=\"{}\">{name}</th>",
+            escape(&r.scenario)
+        );
+        for (col, km) in [
+            ("mobile", r.mobile_km),
+            ("sinking", r.sinking_km),
+            ("digging_in", r.digging_in_km),
+            ("on_ice", r.on_ice_km),
+            ("tipping", r.tipping_km),
+        ] {
+            let _ = write!(h, "<td data-col=\"{col}\">{km:.2}</td>");
+        }
+        let _ = write!(h, "<td data-col=\"worst\">{}</td></tr>", escape(&worst_text(&r.worst)));
+    }
+    h.push_str("</tbody></table>");
+    h
+}
+
 /// The comparison as JSON: the summary rows and each set-up's stretches (not every station;
 /// `mobility route` without `--setup` gives those).
 pub fn json(c: &Comparison) -> Result<String, String> {
@@ -439,6 +573,13 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_html_table_escapes_names() {
+        assert_eq!(escape(r#"<b>"a" & 'b'"#), "&lt;b&gt;&quot;a&quot; &amp; &#39;b&#39;");
+        let c = from_lanes(Vec::new());
+        assert!(html_table(&c).ends_with("<tbody></tbody></table>"));
+    }
+
+    #[test]
     fn names_are_checked() {
         assert!(check_names(["a", "b"]).is_ok());
         assert!(check_names(["a", " a "]).unwrap_err().message.contains("two set-ups"));
@@ -467,6 +608,29 @@ mod tests {
         assert!(scenario_from_setup_json(r#"{"preset": "x"}"#)
             .unwrap_err()
             .contains("unknown preset `x`"));
+    }
+
+    #[test]
+    fn setups_are_read_from_one_text() {
+        let text = setups_text(&EXAMPLE_SETUPS);
+        let list = parse_setups(&text).unwrap();
+        assert_eq!(list.len(), 4);
+        assert_eq!(list[0].name, "13 cm grousers");
+        assert_eq!(list[0].changes, "");
+        assert_eq!(list[1].changes.trim(), "grouser_length_m=0.05");
+        assert_eq!(list[1].first_line, 3);
+        assert!(parse_setups("roll_deg=1\n[a]").unwrap_err().starts_with("line 1:"));
+        assert!(parse_setups("[a\n").unwrap_err().contains("in brackets"));
+        assert!(parse_setups("[a]\n[a]\n").unwrap_err().contains("two set-ups"));
+        assert!(parse_setups("# nothing\n").unwrap_err().contains("no set-up"));
+        // A bad change is reported at its line of the whole text.
+        let e = apply_changes_at(
+            &presets::cohesive(),
+            &list[1].changes.replace("0.05", "x"),
+            list[1].first_line,
+        )
+        .unwrap_err();
+        assert!(e[0].starts_with("line 3:"), "{e:?}");
     }
 
     #[test]

@@ -10,19 +10,23 @@
 // record window.__mobilityRouteTimings): written under target/e2e/setups-timings.json and
 // printed, never asserted.
 //
-// Usage: node tests/e2e/setups.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default; the
-// native `target/release/mobility` must be built: the README's test command builds it first)
+// Usage: node tests/e2e/setups.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by
+// default; the native `target/release/mobility` must be built: the README's test command builds
+// it first; --docs, from scripts/performance.sh, writes the set-ups section of
+// docs/performance.md)
 
 import { tally, serve, launch } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
 import { execFileSync } from 'node:child_process';
+import os from 'node:os';
 import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const root = path.resolve(here, '..', '..');
 const args = process.argv.slice(2);
+const writeDocs = args.includes('--docs');
 const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
 const outDir = path.join(root, 'target', 'e2e');
 fs.mkdirSync(outDir, { recursive: true });
@@ -57,20 +61,15 @@ const cli = (argv) => execFileSync(mobilityBin, argv, { encoding: 'utf8' });
 /// The summary table's rows: name → { col: km }.
 const summary = () => page.evaluate(() => Object.fromEntries([...document.querySelectorAll('#setup-summary tbody tr')]
   .map((tr) => [tr.dataset.setup, Object.fromEntries([...tr.querySelectorAll('td[data-col]')].map((td) => [td.dataset.col, td.innerText]))])));
-async function compareWith(drafts) {
-  // Fill the drafts: remove all, add as many as needed, type names and changes.
+async function compareWith(drafts, refused = false) {
+  // The set-ups' text: each `[name]` then its changes.
   await page.evaluate(() => document.getElementById('setups-box').open = true);
-  while (await page.locator('.setup-remove').count() > 0) await page.locator('.setup-remove').first().click();
-  for (let i = 0; i < drafts.length; i += 1) await page.click('#setup-add');
-  for (let i = 0; i < drafts.length; i += 1) {
-    await page.locator('.setup-name').nth(i).fill(drafts[i][0]);
-    await page.locator('.setup-name').nth(i).dispatchEvent('change');
-    await page.locator('.setup-changes').nth(i).fill(drafts[i][1]);
-    await page.locator('.setup-changes').nth(i).dispatchEvent('change');
-  }
+  await page.fill('#setups-text', drafts.map(([name, changes]) => `[${name}]\n${changes}`).join('\n'));
+  await page.locator('#setups-text').dispatchEvent('change');
   const n = await timings();
   await page.click('#setup-compare');
-  await routeSettled(n);
+  if (refused) await page.waitForSelector('#setups-error', { timeout: 5000 }).catch(() => {});
+  else await routeSettled(n);
 }
 /// The canvas pixels of one column at `kp` from the chart's own geometry (data-plot): colour →
 /// pixel count.
@@ -171,14 +170,14 @@ try {
   check('and back', JSON.stringify(await summary()) === JSON.stringify(two), JSON.stringify(await summary()));
 
   // --- Bad set-ups: refused, the comparison stays ---
-  await compareWith([['as on screen', ''], ['tilted', 'roll_deg=99']]);
+  await compareWith([['as on screen', ''], ['tilted', 'roll_deg=99']], true);
   const err = await text('#setups-error');
   check('a set-up out of range is refused naming the key, unit and range', err.includes('roll_deg') && err.includes('°') && /allowed/.test(err), err);
   check('the comparison on screen stays', JSON.stringify(await summary()) === JSON.stringify(two));
-  await compareWith([['same', ''], ['same', 'flat_track=true']]);
+  await compareWith([['same', ''], ['same', 'flat_track=true']], true);
   check('two set-ups of one name are refused', (await text('#setups-error')).includes('two set-ups are named'), await text('#setups-error'));
-  await compareWith([['typo', 'grouser_lenght_m=0.05']]);
-  check('an unknown key is refused', (await text('#setups-error')).includes('unknown key'), await text('#setups-error'));
+  await compareWith([['typo', 'grouser_lenght_m=0.05']], true);
+  check('an unknown key is refused with its line', /line 2: .*unknown key/.test(await text('#setups-error')), await text('#setups-error'));
 
   // --- The four example set-ups ---
   await page.click('#setup-example');
@@ -187,7 +186,13 @@ try {
   await routeSettled(n);
   const four = await summary();
   check('the four example set-ups are compared', Object.keys(four).length === 4 && four['5 cm grousers'] && four['jetting at 1.3 m'], JSON.stringify(four));
-  check('a fifth set-up cannot be added', await page.locator('#setup-add').isDisabled());
+  {
+    const four = await page.inputValue('#setups-text');
+    await compareWith([['a', ''], ['b', ''], ['c', ''], ['d', ''], ['e', '']], true);
+    check('five set-ups are refused', (await text('#setups-error')).includes('at most 4'), await text('#setups-error'));
+    await page.fill('#setups-text', four);
+    await page.locator('#setups-text').dispatchEvent('change');
+  }
 
   // --- Timing: slider steps with one lane and with four, in blocks in turn ---
   async function block(lanes, steps) {
@@ -225,7 +230,39 @@ try {
   console.log(`     four set-ups: ${JSON.stringify(timing.four)}`);
   console.log(`     four / one: assess ${timing.ratio.assessMedian.toFixed(2)}× (median), input to drawn ${timing.ratio.changeToDrawnMedian.toFixed(2)}× (median), ${timing.ratio.changeToDrawnP95.toFixed(2)}× (p95): ${timing.ratio.changeToDrawnP95 <= 4 ? 'within' : 'NOT within'} the 4× goal`);
   check('every slider step was timed with one lane and with four', runs[1].length >= 25 && runs[4].length >= 25, `${runs[1].length} / ${runs[4].length}`);
-  fs.writeFileSync(path.join(outDir, 'setups-timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: browser.version(), timing }, null, 1));
+  const cpu = os.cpus();
+  const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
+  fs.writeFileSync(path.join(outDir, 'setups-timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: browser.version(), machine, timing }, null, 1));
+  const ms = (x) => `${x.toFixed(1)} ms`;
+  const section = `<!-- setups:start -->
+## Browser: set-ups compared along the route
+
+Measured by \`node tests/e2e/setups.mjs dist --docs\` (run by \`bash scripts/performance.sh\`) on the
+release build in headless Chromium ${browser.version()} (1280×900), ${new Date().toISOString().slice(0, 10)}, on ${machine}: steps of the
+grouser-height slider with the example route (917 stations) loaded, with the inputs on screen
+alone (one lane) and with the four example set-ups (four lanes), in blocks of 10 steps taken in
+turn, three blocks each, in one run. Assess is the route model's time over the frame slices,
+input to drawn the app's own record from the key event to the strip chart drawn.
+
+| Lanes | Steps | Assess, median | Assess, 95th percentile | Input to drawn, median | Input to drawn, 95th percentile |
+|---:|---:|---:|---:|---:|---:|
+| 1 | ${timing.one.runs} | ${ms(timing.one.assessMs.median)} | ${ms(timing.one.assessMs.p95)} | ${ms(timing.one.changeToDrawnMs.median)} | ${ms(timing.one.changeToDrawnMs.p95)} |
+| 4 | ${timing.four.runs} | ${ms(timing.four.assessMs.median)} | ${ms(timing.four.assessMs.p95)} | ${ms(timing.four.changeToDrawnMs.median)} | ${ms(timing.four.changeToDrawnMs.p95)} |
+
+Four set-ups / one (the goal: within 4×): assess ${timing.ratio.assessMedian.toFixed(2)}× at the median; input to drawn
+${timing.ratio.changeToDrawnMedian.toFixed(2)}× at the median and ${timing.ratio.changeToDrawnP95.toFixed(2)}× at the 95th percentile. Each lane has its own
+look-up (\`RouteCache\`): the set-ups share no windows, so the assessment grows with the lanes.
+<!-- setups:end -->
+`;
+  fs.writeFileSync(path.join(outDir, 'setups-section.md'), section);
+  if (writeDocs) {
+    const perfFile = path.join(root, 'docs', 'performance.md');
+    let doc = fs.readFileSync(perfFile, 'utf8');
+    doc = doc.includes('<!-- setups:start -->')
+      ? doc.replace(/<!-- setups:start -->[\s\S]*<!-- setups:end -->\n?/, section)
+      : `${doc.trimEnd()}\n\n${section}`;
+    fs.writeFileSync(perfFile, doc);
+  }
 
   // --- Stop comparing: the one lane again ---
   n = await timings();

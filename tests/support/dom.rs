@@ -29,6 +29,8 @@ pub fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
         .expect("history")
         .replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&path))
         .expect("url");
+    // The example route is fetched from beside the app, which this runner does not serve.
+    trencher_mobility::app::route_view::provide_example_route(include_str!("../../assets/example-route.csv"));
     let host = document().create_element("div").expect("div");
     document().body().expect("body").append_child(&host).expect("append");
     let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);
