@@ -15,6 +15,7 @@ mod print;
 pub mod route_view;
 mod share_bar;
 mod state;
+mod stop;
 mod teach;
 mod thesis_cases;
 pub mod tool_force;
@@ -112,6 +113,7 @@ pub fn App() -> impl IntoView {
                 <figures::Figures state=state/>
                 <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
+                <stop::Stop state=state/>
                 <route_view::RouteView state=state/>
                 <trust::Trust state=state/>
                 <print::InputsTable state=state/>
