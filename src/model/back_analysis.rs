@@ -190,7 +190,7 @@ pub fn explain_stop(s: &Scenario, pitch_deg: f64, observed: Observed) -> Result<
         };
         let effect = moved(at_low).max(moved(at_high));
         if effect > TOL {
-            tornado.push(TornadoBar {
+            let bar = TornadoBar {
                 key: f.key,
                 label: f.label,
                 unit: f.unit,
@@ -200,10 +200,15 @@ pub fn explain_stop(s: &Scenario, pitch_deg: f64, observed: Observed) -> Result<
                 at_low,
                 at_high,
                 effect,
-            });
+            };
+            // The largest effect first, then by key: inserted in order (a total order, so as
+            // any sort gives it). A few dozen bars; a slice sort cost the browser app 5 KB of
+            // code (src/app/stop.rs).
+            let bar_first = |b: &TornadoBar| b.effect.total_cmp(&bar.effect).then(bar.key.cmp(b.key)).is_lt();
+            let at = tornado.iter().position(bar_first).unwrap_or(tornado.len());
+            tornado.insert(at, bar);
         }
     }
-    tornado.sort_by(|a, b| b.effect.total_cmp(&a.effect).then(a.key.cmp(b.key)));
     Ok(StopAnalysis {
         soil: s.soil.kind,
         strength_name: s.soil.kind.strength_name(),
