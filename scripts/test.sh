@@ -34,3 +34,4 @@ node tests/e2e/e2e.mjs dist
 node tests/e2e/route.mjs dist
 node tests/e2e/offline.mjs dist
 node tests/e2e/tool-force.mjs dist
+node tests/e2e/stop.mjs dist
