@@ -16,6 +16,7 @@ pub mod route_view;
 pub mod setups;
 mod share_bar;
 mod state;
+mod stop;
 mod teach;
 mod thesis_cases;
 pub mod tool_force;
@@ -113,6 +114,7 @@ pub fn App() -> impl IntoView {
                 <figures::Figures state=state/>
                 <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
+                <stop::Stop state=state/>
                 <route_view::RouteView state=state/>
                 <trust::Trust state=state/>
                 <print::InputsTable state=state/>
