@@ -1,4 +1,4 @@
-// What the end-to-end tests share (tests/e2e/e2e.mjs, tests/e2e/route.mjs, tests/e2e/profile.mjs):
+// What the end-to-end tests share (tests/e2e/e2e.mjs, route.mjs, profile.mjs, tool-force.mjs, setups.mjs, stop.mjs):
 // a tally of named checks, a static server for the release build on 127.0.0.1 only, headless
 // Debian Chromium with the flags this closed network needs, and the timing of one slider update
 // (Chrome's task accounting, the wait until drawn).
@@ -7,6 +7,7 @@ import { chromium } from 'playwright-core';
 import http from 'node:http';
 import fs from 'node:fs';
 import path from 'node:path';
+import { fileURLToPath } from 'node:url';
 
 /// A tally: `check(name, ok, detail)` prints one line and counts it.
 export function tally() {
@@ -90,4 +91,34 @@ export function tenThousandRoute() {
     csv += `${kp},${depth},${soil},${x.toFixed(1)},${(x * 0.8).toFixed(1)},${(x * 1.2).toFixed(1)}\n`;
   }
   return csv;
+}
+
+/// What every e2e script starts with: the project's root, the build to serve (the first
+/// argument that is not a flag, else dist/), the flags, target/e2e/ for what it writes, and
+/// the browser to drive (CHROMIUM, Debian's by default).
+export function e2eSetup(metaUrl) {
+  const root = path.resolve(path.dirname(fileURLToPath(metaUrl)), '..', '..');
+  const args = process.argv.slice(2);
+  const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
+  const outDir = path.join(root, 'target', 'e2e');
+  fs.mkdirSync(outDir, { recursive: true });
+  return { root, args, dist, outDir, browserPath: process.env.CHROMIUM || '/usr/bin/chromium' };
+}
+
+/// A new page at `url` (1280 wide unless `viewport` says), its console errors and page errors
+/// collected into `errors`, once the app has drawn its first chart.
+export async function openApp(browser, url, errors, viewport = { width: 1280, height: 800 }) {
+  const context = await browser.newContext({ viewport, deviceScaleFactor: 1 });
+  const page = await context.newPage();
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(String(e)));
+  await page.goto(url);
+  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
+  return page;
+}
+
+/// The tally's last line and the exit status.
+export function finish(t, label = '') {
+  console.log(`\n${label}${t.passed} passed, ${t.failed} failed${t.failures.length ? `: ${t.failures.join('; ')}` : ''}`);
+  process.exit(t.failed ? 1 : 0);
 }

@@ -15,22 +15,15 @@
 // it first; --docs, from scripts/performance.sh, writes the set-ups section of
 // docs/performance.md)
 
-import { tally, serve, launch } from './harness.mjs';
+import { tally, serve, launch, e2eSetup, openApp, finish } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
 import { execFileSync } from 'node:child_process';
 import os from 'node:os';
-import { fileURLToPath } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
-const args = process.argv.slice(2);
+const { root, args, dist, outDir, browserPath } = e2eSetup(import.meta.url);
 const writeDocs = args.includes('--docs');
-const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
-const outDir = path.join(root, 'target', 'e2e');
-fs.mkdirSync(outDir, { recursive: true });
-const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 const mobilityBin = path.join(root, 'target', 'release', 'mobility');
 const exampleRoute = path.join(root, 'assets', 'example-route.csv');
 
@@ -39,10 +32,6 @@ const check = t.check;
 const { server, base } = await serve(dist);
 const browser = await launch(browserPath);
 const consoleErrors = [];
-const context = await browser.newContext({ viewport: { width: 1280, height: 900 }, deviceScaleFactor: 1 });
-const page = await context.newPage();
-page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-page.on('pageerror', (e) => consoleErrors.push(String(e)));
 
 const timings = () => page.evaluate(() => (window.__mobilityRouteTimings || []).length);
 async function routeSettled(before) {
@@ -88,9 +77,8 @@ async function columnColours(kp) {
   }, kp);
 }
 
+const page = await openApp(browser, base, consoleErrors, { width: 1280, height: 900 });
 try {
-  await page.goto(base);
-  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
   let n = await timings();
   await page.click('#route-example');
   await routeSettled(n);
@@ -278,5 +266,4 @@ look-up (\`RouteCache\`): the set-ups share no windows, so the assessment grows 
   await browser.close();
   server.close();
 }
-console.log(`\n${t.passed} passed, ${t.failed} failed${t.failures.length ? `: ${t.failures.join('; ')}` : ''}`);
-process.exit(t.failed ? 1 : 0);
+finish(t, 'set-ups e2e: ');

@@ -11,17 +11,12 @@
 //
 // Usage: node tests/e2e/stop.mjs [dist-dir]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch } from './harness.mjs';
+import { tally, serve, launch, e2eSetup, openApp, finish } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import { execFileSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
-const args = process.argv.slice(2);
-const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
-const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
+const { root, dist, browserPath } = e2eSetup(import.meta.url);
 const cli = path.join(root, 'target', 'release', 'mobility');
 
 const t = tally();
@@ -31,15 +26,7 @@ const browser = await launch(browserPath);
 const consoleErrors = [];
 const TOL = 0.02; // the bisection tolerance of an interval's edges (back_analysis.rs)
 
-async function openPage(url) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
-  const page = await context.newPage();
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  await page.goto(url);
-  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
-  return page;
-}
+const openPage = (url) => openApp(browser, url, consoleErrors);
 const text = (page, sel) => page.evaluate((q) => document.querySelector(q)?.innerText ?? '', sel);
 
 // The model's outcome at a point, as the app's breakdown gives it, as the stop box's value.
@@ -247,5 +234,4 @@ try {
 }
 
 for (const x of timings) console.log(`${x.case}: the click ${x.clickToAnswer.toFixed(0)} ms (the page's performance.now()), explain_stop in it ${x.computed} ms (the app's)`);
-console.log(`stop e2e: ${t.passed} passed, ${t.failed} failed`);
-process.exit(t.failed ? 1 : 0);
+finish(t, 'stop e2e: ');

@@ -11,22 +11,15 @@
 //
 // Usage: node tests/e2e/tool-force.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
+import { tally, serve, launch, taskMetrics, drawnThenFrame, e2eSetup, openApp, finish } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
 import os from 'node:os';
-import { fileURLToPath } from 'node:url';
 
-const here = path.dirname(fileURLToPath(import.meta.url));
-const root = path.resolve(here, '..', '..');
-const args = process.argv.slice(2);
+const { root, args, dist, outDir, browserPath } = e2eSetup(import.meta.url);
 const writeDocs = args.includes('--docs');
-const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
-const outDir = path.join(root, 'target', 'e2e');
-fs.mkdirSync(outDir, { recursive: true });
 const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'tool-force-e2e-'));
-const browserPath = process.env.CHROMIUM || '/usr/bin/chromium';
 
 const t = tally();
 const check = t.check;
@@ -34,15 +27,7 @@ const { server, base } = await serve(dist);
 const browser = await launch(browserPath);
 const consoleErrors = [];
 
-async function open(url) {
-  const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 });
-  const page = await context.newPage();
-  page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
-  page.on('pageerror', (e) => consoleErrors.push(String(e)));
-  await page.goto(url);
-  await page.waitForFunction(() => window.__mobilityFirstChart !== undefined, null, { timeout: 20000 });
-  return page;
-}
+const open = (url) => openApp(browser, url, consoleErrors);
 const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).length);
 async function settle(page, before) {
   await page.waitForFunction((n) => (window.__mobilityTimings || []).length > n, before, { timeout: 10000 }).catch(() => {});
@@ -245,5 +230,4 @@ eq. 4.1 computes ${(stat(stepsEq, 'compute').median / stat(steps, 'compute').med
   fs.rmSync(tmp, { recursive: true, force: true });
 }
 
-console.log(`tool-force e2e: ${t.passed} passed, ${t.failed} failed`);
-process.exit(t.failed ? 1 : 0);
+finish(t, 'tool-force e2e: ');
