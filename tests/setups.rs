@@ -104,6 +104,32 @@ fn the_apps_example_setups_are_the_files_in_assets() {
 }
 
 #[test]
+fn a_long_name_is_cut_to_fit_its_lane_label() {
+    // The longest name allowed (40 characters) is far wider than the lane label's 150 px.
+    let long = "a set-up with a very long name, forty ch";
+    assert_eq!(long.chars().count(), compare::MAX_NAME_CHARS);
+    let list = vec![
+        compare::Setup {
+            name: long.to_string(),
+            scenario: presets::cohesive(),
+        },
+        compare::Setup {
+            name: "flat".to_string(),
+            scenario: compare::apply_changes(&presets::cohesive(), "flat_track=true").unwrap(),
+        },
+    ];
+    let c = compare::compare(&list, &example(), &RouteOptions::default()).unwrap();
+    let svg = compare::svg(&c, 1200, 760).unwrap();
+    // The label is a prefix of the name with "…" after it, and the title still names it whole.
+    let cut = (2..long.len())
+        .rev()
+        .map(|n| format!("{}…", &long[..n]))
+        .find(|t| svg.contains(&format!("\n{t}\n")) || svg.contains(&format!(">{t}<")));
+    assert!(cut.is_some(), "no cut label in the SVG");
+    assert!(svg.contains(long), "the title names the set-up whole");
+}
+
+#[test]
 fn bad_setups_are_refused() {
     let r = example();
     let o = RouteOptions::default();

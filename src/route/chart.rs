@@ -265,10 +265,12 @@ fn draw_with<DB: DrawingBackend>(
     let lane_labels: Vec<String> = lanes
         .iter()
         .map(|(name, _)| {
+            // One character fewer each time, and "…" after what is kept.
+            let mut kept: Vec<char> = name.chars().collect();
             let mut t = name.to_string();
-            while label_w(&t) > MAX_LANE_LABEL_PX * k && t.chars().count() > 1 {
-                t.pop();
-                t = format!("{}…", t.trim_end_matches('…'));
+            while label_w(&t) > MAX_LANE_LABEL_PX * k && kept.len() > 1 {
+                kept.pop();
+                t = kept.iter().collect::<String>() + "…";
             }
             t
         })
