@@ -106,15 +106,26 @@ pub struct LoadedRoute {
 /// One finished assessment with the stations it was made from.
 #[derive(Clone, Debug)]
 pub struct Assessed {
-    /// The route with the inputs on screen, or with the first set-up's when set-ups are
-    /// compared: the readouts and the explained station are its.
-    pub assessment: Assessment,
-    /// The inputs it was assessed with (a station read out is checked again with them).
+    /// Every lane assessed and the summary rows: the inputs on screen alone (one lane), or each
+    /// set-up compared ([`compare`]).
+    pub lanes: Comparison,
+    /// Set-ups are compared (else the one lane is the inputs on screen).
+    pub comparing: bool,
+    /// The first lane's inputs (a station read out is checked again with them).
     pub scenario: Scenario,
     pub points: Arc<Vec<StationPoint>>,
-    /// Set-ups compared ([`compare`]): every set-up's lane (the first is `assessment`) and the
-    /// summary table; `None` without a comparison.
-    pub compared: Option<Comparison>,
+}
+
+impl Assessed {
+    /// The first lane's route: the readouts and the explained station are its.
+    pub fn assessment(&self) -> Option<&Assessment> {
+        self.lanes.lanes.first().map(|l| &l.assessment)
+    }
+
+    /// The set-ups compared, if they are.
+    pub fn compared(&self) -> Option<&Comparison> {
+        self.comparing.then_some(&self.lanes)
+    }
 }
 
 /// A set-up as the user typed it ([`compare::parse_setups`]).
@@ -242,14 +253,14 @@ fn want(rs: RouteState, state: AppState) {
 
 /// The scenarios to assess: the inputs on screen alone, or each set-up's (its changes applied
 /// to them), with its name; or why a set-up cannot be assessed.
-pub fn lane_scenarios(base: &Scenario, setups: &[SetupDraft]) -> Result<Vec<(String, Scenario)>, String> {
+pub fn lane_scenarios(base: Scenario, setups: &[SetupDraft]) -> Result<Vec<(String, Scenario)>, String> {
     if setups.is_empty() {
-        return Ok(vec![(String::new(), base.clone())]);
+        return Ok(vec![(String::new(), base)]);
     }
     compare::check_names(setups.iter().map(|d| d.name.as_str())).map_err(|e| e.to_string())?;
     let mut out = Vec::with_capacity(setups.len());
     for d in setups {
-        match compare::apply_changes_at(base, &d.changes, d.first_line) {
+        match compare::apply_changes_at(&base, &d.changes, d.first_line) {
             Ok(s) => out.push((d.name.trim().to_string(), s)),
             Err(e) => return Err(format!("set-up “{}”: {}", d.name.trim(), e.join("; "))),
         }
@@ -282,7 +293,8 @@ fn start(rs: RouteState, state: AppState) {
         step_m: None,
     };
     let t0 = io::now_ms();
-    let scenarios = match lane_scenarios(&scenario, &setups) {
+    let comparing = !setups.is_empty();
+    let scenarios = match lane_scenarios(scenario, &setups) {
         Ok(s) => s,
         Err(e) => {
             rs.assess_error.set(Some(format!(
@@ -323,7 +335,7 @@ fn start(rs: RouteState, state: AppState) {
         generation: WANTED.with(|w| w.get()),
         loaded,
         direction,
-        comparing: !setups.is_empty(),
+        comparing,
         lanes,
         started_ms: t0,
         busy_ms: io::now_ms() - t0,
@@ -431,19 +443,15 @@ fn slice(rs: RouteState, state: AppState) {
                     kept = Some((l.scenario, l.points));
                 }
             }
-            // Without a comparison the one lane moves; with one, the first is also a lane.
-            let first = if comparing { done.first().cloned() } else { done.pop() };
-            let (Some((scenario, points)), Some(first)) = (kept, first) else {
+            let Some((scenario, points)) = kept else {
                 return;
             };
-            let compared = comparing.then(|| compare::from_lanes(done));
-            let assessment = first.assessment;
-            let n = assessment.stations.len();
+            let n = done.first().map_or(0, |l| l.assessment.stations.len());
             rs.assessed.set(Some(Arc::new(Assessed {
-                assessment,
+                lanes: compare::from_lanes(done),
+                comparing,
                 scenario,
                 points,
-                compared,
             })));
             rs.assess_error.set(None);
             let t2 = io::now_ms();
@@ -531,12 +539,13 @@ fn draw_assessed<DB: DrawingBackend>(
     a: &Assessed,
     extras: &StripExtras,
 ) -> Result<StripGeometry, String> {
-    match &a.compared {
-        Some(c) => {
+    match (a.compared(), a.assessment()) {
+        (Some(c), _) => {
             let lanes: Vec<(&str, &Assessment)> = c.lanes.iter().map(|l| (l.name.as_str(), &l.assessment)).collect();
             strip::draw_lanes(root, &lanes, extras)
         }
-        None => strip::draw(root, &a.assessment, extras),
+        (None, Some(one)) => strip::draw(root, one, extras),
+        (None, None) => Err("no route assessed".into()),
     }
 }
 
@@ -743,7 +752,7 @@ fn station_under(rs: RouteState, ev: &web_sys::MouseEvent) -> Option<usize> {
         .get_untracked()?
         .to_kp(f64::from(ev.offset_x()) * dpr, f64::from(ev.offset_y()) * dpr)?;
     rs.assessed
-        .with_untracked(|a| a.as_ref().and_then(|a| station_at(&a.assessment.stations, kp)))
+        .with_untracked(|a| a.as_ref().and_then(|a| station_at(&a.assessment()?.stations, kp)))
 }
 
 /// Scroll the element with this id into view if any of it is outside the window: its bottom
@@ -763,7 +772,7 @@ fn bring_into_view(id: &str, to_top: bool) {
 /// Station `i` of an assessment with its verdict and margins checked on its own
 /// ([`verdicts::recheck`]): the readouts give the breakdown's numbers.
 fn checked(a: &Assessed, i: usize) -> Option<Station> {
-    let st = a.assessment.stations.get(i)?;
+    let st = a.assessment()?.stations.get(i)?;
     Some(match a.points.get(i) {
         Some(p) => verdicts::recheck(&a.scenario, p, st),
         None => st.clone(),
@@ -992,9 +1001,10 @@ pub fn RouteView(state: AppState) -> impl IntoView {
     // With set-ups compared, the summary table; else every station.
     let download_csv = move |_| {
         if let Some(a) = rs.assessed.get_untracked() {
-            let (text, what) = match &a.compared {
-                Some(c) => (compare::csv(c), "setups-compared"),
-                None => (route::output::csv(&a.assessment), "route-results"),
+            let (text, what) = match (a.compared(), a.assessment()) {
+                (Some(c), _) => (compare::csv(c), "setups-compared"),
+                (None, Some(one)) => (route::output::csv(one), "route-results"),
+                (None, None) => (Err("no route assessed".to_string()), "route-results"),
             };
             report(text.and_then(|t| io::download_text(&format!("{}-{what}.csv", title_stem(state)), "text/csv", &t)));
         }
@@ -1007,7 +1017,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
             a.as_ref()
                 .and_then(|a| {
                     let s = i.and_then(|i| checked(a, i))?;
-                    Some(match &a.compared {
+                    Some(match a.compared() {
                         Some(c) => format!(
                             "{} — {}",
                             crate::app::setups::verdicts_at(c, s.kp_km),
@@ -1135,7 +1145,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
             // The comparison's table and whose details follow, as one HTML string
             // (`setups::comparison_table_html` escapes the names).
             <div class="setup-compared" id="setup-compared" inner_html=move || rs.assessed.with(|a| {
-                a.as_ref().and_then(|a| a.compared.as_ref()).map(|c| {
+                a.as_ref().and_then(|a| a.compared()).map(|c| {
                     let first = c.lanes.first().map(|l| compare::escape(&l.name)).unwrap_or_default();
                     format!(
                         "{}<p class=\"route-details-of\" id=\"route-details-of\">The details below are the first set-up's, “{first}”.</p>",
@@ -1144,7 +1154,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                 }).unwrap_or_default()
             })></div>
             <div class="route-summary" id="route-summary">
-                {move || rs.assessed.get().map(|a| summary_view(&a.assessment))}
+                {move || rs.assessed.get().and_then(|a| a.assessment().map(summary_view))}
             </div>
         </section>
     }

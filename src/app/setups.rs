@@ -35,7 +35,7 @@ pub fn SetupsBox(rs: RouteState, state: crate::app::AppState) -> impl IntoView {
         let checked = parse_setups(&text.get_untracked()).and_then(|list| {
             state
                 .scenario
-                .with_untracked(|s| lane_scenarios(s, &list))
+                .with_untracked(|s| lane_scenarios(s.clone(), &list))
                 .map(|_| list)
         });
         match checked {
