@@ -218,6 +218,7 @@ pub fn cohesive() -> Scenario {
         tracks,
         environment: environment(),
         tool,
+        spreads: Default::default(),
     }
 }
 
@@ -231,6 +232,7 @@ pub fn granular() -> Scenario {
         tracks,
         environment: environment(),
         tool,
+        spreads: Default::default(),
     }
 }
 

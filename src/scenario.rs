@@ -6,12 +6,14 @@
 //! browser's input panel all read. [`Scenario::validate`] reports every bad field at once.
 
 pub mod fields;
+pub mod spread;
 pub mod tool_table;
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
 pub use fields::{FieldSpec, Group, FIELDS};
+pub use spread::{Spread, Spreads};
 pub use tool_table::ForceTable;
 
 /// Which soil model applies (thesis §2.1): cohesive (undrained, Su) or granular (drained, RD).
@@ -191,6 +193,10 @@ pub struct Scenario {
     pub tracks: Tracks,
     pub environment: Environment,
     pub tool: Tool,
+    /// Spreads on inputs for the probability of mobility (issue 18; [`spread`]), by field key;
+    /// empty (and not written) for a deterministic scenario. No deterministic result reads them.
+    #[serde(default, skip_serializing_if = "Spreads::is_empty")]
+    pub spreads: Spreads,
 }
 
 /// The core vehicle (thesis §3.3, §3.4, Fig. 3.14/3.15).
@@ -413,8 +419,8 @@ fn parse_bool(key: &str, value: &str) -> Result<bool, SetError> {
 }
 
 impl Scenario {
-    /// Every input the same as `other`'s; the name does not count (exhaustive: a new field
-    /// must be named here).
+    /// Every input the same as `other`'s; the name does not count, nor do the spreads, which no
+    /// deterministic result reads (exhaustive: a new field must be named here).
     pub fn same_inputs(&self, other: &Scenario) -> bool {
         let Scenario {
             name: _,
@@ -423,6 +429,7 @@ impl Scenario {
             tracks,
             environment,
             tool,
+            spreads: _,
         } = self;
         other.trencher == *trencher
             && other.soil == *soil
@@ -604,6 +611,7 @@ impl Scenario {
             "the name may hold at most 200 characters".into()
         });
         errors.extend(self.tool.force_table.check());
+        errors.extend(spread::check(self));
         if errors.is_empty() {
             Ok(())
         } else {

@@ -433,6 +433,71 @@ fn area_between(pitch: &[f64], len: &[f64], lo: f64, hi: f64) -> f64 {
     a
 }
 
+/// The slices of every grid pitch of an envelope, before its figures: what the envelope and
+/// each sample of the probability map ([`crate::model::probability`]) are built from.
+pub struct Slices<'a> {
+    pub pitch: Vec<f64>,
+    pub slices: Vec<PitchSlice>,
+    pub bounds: Vec<GridBoundaries>,
+    /// The pitch cases, one per grid pitch (their per-force cases forgotten).
+    pub cases: Vec<AtPitch<'a>>,
+}
+
+/// Every grid pitch's slice by `method` on `grid` (the scenario already validated): forward
+/// from the lowest pitch, then with [`Method::Traced`] back again where a boundary appeared.
+pub fn slices_on<'a>(
+    s: &'a Scenario,
+    o: &EnvelopeOptions,
+    grid: &StrengthGrid,
+    method: Method,
+    traction: Traction,
+) -> Slices<'a> {
+    let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
+        .round()
+        .clamp(1.0, 10_000.0) as usize;
+    let pitch: Vec<f64> = (0..=steps)
+        .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
+        .collect();
+    let tol = o.tolerance;
+    let none = GridBoundaries::default();
+    let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
+    let mut scratch = traced::Scratch::default();
+    let cases: Vec<AtPitch> = pitch.iter().map(|&p| AtPitch::new(s, p, traction)).collect();
+    for pc in &cases {
+        let hints = bounds.last().unwrap_or(&none);
+        let (sl, b) = slice_in(pc, grid, tol, method, hints, &mut scratch);
+        slices.push(sl);
+        bounds.push(b);
+        pc.forget();
+    }
+    if method == Method::Traced {
+        // Back again: a boundary that appeared at a pitch is traced to the pitches before it,
+        // where it may be narrower than the safety scan sees. A pitch is redone only where its
+        // slice does not already hold the next pitch's boundaries ([`holds_traced`]).
+        for k in (0..pitch.len().saturating_sub(1)).rev() {
+            let (head, tail) = bounds.split_at_mut(k + 1);
+            // k < pitch.len() − 1, so both halves are non-empty.
+            let (here, next) = (&mut head[k], &tail[0]);
+            // k < pitch.len() = cases.len().
+            if holds_traced(&cases[k], grid, here, next) {
+                continue;
+            }
+            let before = if k > 0 { &bounds[k - 1] } else { &none };
+            let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
+            let (sl, b) = slice_in(&cases[k], grid, tol, method, &hints, &mut scratch);
+            slices[k] = sl;
+            bounds[k] = b;
+            cases[k].forget();
+        }
+    }
+    Slices {
+        pitch,
+        slices,
+        bounds,
+        cases,
+    }
+}
+
 /// The envelope of a scenario (validated first).
 pub fn envelope(s: &Scenario) -> Result<Envelope, ValidationErrors> {
     envelope_with(s, &EnvelopeOptions::default())
@@ -465,44 +530,14 @@ pub fn envelope_by_traction(
 ) -> Result<Envelope, ValidationErrors> {
     s.validate()?;
     let grid = StrengthGrid::new(s, o.strength_step);
-    let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
-        .round()
-        .clamp(1.0, 10_000.0) as usize;
-    let pitch: Vec<f64> = (0..=steps)
-        .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
-        .collect();
+    let Slices {
+        pitch,
+        slices,
+        bounds,
+        cases,
+    } = slices_on(s, o, &grid, method, traction);
     let tol = o.tolerance;
-    let none = GridBoundaries::default();
-    let (mut slices, mut bounds): (Vec<PitchSlice>, Vec<GridBoundaries>) = (Vec::new(), Vec::new());
     let mut scratch = traced::Scratch::default();
-    let cases: Vec<AtPitch> = pitch.iter().map(|&p| AtPitch::new(s, p, traction)).collect();
-    for pc in &cases {
-        let hints = bounds.last().unwrap_or(&none);
-        let (sl, b) = slice_in(pc, &grid, tol, method, hints, &mut scratch);
-        slices.push(sl);
-        bounds.push(b);
-        pc.forget();
-    }
-    if method == Method::Traced {
-        // Back again: a boundary that appeared at a pitch is traced to the pitches before it,
-        // where it may be narrower than the safety scan sees. A pitch is redone only where its
-        // slice does not already hold the next pitch's boundaries ([`holds_traced`]).
-        for k in (0..pitch.len().saturating_sub(1)).rev() {
-            let (head, tail) = bounds.split_at_mut(k + 1);
-            // k < pitch.len() − 1, so both halves are non-empty.
-            let (here, next) = (&mut head[k], &tail[0]);
-            // k < pitch.len() = cases.len().
-            if holds_traced(&cases[k], &grid, here, next) {
-                continue;
-            }
-            let before = if k > 0 { &bounds[k - 1] } else { &none };
-            let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
-            let (sl, b) = slice_in(&cases[k], &grid, tol, method, &hints, &mut scratch);
-            slices[k] = sl;
-            bounds[k] = b;
-            cases[k].forget();
-        }
-    }
     let len: Vec<f64> = slices.iter().map(|sl| mobile_length(&sl.mobile)).collect();
     let range = s.strength_max();
 

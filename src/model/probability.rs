@@ -1,0 +1,489 @@
+//! The probability of mobility (issue 18; thesis §8.2): the envelope under uncertain inputs.
+//!
+//! Each input with a spread ([`crate::scenario::spread`]) is sampled by a seeded design
+//! ([`sampling`]); each sample is a scenario, and its envelope's slices ([`slices_on`], the
+//! deterministic envelope's own tracing, §6.6) say for every cell of the chart's grid (pitch ×
+//! strength) whether that sample drives there and, where it does not, how it fails. P(mobile) at
+//! a cell is the share of the samples that drive there; the main failure is the most frequent
+//! among those that do not.
+//!
+//! * A cell is mobile in a sample where its strength (times the sample's strength factor, the
+//!   [`STRENGTH`](crate::scenario::spread::STRENGTH) scatter) lies in the slice's mobile
+//!   intervals, exactly as the deterministic envelope's `mobile` reads, so with every spread zero
+//!   P is 0 or 1 and equals the envelope at every grid point (`tests/probability.rs`).
+//! * A failing cell sinks where the strength is outside the bearing intervals (eq. 5.38's
+//!   vertical check), tips where a track lifts at that pitch, and otherwise fails horizontally:
+//!   digging in or on ice, as `check` names it ([`Margins::horizontal_failure`]). That name is
+//!   evaluated at both ends of each run of such cells and, where they differ, at the middle,
+//!   halving until each part has one name at both ends.
+//! * A sample whose inputs break a combination rule (e_min ≥ e_max, a grouser longer than its
+//!   element, …) is refused and counted in `rejected`; P is over the samples kept (the joint
+//!   distribution truncated to valid scenarios).
+//!
+//! The map comes in batches ([`sampling::BATCH`]), so the app's worker can show a coarse map
+//! at once and refine it ([`Accumulator::run`]); the numbers depend on the seed and the sample
+//! count only, not on how the work was cut.
+
+pub mod contour;
+pub mod sampling;
+
+use crate::model::envelope::{slices_on, EnvelopeOptions, Method, StrengthGrid, LIMIT_PROBE};
+use crate::model::shear::SoilState;
+use crate::model::stability::{Failure, Traction};
+use crate::scenario::spread::{Spread, Spreads, Target};
+use crate::scenario::{FieldError, Scenario, SoilKind, ValidationErrors};
+use contour::Contour;
+use sampling::{batch_points, quantile, Design, BATCH};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The contour levels drawn and written: 10 %, 50 % and 90 %.
+pub const LEVELS: [f64; 3] = [0.1, 0.5, 0.9];
+
+/// The level of the P-based figures: P(mobile) ≥ 90 %.
+pub const FIGURE_LEVEL: f64 = 0.9;
+
+/// The most samples one map takes.
+pub const MAX_SAMPLES: usize = 100_000;
+
+/// The failure modes counted per cell, in this order.
+pub const MODES: [Failure; 4] = [
+    Failure::Sinking,
+    Failure::DiggingIn,
+    Failure::SlippingOnSurface,
+    Failure::Tipping,
+];
+
+fn mode_index(f: Failure) -> usize {
+    match f {
+        Failure::Sinking => 0,
+        Failure::DiggingIn => 1,
+        Failure::SlippingOnSurface => 2,
+        // `None` never reaches the count ([`Accumulator::horizontal_mode`]).
+        Failure::Tipping | Failure::None => 3,
+    }
+}
+
+/// How many samples, from which seed, by which design; the grid is the envelope's.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ProbabilityOptions {
+    pub samples: usize,
+    pub seed: u64,
+    pub design: Design,
+    pub envelope: EnvelopeOptions,
+}
+
+impl Default for ProbabilityOptions {
+    fn default() -> Self {
+        ProbabilityOptions {
+            samples: 500,
+            seed: 1,
+            design: Design::LatinHypercube,
+            envelope: EnvelopeOptions::default(),
+        }
+    }
+}
+
+/// One sample: the scenario with its sampled inputs, and the strength factor (1 without a
+/// strength scatter).
+#[derive(Clone, Debug)]
+pub struct Sample {
+    pub scenario: Scenario,
+    pub strength_factor: f64,
+}
+
+/// The spreads of a scenario against their targets, in key order (the design's dimensions).
+fn dimensions(spreads: &Spreads) -> Vec<(&'static str, Spread, Target)> {
+    spreads
+        .iter()
+        .filter_map(|(k, s)| {
+            let t = Target::of(k)?;
+            let key = match t {
+                Target::Field(f) => f.key,
+                Target::Strength => crate::scenario::spread::STRENGTH,
+            };
+            Some((key, *s, t))
+        })
+        .collect()
+}
+
+/// The samples of batch `batch` (indices `batch·BATCH …`), from `base` and its spreads.
+pub fn batch_samples(base: &Scenario, design: Design, seed: u64, batch: usize) -> Vec<Sample> {
+    let dims = dimensions(&base.spreads);
+    batch_points(design, seed, batch, dims.len())
+        .into_iter()
+        .map(|u| {
+            let mut scenario = base.clone();
+            scenario.spreads = Spreads::new();
+            let mut strength_factor = 1.0;
+            for ((_, spread, target), &u) in dims.iter().zip(&u) {
+                match target {
+                    Target::Field(f) => {
+                        let x = quantile(spread, *target, (f.get)(base), u);
+                        (f.set)(&mut scenario, if f.integer { x.round() } else { x });
+                    }
+                    Target::Strength => strength_factor = 1.0 + quantile(spread, *target, 0.0, u) / 100.0,
+                }
+            }
+            Sample {
+                scenario,
+                strength_factor,
+            }
+        })
+        .collect()
+}
+
+/// Whether `x` lies in one of the closed intervals.
+fn inside(iv: &[[f64; 2]], x: f64) -> bool {
+    iv.iter().any(|&[a, b]| a <= x && x <= b)
+}
+
+/// The counts so far, refined sample by sample.
+pub struct Accumulator {
+    base: Scenario,
+    options: ProbabilityOptions,
+    pitch: Vec<f64>,
+    strength: Vec<f64>,
+    /// Per cell (pitch-major): the samples mobile there, and the failing ones by [`MODES`].
+    mobile: Vec<u32>,
+    modes: Vec<[u32; 4]>,
+    accepted: usize,
+    rejected: usize,
+    first_rejection: Option<String>,
+    next: usize,
+    pending: Vec<usize>,
+}
+
+impl Accumulator {
+    /// Start a map of `base` (validated, with its spreads) with no sample yet.
+    pub fn new(base: &Scenario, options: &ProbabilityOptions) -> Result<Accumulator, ValidationErrors> {
+        base.validate()?;
+        if !(1..=MAX_SAMPLES).contains(&options.samples) {
+            return Err(ValidationErrors(vec![FieldError {
+                field: "samples".into(),
+                message: format!(
+                    "samples = {} is out of range; allowed 1 … {MAX_SAMPLES}",
+                    options.samples
+                ),
+            }]));
+        }
+        let grid = StrengthGrid::new(base, options.envelope.strength_step);
+        let o = &options.envelope;
+        let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
+            .round()
+            .clamp(1.0, 10_000.0) as usize;
+        let pitch: Vec<f64> = (0..=steps)
+            .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
+            .collect();
+        let cells = pitch.len() * grid.strengths.len();
+        Ok(Accumulator {
+            base: base.clone(),
+            options: *options,
+            pitch,
+            strength: grid.strengths,
+            mobile: vec![0; cells],
+            modes: vec![[0; 4]; cells],
+            accepted: 0,
+            rejected: 0,
+            first_rejection: None,
+            next: 0,
+            pending: Vec::new(),
+        })
+    }
+
+    /// Samples taken so far (kept and refused).
+    pub fn taken(&self) -> usize {
+        self.next
+    }
+
+    /// Whether every sample asked for is taken.
+    pub fn done(&self) -> bool {
+        self.next >= self.options.samples
+    }
+
+    /// Take the samples up to `upto` (at most the samples asked for), batch by batch.
+    pub fn run(&mut self, upto: usize) {
+        let upto = upto.min(self.options.samples);
+        while self.next < upto {
+            let batch = self.next / BATCH;
+            let samples = batch_samples(&self.base, self.options.design, self.options.seed, batch);
+            let first = self.next - batch * BATCH;
+            let last = (upto - batch * BATCH).min(BATCH);
+            for sample in samples.get(first..last).unwrap_or_default() {
+                self.add(sample);
+            }
+            self.next = batch * BATCH + last;
+        }
+    }
+
+    /// Count one sample into the cells.
+    fn add(&mut self, sample: &Sample) {
+        let s = &sample.scenario;
+        if let Err(e) = s.validate() {
+            self.rejected += 1;
+            if self.first_rejection.is_none() {
+                self.first_rejection = Some(e.to_string());
+            }
+            return;
+        }
+        self.accepted += 1;
+        let o = &self.options.envelope;
+        let grid = StrengthGrid::new(s, o.strength_step);
+        let slices = slices_on(s, o, &grid, Method::Traced, Traction::Summed);
+        let n = self.strength.len();
+        let max = s.strength_max();
+        let factor = sample.strength_factor;
+        let x_at = |j: usize| (grid.strengths[j] * factor).min(max);
+        let mut pending = std::mem::take(&mut self.pending);
+        for (i, (slice, case)) in slices.slices.iter().zip(&slices.cases).enumerate() {
+            let row = i * n;
+            if case.tips_everywhere() {
+                for m in &mut self.modes[row..row + n] {
+                    m[mode_index(Failure::Tipping)] += 1;
+                }
+                continue;
+            }
+            pending.clear();
+            for j in 0..n {
+                let x = x_at(j);
+                if inside(&slice.mobile, x) {
+                    self.mobile[row + j] += 1;
+                } else if !inside(&slice.vertical, x) {
+                    self.modes[row + j][mode_index(Failure::Sinking)] += 1;
+                } else {
+                    pending.push(j);
+                }
+            }
+            // The horizontal failures, run by run.
+            let mode = |j: usize| -> Failure {
+                let at = |x: f64| {
+                    if factor == 1.0 && x == grid.strengths[j] {
+                        case.margins(&grid.soils[j]).horizontal_failure
+                    } else {
+                        case.margins(&SoilState::new(s, x)).horizontal_failure
+                    }
+                };
+                let x = x_at(j);
+                // Within the tolerance of a traction edge the margin may hold: the name is
+                // then the one just either side.
+                [x, x - LIMIT_PROBE, x + LIMIT_PROBE]
+                    .into_iter()
+                    .filter(|x| (0.0..=max).contains(x))
+                    .map(at)
+                    .find(|f| *f != Failure::None)
+                    .unwrap_or(Failure::DiggingIn)
+            };
+            let mut k = 0;
+            while k < pending.len() {
+                let mut e = k;
+                while e + 1 < pending.len() && pending[e + 1] == pending[e] + 1 {
+                    e += 1;
+                }
+                let (lo, hi) = (pending[k], pending[e]);
+                let (mlo, mhi) = (mode(lo), mode(hi));
+                fill(&mut self.modes[row..row + n], lo, hi, mlo, mhi, &mode);
+                k = e + 1;
+            }
+        }
+        self.pending = pending;
+    }
+
+    /// The map of the samples taken so far.
+    pub fn map(&self) -> ProbabilityMap {
+        let n = self.strength.len();
+        let kept = self.accepted.max(1) as f64;
+        let p_mobile: Vec<Vec<f64>> = self
+            .mobile
+            .chunks(n)
+            .map(|row| row.iter().map(|&c| f64::from(c) / kept).collect())
+            .collect();
+        let main_failure = self
+            .modes
+            .chunks(n)
+            .map(|row| {
+                row.iter()
+                    .map(|m| {
+                        // The most frequent; ties go to the first of MODES.
+                        let (k, c) = m
+                            .iter()
+                            .enumerate()
+                            .fold((0, 0), |best, (k, &c)| if c > best.1 { (k, c) } else { best });
+                        (c > 0).then_some(MODES[k])
+                    })
+                    .collect()
+            })
+            .collect();
+        let contours = LEVELS
+            .iter()
+            .map(|&l| contour::contour(&self.pitch, &self.strength, |i, j| p_mobile[i][j], l))
+            .collect();
+        let figures = figures(&self.pitch, &self.strength, &p_mobile);
+        let s = &self.base;
+        ProbabilityMap {
+            soil: s.soil.kind,
+            strength_name: s.soil.kind.strength_name(),
+            strength_unit: s.soil.kind.strength_unit(),
+            strength_max: s.strength_max(),
+            samples: self.accepted,
+            rejected: self.rejected,
+            first_rejection: self.first_rejection.clone(),
+            asked: self.options.samples,
+            seed: self.options.seed,
+            design: self.options.design,
+            spreads: s.spreads.clone(),
+            pitch_deg: self.pitch.clone(),
+            strength: self.strength.clone(),
+            p_mobile,
+            main_failure,
+            contours,
+            figures,
+        }
+    }
+}
+
+/// Name the cells `lo..=hi` of a run of horizontal failures whose ends read `mlo` and `mhi`.
+fn fill(row: &mut [[u32; 4]], lo: usize, hi: usize, mlo: Failure, mhi: Failure, mode: &impl Fn(usize) -> Failure) {
+    if mlo == mhi {
+        for m in &mut row[lo..=hi] {
+            m[mode_index(mlo)] += 1;
+        }
+    } else if hi - lo <= 1 {
+        row[lo][mode_index(mlo)] += 1;
+        row[hi][mode_index(mhi)] += 1;
+    } else {
+        let mid = lo + (hi - lo) / 2;
+        let mm = mode(mid);
+        fill(row, lo, mid, mlo, mm, mode);
+        // The middle is counted by the left half.
+        fill(row, mid + 1, hi, mode(mid + 1), mhi, mode);
+    }
+}
+
+/// The figures at [`FIGURE_LEVEL`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ProbabilityFigures {
+    pub level: f64,
+    /// The pitches [°] with P(mobile) ≥ the level at some strength, lowest to highest,
+    /// interpolated between grid pitches on the row maximum; null where there is none.
+    pub pitch_range_deg: Option<[f64; 2]>,
+    /// At −5°, 0° and +5°: the strengths with P(mobile) ≥ the level, lowest to highest,
+    /// interpolated between grid strengths; null where there is none.
+    pub needed: BTreeMap<String, Option<[f64; 2]>>,
+}
+
+/// Where a sequence first and last reaches `level`, interpolated linearly with the neighbour
+/// below it.
+fn crossing_range(xs: &[f64], v: &[f64], level: f64) -> Option<[f64; 2]> {
+    let first = v.iter().position(|&p| p >= level)?;
+    let last = v.iter().rposition(|&p| p >= level)?;
+    let cross = |a: usize, b: usize| {
+        let t = (level - v[a]) / (v[b] - v[a]);
+        xs[a] + t.clamp(0.0, 1.0) * (xs[b] - xs[a])
+    };
+    let lo = if first > 0 { cross(first - 1, first) } else { xs[first] };
+    let hi = if last + 1 < v.len() {
+        cross(last + 1, last)
+    } else {
+        xs[last]
+    };
+    Some([lo, hi])
+}
+
+fn figures(pitch: &[f64], strength: &[f64], p: &[Vec<f64>]) -> ProbabilityFigures {
+    let row_max: Vec<f64> = p.iter().map(|r| r.iter().copied().fold(0.0, f64::max)).collect();
+    let mut needed = BTreeMap::new();
+    for at in [-5.0, 0.0, 5.0] {
+        let v = pitch
+            .iter()
+            .position(|&q| (q - at).abs() < 1e-9)
+            .and_then(|i| crossing_range(strength, &p[i], FIGURE_LEVEL));
+        needed.insert(format!("{at}"), v);
+    }
+    ProbabilityFigures {
+        level: FIGURE_LEVEL,
+        pitch_range_deg: crossing_range(pitch, &row_max, FIGURE_LEVEL),
+        needed,
+    }
+}
+
+/// The probability map, as `mobility envelope --samples N --format json` writes it.
+#[derive(Clone, Debug, Serialize)]
+pub struct ProbabilityMap {
+    pub soil: SoilKind,
+    pub strength_name: &'static str,
+    pub strength_unit: &'static str,
+    pub strength_max: f64,
+    /// Samples kept (P is over these).
+    pub samples: usize,
+    /// Samples refused for breaking a combination rule, and the first one's reason.
+    pub rejected: usize,
+    pub first_rejection: Option<String>,
+    /// Samples asked for.
+    pub asked: usize,
+    pub seed: u64,
+    pub design: Design,
+    pub spreads: Spreads,
+    pub pitch_deg: Vec<f64>,
+    pub strength: Vec<f64>,
+    /// P(mobile) per pitch (outer) and strength (inner).
+    pub p_mobile: Vec<Vec<f64>>,
+    /// The most frequent failure among the samples not mobile at the cell; null where every
+    /// sample is mobile.
+    pub main_failure: Vec<Vec<Option<Failure>>>,
+    pub contours: Vec<Contour>,
+    pub figures: ProbabilityFigures,
+}
+
+impl ProbabilityMap {
+    /// The grid cell nearest (pitch, strength): (pitch index, strength index).
+    pub fn cell(&self, pitch_deg: f64, strength: f64) -> Option<(usize, usize)> {
+        let nearest = |xs: &[f64], x: f64| -> Option<usize> {
+            if !x.is_finite() {
+                return None;
+            }
+            xs.iter()
+                .enumerate()
+                .min_by(|a, b| (a.1 - x).abs().total_cmp(&(b.1 - x).abs()))
+                .map(|(k, _)| k)
+        };
+        Some((nearest(&self.pitch_deg, pitch_deg)?, nearest(&self.strength, strength)?))
+    }
+
+    /// The map as CSV: one row per cell.
+    pub fn to_csv(&self) -> String {
+        let mut out = format!(
+            "pitch_deg,{}_{},p_mobile,main_failure\n",
+            self.strength_name.to_lowercase(),
+            if self.strength_unit == "%" { "pct" } else { "kpa" }
+        );
+        for (i, p) in self.pitch_deg.iter().enumerate() {
+            for (j, x) in self.strength.iter().enumerate() {
+                let f = self.main_failure[i][j].map(|f| f.as_str()).unwrap_or("");
+                out.push_str(&format!("{p},{x},{},{f}\n", self.p_mobile[i][j]));
+            }
+        }
+        out
+    }
+}
+
+/// The whole map at once.
+pub fn probability_map(base: &Scenario, options: &ProbabilityOptions) -> Result<ProbabilityMap, ValidationErrors> {
+    let mut acc = Accumulator::new(base, options)?;
+    acc.run(options.samples);
+    Ok(acc.map())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_range_interpolates_both_ends() {
+        let xs = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let v = [0.0, 0.5, 1.0, 1.0, 0.8];
+        let r = crossing_range(&xs, &v, 0.9).expect("reached");
+        assert!((r[0] - 1.8).abs() < 1e-12 && (r[1] - 3.5).abs() < 1e-12, "{r:?}");
+        assert_eq!(crossing_range(&xs, &[0.0; 5], 0.9), None);
+        assert_eq!(crossing_range(&xs, &[1.0; 5], 0.9), Some([0.0, 4.0]));
+    }
+}

@@ -1,0 +1,92 @@
+//! Contour lines of a value on a regular grid, by marching squares (Lorensen & Cline 1987 in
+//! two dimensions): in each cell the level is crossed on an edge whose two corners lie on either
+//! side of it, at the point of linear interpolation between them; a cell with two opposite
+//! corners above the level and two below (a saddle) is resolved by the mean of its corners.
+//!
+//! The lines come as segments, each within one cell, in the grid's own coordinates: what the
+//! chart draws and the SVG writes, with no joining needed. A value ≥ the level counts as above.
+
+use serde::Serialize;
+
+/// One level's contour: segments [[x0, y0], [x1, y1]].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Contour {
+    pub level: f64,
+    pub segments: Vec<[[f64; 2]; 2]>,
+}
+
+/// The contour of `value(i, j)` at `level` on the grid `xs` × `ys`.
+pub fn contour(xs: &[f64], ys: &[f64], value: impl Fn(usize, usize) -> f64, level: f64) -> Contour {
+    let mut segments = Vec::new();
+    for i in 1..xs.len() {
+        for j in 1..ys.len() {
+            // The corners anticlockwise from (i − 1, j − 1); edge k runs from corner k to k + 1.
+            let c = [(i - 1, j - 1), (i, j - 1), (i, j), (i - 1, j)];
+            let v = c.map(|(a, b)| value(a, b));
+            let above = v.map(|x| x >= level);
+            if above.iter().all(|&a| a) || above.iter().all(|&a| !a) {
+                continue;
+            }
+            let point = |k: usize| -> [f64; 2] {
+                let (a, b) = (k, (k + 1) % 4);
+                let t = (level - v[a]) / (v[b] - v[a]);
+                let (pa, pb) = (c[a], c[b]);
+                [
+                    xs[pa.0] + t * (xs[pb.0] - xs[pa.0]),
+                    ys[pa.1] + t * (ys[pb.1] - ys[pa.1]),
+                ]
+            };
+            let crossed: Vec<usize> = (0..4).filter(|&k| above[k] != above[(k + 1) % 4]).collect();
+            if crossed.len() == 2 {
+                segments.push([point(crossed[0]), point(crossed[1])]);
+            } else {
+                // A saddle: cut off each corner on the other side from the cell's middle, by the
+                // two edges that meet at it (edges k − 1 and k meet at corner k).
+                let middle = v.iter().sum::<f64>() / 4.0 >= level;
+                for k in (0..4).filter(|&k| above[k] != middle) {
+                    segments.push([point((k + 3) % 4), point(k)]);
+                }
+            }
+        }
+    }
+    Contour { level, segments }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plane_gives_its_straight_line() {
+        // v = x + y on a 1-spaced grid: the 2.5 contour is x + y = 2.5 exactly.
+        let xs: Vec<f64> = (0..5).map(f64::from).collect();
+        let ys = xs.clone();
+        let c = contour(&xs, &ys, |i, j| xs[i] + ys[j], 2.5);
+        assert!(!c.segments.is_empty());
+        for s in &c.segments {
+            for p in s {
+                assert!((p[0] + p[1] - 2.5).abs() < 1e-12, "{p:?}");
+            }
+        }
+        // The line crosses the 4 × 4 cells it passes: from (0, 2.5) to (2.5, 0), 5 cells.
+        assert_eq!(c.segments.len(), 5);
+    }
+
+    #[test]
+    fn a_bump_gives_a_closed_ring_and_saddles_are_split() {
+        let xs: Vec<f64> = (0..3).map(f64::from).collect();
+        let ys = xs.clone();
+        let peak = |i: usize, j: usize| if (i, j) == (1, 1) { 1.0 } else { 0.0 };
+        let c = contour(&xs, &ys, peak, 0.5);
+        // One segment per cell around the peak, each end shared by two segments: a ring.
+        assert_eq!(c.segments.len(), 4);
+        let ends: Vec<[f64; 2]> = c.segments.iter().flatten().copied().collect();
+        for e in &ends {
+            assert_eq!(ends.iter().filter(|f| *f == e).count(), 2, "{e:?}");
+        }
+        // A checkerboard cell: two segments.
+        let chess = |i: usize, j: usize| ((i + j) % 2) as f64;
+        let c = contour(&xs[..2], &ys[..2], chess, 0.5);
+        assert_eq!(c.segments.len(), 2);
+    }
+}

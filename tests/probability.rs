@@ -1,0 +1,313 @@
+//! The probability of mobility (issue 18 item 4): correct by test, not by eye.
+//!
+//! * With every spread zero, P is exactly 0 or 1 and equals the deterministic envelope at every
+//!   grid point, and the main failure is `check`'s.
+//! * At a handful of points P agrees with a brute force of 10⁵ independent `check`s within the
+//!   map's binomial 99 % interval.
+//! * The same seed gives the same numbers natively and in wasm: both sides compare one small
+//!   map with `tests/golden/probability.csv` (`UPDATE_GOLDEN=1 cargo test --release --test
+//!   probability` rewrites it natively after a deliberate change; say which in the commit).
+//! * Invariants: every cell's counts add up to the samples; a spread that cannot change the
+//!   outcome leaves P the deterministic 0 or 1; as the spreads shrink, P tends to the
+//!   deterministic answer.
+
+use trencher_mobility::model::envelope::EnvelopeOptions;
+use trencher_mobility::model::probability::{probability_map, ProbabilityMap, ProbabilityOptions};
+use trencher_mobility::presets;
+use trencher_mobility::scenario::{Scenario, Spread};
+
+/// The small map both sides compute: clay, three spreads, 128 samples on a 5° × 5 kPa grid.
+fn golden_map() -> ProbabilityMap {
+    let mut s = presets::cohesive();
+    s.spreads.insert("sensitivity".into(), Spread::normal(1.0));
+    s.spreads.insert("current_speed_ms".into(), Spread::uniform(0.0, 1.0));
+    s.spreads.insert("strength".into(), Spread::normal(10.0));
+    let o = ProbabilityOptions {
+        samples: 128,
+        seed: 42,
+        envelope: EnvelopeOptions {
+            pitch_step_deg: 5.0,
+            strength_step: 5.0,
+            ..EnvelopeOptions::default()
+        },
+        ..ProbabilityOptions::default()
+    };
+    probability_map(&s, &o).expect("a valid scenario")
+}
+
+const GOLDEN: &str = include_str!("golden/probability.csv");
+
+#[cfg(target_arch = "wasm32")]
+mod wasm {
+    use wasm_bindgen_test::*;
+    wasm_bindgen_test_configure!(run_in_browser);
+
+    #[wasm_bindgen_test]
+    fn the_same_seed_gives_the_native_numbers() {
+        let now = super::golden_map().to_csv();
+        assert!(
+            now == super::GOLDEN,
+            "the wasm map differs from tests/golden/probability.csv"
+        );
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native {
+    use super::*;
+    use trencher_mobility::model::envelope::envelope;
+    use trencher_mobility::model::probability::Accumulator;
+    use trencher_mobility::model::stability::Failure;
+
+    #[test]
+    fn the_same_seed_gives_the_golden_numbers() {
+        let now = golden_map().to_csv();
+        if std::env::var_os("UPDATE_GOLDEN").is_some() {
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/golden/probability.csv");
+            std::fs::write(path, &now).expect("write the golden file");
+            return;
+        }
+        let changed = now.lines().zip(GOLDEN.lines()).filter(|(a, b)| a != b).count();
+        assert_eq!(now.lines().count(), GOLDEN.lines().count());
+        assert_eq!(changed, 0, "{changed} cells differ from tests/golden/probability.csv");
+        // Some cells are neither certain nor impossible: the golden map tests the sampling.
+        let m = golden_map();
+        let between = m.p_mobile.iter().flatten().filter(|&&p| p > 0.0 && p < 1.0).count();
+        assert!(between >= 20, "{between} cells strictly between 0 and 1");
+    }
+
+    #[test]
+    fn batches_in_any_cut_give_the_map_at_once() {
+        let mut s = presets::granular();
+        s.spreads.insert("unit_weight_knm3".into(), Spread::normal(0.5));
+        s.spreads.insert("strength".into(), Spread::uniform(-15.0, 15.0));
+        let o = ProbabilityOptions {
+            samples: 150,
+            seed: 7,
+            ..ProbabilityOptions::default()
+        };
+        let whole = probability_map(&s, &o).expect("valid");
+        let mut acc = Accumulator::new(&s, &o).expect("valid");
+        for upto in [1, 30, 64, 65, 100, 150, 400] {
+            acc.run(upto);
+        }
+        assert!(acc.done());
+        let cut = acc.map();
+        assert_eq!(whole.p_mobile, cut.p_mobile);
+        assert_eq!(whole.main_failure, cut.main_failure);
+        assert_eq!(whole.samples, 150);
+        let other = probability_map(&s, &ProbabilityOptions { seed: 8, ..o }).expect("valid");
+        assert_ne!(whole.p_mobile, other.p_mobile, "another seed, other samples");
+    }
+
+    /// Whether the strength `x` at grid pitch `i` is within `d` of an edge of the envelope's
+    /// mobile intervals.
+    fn near_edge(mobile: &[[f64; 2]], x: f64, d: f64) -> bool {
+        mobile.iter().any(|&[a, b]| (x - a).abs() <= d || (x - b).abs() <= d)
+    }
+
+    /// With zero spreads, every cell as the deterministic envelope and `check` have it.
+    fn assert_deterministic(s: &Scenario, what: &str) {
+        let o = ProbabilityOptions {
+            samples: 3,
+            ..ProbabilityOptions::default()
+        };
+        let m = probability_map(s, &o).expect("valid");
+        let e = envelope(s).expect("valid");
+        assert_eq!(m.pitch_deg, e.pitch_deg);
+        let mut names_checked = 0;
+        for (i, p) in m.pitch_deg.iter().enumerate() {
+            for (j, &x) in m.strength.iter().enumerate() {
+                let pm = m.p_mobile[i][j];
+                let mobile = e.mobile[i].iter().any(|&[a, b]| a <= x && x <= b);
+                assert!(pm == 0.0 || pm == 1.0, "{what}: P = {pm} at {p}°, {x}");
+                assert_eq!(pm == 1.0, mobile, "{what}: at {p}°, {x}");
+                // The failure named as `check` names it, away from the limits (within the
+                // bisection tolerance of a limit the two may fall either side).
+                let c = trencher_mobility::check(s, *p, x).expect("valid");
+                let expect = (c.failure != Failure::None).then_some(c.failure);
+                if !near_edge(&e.mobile[i], x, 0.05) && c.vertical_margin_kn.abs() >= 1e-6 {
+                    assert_eq!(m.main_failure[i][j], expect, "{what}: failure at {p}°, {x}");
+                    names_checked += 1;
+                }
+            }
+        }
+        assert!(names_checked > 5000, "{what}: {names_checked} cells named");
+    }
+
+    #[test]
+    fn zero_spreads_give_the_deterministic_envelope_exactly() {
+        for (s, what) in [(presets::cohesive(), "clay"), (presets::granular(), "sand")] {
+            let mut z = s.clone();
+            z.spreads.insert("sensitivity".into(), Spread::normal(0.0));
+            z.spreads.insert(
+                "roll_deg".into(),
+                Spread::uniform(s.environment.roll_deg, s.environment.roll_deg),
+            );
+            z.spreads.insert("strength".into(), Spread::normal(0.0));
+            assert_deterministic(&z, what);
+        }
+        // A thesis case with a roll and a side current: the asymmetric one.
+        let mut a = presets::cohesive();
+        a.environment.roll_deg = 5.0;
+        a.environment.current_angle_deg = 90.0;
+        a.environment.current_speed_ms = 1.0;
+        a.spreads.insert("kc".into(), Spread::normal(0.0));
+        assert_deterministic(&a, "clay, roll 5° and side current");
+    }
+
+    #[test]
+    fn a_spread_that_cannot_act_leaves_the_deterministic_answer() {
+        // Sensitivity, kc, the residual displacement and the adhesion curve are clay's: in sand
+        // nothing reads them.
+        let mut s = presets::granular();
+        for k in ["sensitivity", "kc", "residual_displacement_m", "adhesion_su1_kpa"] {
+            s.spreads.insert(k.into(), Spread::normal(5.0));
+        }
+        assert_deterministic(&s, "sand with clay spreads");
+    }
+
+    #[test]
+    fn shrinking_spreads_tend_to_the_deterministic_answer() {
+        let base = presets::cohesive();
+        let e = envelope(&base).expect("valid");
+        let mut differing = Vec::new();
+        for sd in [0.3, 0.03, 0.003, 0.0] {
+            let mut s = base.clone();
+            s.spreads.insert("submerged_weight_t".into(), Spread::normal(10.0 * sd));
+            s.spreads.insert("current_speed_ms".into(), Spread::normal(sd));
+            let m = probability_map(
+                &s,
+                &ProbabilityOptions {
+                    samples: 64,
+                    ..ProbabilityOptions::default()
+                },
+            )
+            .expect("valid");
+            let mut n = 0;
+            for (i, row) in m.p_mobile.iter().enumerate() {
+                for (j, &p) in row.iter().enumerate() {
+                    let x = m.strength[j];
+                    let det = if e.mobile[i].iter().any(|&[a, b]| a <= x && x <= b) {
+                        1.0
+                    } else {
+                        0.0
+                    };
+                    if p != det {
+                        n += 1;
+                    }
+                }
+            }
+            differing.push(n);
+        }
+        assert!(
+            differing[0] > differing[1] && differing[1] > differing[2],
+            "{differing:?}"
+        );
+        assert_eq!(differing[3], 0, "{differing:?}");
+    }
+
+    #[test]
+    fn counts_add_up_and_p_stays_in_0_1() {
+        let mut s = presets::cohesive();
+        s.spreads.insert("cog_x_m".into(), Spread::uniform(-1.5, -0.5));
+        s.spreads.insert("slip_ratio".into(), Spread::normal(0.05));
+        s.spreads.insert("strength".into(), Spread::normal(20.0));
+        let m = probability_map(
+            &s,
+            &ProbabilityOptions {
+                samples: 64,
+                ..ProbabilityOptions::default()
+            },
+        )
+        .expect("valid");
+        for (i, row) in m.p_mobile.iter().enumerate() {
+            for (j, &p) in row.iter().enumerate() {
+                assert!((0.0..=1.0).contains(&p));
+                // A failure is named wherever some sample fails, and nowhere else.
+                assert_eq!(m.main_failure[i][j].is_some(), p < 1.0, "at {i}, {j}");
+            }
+        }
+        // Every contour point lies on the grid's range and between cells of either side.
+        for c in &m.contours {
+            for seg in &c.segments {
+                for pt in seg {
+                    assert!((-40.0..=40.0).contains(&pt[0]) && (0.0..=110.0).contains(&pt[1]));
+                }
+            }
+        }
+    }
+
+    /// A standard normal draw by Box–Muller, independent of the map's quantile code.
+    fn gauss(rng: &mut fastrand::Rng) -> f64 {
+        let (u, v) = (1.0 - rng.f64(), rng.f64());
+        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+    }
+
+    #[test]
+    fn p_agrees_with_a_brute_force_of_independent_checks() {
+        let mut s = presets::cohesive();
+        s.spreads.insert("sensitivity".into(), Spread::normal(1.0));
+        s.spreads.insert("current_speed_ms".into(), Spread::uniform(0.0, 1.0));
+        s.spreads.insert("strength".into(), Spread::normal(10.0));
+        let n = 1000;
+        let m = probability_map(
+            &s,
+            &ProbabilityOptions {
+                samples: n,
+                seed: 3,
+                ..ProbabilityOptions::default()
+            },
+        )
+        .expect("valid");
+        let mut cells: Vec<(usize, usize)> = Vec::new();
+        for (i, row) in m.p_mobile.iter().enumerate() {
+            for (j, &p) in row.iter().enumerate() {
+                if p > 0.15 && p < 0.85 {
+                    cells.push((i, j));
+                }
+            }
+        }
+        assert!(cells.len() >= 4, "{} cells between 15 and 85 %", cells.len());
+        let picks = [0, cells.len() / 3, 2 * cells.len() / 3, cells.len() - 1];
+        let mut rng = fastrand::Rng::with_seed(99);
+        let brute_n = 100_000;
+        for k in picks {
+            let (i, j) = cells[k];
+            let (pitch, x) = (m.pitch_deg[i], m.strength[j]);
+            let mut mobile = 0usize;
+            let mut d = s.clone();
+            d.spreads.clear();
+            for _ in 0..brute_n {
+                // Truncated normals by rejection, the uniform directly.
+                let st = loop {
+                    let v = s.soil.sensitivity + gauss(&mut rng);
+                    if (1.0..=100.0).contains(&v) {
+                        break v;
+                    }
+                };
+                let f = loop {
+                    let v = 1.0 + 0.1 * gauss(&mut rng);
+                    if (0.0..=2.0).contains(&v) {
+                        break v;
+                    }
+                };
+                d.soil.sensitivity = st;
+                d.environment.current_speed_ms = rng.f64();
+                let c = trencher_mobility::check(&d, pitch, (x * f).min(110.0)).expect("valid");
+                if c.failure == Failure::None {
+                    mobile += 1;
+                }
+            }
+            let pb = mobile as f64 / brute_n as f64;
+            let p = m.p_mobile[i][j];
+            // The map's binomial 99 % interval, widened by the brute force's own.
+            let half = 2.576 * ((p * (1.0 - p) / n as f64).sqrt() + (pb * (1.0 - pb) / brute_n as f64).sqrt());
+            println!("{pitch}°, {x}: map {p:.4}, brute force {pb:.4}, allowed ± {half:.4}");
+            assert!(
+                (p - pb).abs() <= half,
+                "{pitch}°, {x}: map {p} vs brute force {pb} (± {half})"
+            );
+        }
+    }
+}
