@@ -24,7 +24,7 @@ cargo test --locked --release
 log "component tests in headless Chromium (wasm-bindgen-test)"
 CHROMEDRIVER=/usr/bin/chromedriver \
 CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner \
-    cargo test --locked --release --target wasm32-unknown-unknown --test web --test web_route
+    cargo test --locked --release --target wasm32-unknown-unknown --test web --test web_route --test probability
 
 build_app
 

@@ -14,6 +14,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub mod adhesion;
 pub mod front;
+pub mod probability;
 mod scene;
 pub mod side;
 

@@ -310,4 +310,98 @@ mod native {
             );
         }
     }
+
+    fn mobility(args: &[&str]) -> std::process::Output {
+        std::process::Command::new(env!("CARGO_BIN_EXE_mobility"))
+            .args(args)
+            .output()
+            .expect("runs")
+    }
+
+    #[test]
+    fn the_cli_writes_the_map_in_every_format_with_the_same_numbers() {
+        let base = [
+            "envelope",
+            "--samples",
+            "96",
+            "--seed",
+            "5",
+            "--spread",
+            "current_speed_ms=0..0.8",
+            "--spread",
+            "strength=10",
+        ];
+        let run = |fmt: &str| {
+            let mut a = base.to_vec();
+            a.extend(["--format", fmt]);
+            let out = mobility(&a);
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            String::from_utf8(out.stdout).expect("utf-8")
+        };
+        let j: serde_json::Value = serde_json::from_str(&run("json")).expect("JSON");
+        // The library's map with the same inputs.
+        let mut s = presets::cohesive();
+        s.spreads.insert("current_speed_ms".into(), Spread::uniform(0.0, 0.8));
+        s.spreads.insert("strength".into(), Spread::normal(10.0));
+        let m = probability_map(
+            &s,
+            &ProbabilityOptions {
+                samples: 96,
+                seed: 5,
+                ..ProbabilityOptions::default()
+            },
+        )
+        .expect("valid");
+        assert_eq!(j["samples"], 96);
+        // serde_json reads floats to within an ulp (no float_roundtrip feature): compare so.
+        let read: Vec<Vec<f64>> = serde_json::from_value(j["p_mobile"].clone()).expect("a grid");
+        let off = read
+            .iter()
+            .flatten()
+            .zip(m.p_mobile.iter().flatten())
+            .filter(|(a, b)| (*a - *b).abs() > 1e-12)
+            .count();
+        assert_eq!(read.len(), m.p_mobile.len());
+        assert_eq!(off, 0, "{off} cells differ between the CLI and the library");
+        assert_eq!(j["contours"].as_array().map(Vec::len), Some(3));
+        let csv = run("csv");
+        assert_eq!(csv.lines().count(), 1 + m.pitch_deg.len() * m.strength.len());
+        assert_eq!(csv, m.to_csv());
+        let table = run("table");
+        let [lo, hi] = m.figures.pitch_range_deg.expect("some pitch at 90 %");
+        assert!(table.contains(&format!("{lo:.1} … {hi:.1} °")), "{table}");
+        let svg = run("svg");
+        assert!(svg.contains("96 samples (latin hypercube); current_speed_ms 0 … 0.8 m/s, strength ± 10 %"));
+        for label in ["10 % contour", "50 % contour", "90 % contour", "P(mobile)"] {
+            assert!(svg.contains(label), "{label}");
+        }
+        // One line per contour segment in its level's style, and one in the legend.
+        for c in &m.contours {
+            let (width, colour) = trencher_mobility::chart::probability::contour_style(c.level);
+            let style = format!(
+                "stroke=\"#{:02X}{:02X}{:02X}\" stroke-width=\"{width}\"",
+                colour.0, colour.1, colour.2
+            );
+            assert_eq!(svg.matches(&style).count(), c.segments.len() + 1, "level {}", c.level);
+        }
+    }
+
+    #[test]
+    fn bad_spreads_and_samples_are_refused_with_key_unit_and_range() {
+        let out = mobility(&["envelope", "--samples", "10", "--spread", "roll_deg=-50..3"]);
+        assert_eq!(out.status.code(), Some(2));
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            e.contains("spread.roll_deg") && e.contains("°") && e.contains("-30 … 30"),
+            "{e}"
+        );
+        let out = mobility(&["envelope", "--samples", "0"]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("samples = 0 is out of range; allowed 1 … 100000"));
+        let out = mobility(&["envelope", "--samples", "10", "--spread", "kc=abc"]);
+        assert_eq!(out.status.code(), Some(2));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--spread `kc=abc`"));
+        let out = mobility(&["envelope", "--samples", "10", "--design", "sobol"]);
+        assert_eq!(out.status.code(), Some(2));
+    }
 }

@@ -49,10 +49,22 @@ mod cli {
             #[arg(long)]
             strength: f64,
         },
-        /// Compute the mobility envelope.
+        /// Compute the mobility envelope; with `--samples N`, the probability of mobility
+        /// under the `--spread`s (issue 18): P(mobile) per cell, the main failure, the 10/50/90 %
+        /// contours and the P ≥ 90 % figures.
         Envelope {
             #[command(flatten)]
             input: Input,
+            /// Monte Carlo samples of the spreads (1 … 100000): writes the probability map
+            /// instead of the envelope.
+            #[arg(long)]
+            samples: Option<usize>,
+            /// The seed of the samples (the same seed, the same numbers, natively and in wasm).
+            #[arg(long, default_value_t = 1)]
+            seed: u64,
+            /// How the samples are drawn: latin_hypercube (in batches of 64) or random.
+            #[arg(long, default_value = "latin_hypercube")]
+            design: String,
             #[arg(long, value_enum, default_value_t = Format::Json)]
             format: Format,
             /// Write to this file instead of standard output.
@@ -151,6 +163,11 @@ mod cli {
         /// kN), for `--set tool_force_model=table` (and `eq_4_1` in sand).
         #[arg(long, value_name = "FILE.csv")]
         tool_force_table: Option<PathBuf>,
+        /// A spread on one input (repeatable), in its unit: KEY=SD (a normal about the value,
+        /// truncated to the key's range) or KEY=LOW..HIGH (a uniform); `strength=SD` or
+        /// `strength=LOW..HIGH` is the strength scatter in % of the strength.
+        #[arg(long = "spread", value_name = "KEY=SD|KEY=LOW..HIGH", allow_hyphen_values = true)]
+        spread: Vec<String>,
     }
 
     #[derive(Clone, Copy, ValueEnum)]
@@ -213,6 +230,17 @@ mod cli {
                     }
                 }
                 None => errors.push(format!("--set `{kv}`: expected KEY=VALUE")),
+            }
+        }
+        for kv in &input.spread {
+            match kv.split_once('=') {
+                Some((k, v)) => match trencher_mobility::scenario::Spread::parse(v) {
+                    Ok(spread) => {
+                        s.spreads.insert(k.trim().to_string(), spread);
+                    }
+                    Err(e) => errors.push(format!("--spread `{kv}`: {e}; expected KEY=SD or KEY=LOW..HIGH")),
+                },
+                None => errors.push(format!("--spread `{kv}`: expected KEY=SD or KEY=LOW..HIGH")),
             }
         }
         if let Err(v) = s.validate() {
@@ -298,7 +326,40 @@ mod cli {
                 };
                 emit(&text, None)
             }
-            Command::Envelope { input, format, out } => {
+            Command::Envelope {
+                input,
+                samples: Some(samples),
+                seed,
+                design,
+                format,
+                out,
+            } => {
+                use trencher_mobility::model::probability::{probability_map, sampling::Design, ProbabilityOptions};
+                let s = load(&input)?;
+                let design = Design::parse(&design)
+                    .ok_or_else(|| bad(format!("--design `{design}`: expected latin_hypercube or random")))?;
+                let o = ProbabilityOptions {
+                    samples,
+                    seed,
+                    design,
+                    ..ProbabilityOptions::default()
+                };
+                let map = probability_map(&s, &o).map_err(|e| bad(e.to_string()))?;
+                if map.samples == 0 {
+                    return Err(bad(format!(
+                        "every sample broke a combination rule, so there is no map; the first: {}",
+                        map.first_rejection.unwrap_or_default()
+                    )));
+                }
+                let text = match format {
+                    Format::Json => json(&map)?,
+                    Format::Csv => map.to_csv(),
+                    Format::Table => report::probability_table(&map),
+                    Format::Svg => chart::probability::svg(&map, 900, 600).map_err(|e| Fail(1, e))?,
+                };
+                emit(&text, out.as_ref())
+            }
+            Command::Envelope { input, format, out, .. } => {
                 let s = load(&input)?;
                 let env = trencher_mobility::envelope(&s).map_err(|e| bad(e.to_string()))?;
                 let text = match format {
