@@ -278,6 +278,48 @@ pub fn tool_force_note(s: &Scenario) -> String {
     }
 }
 
+/// The probability map's figures as text (`mobility envelope --samples N --format table`).
+pub fn probability_table(map: &crate::model::probability::ProbabilityMap) -> String {
+    let mut out = String::new();
+    let u = map.strength_unit;
+    let pct = 100.0 * map.figures.level;
+    let _ = writeln!(out, "{}", crate::chart::probability::title(map));
+    let _ = writeln!(
+        out,
+        "{:<52} {} of {} asked (seed {})",
+        "Samples kept", map.samples, map.asked, map.seed
+    );
+    if map.rejected > 0 {
+        let _ = writeln!(
+            out,
+            "{:<52} {} ({})",
+            "Samples refused (a combination rule broken)",
+            map.rejected,
+            map.first_rejection.as_deref().unwrap_or("")
+        );
+    }
+    let range = |r: Option<[f64; 2]>, unit: &str| match r {
+        Some([a, b]) => format!("{a:.1} … {b:.1} {unit}"),
+        None => "none".into(),
+    };
+    let _ = writeln!(
+        out,
+        "{:<52} {}",
+        format!("Pitch range with P(mobile) ≥ {pct:.0} %"),
+        range(map.figures.pitch_range_deg, "°")
+    );
+    for p in ["-5", "0", "5"] {
+        let v = map.figures.needed.get(p).copied().flatten();
+        let _ = writeln!(
+            out,
+            "{:<52} {}",
+            format!("{} with P(mobile) ≥ {pct:.0} % at {p}°", map.strength_name),
+            range(v, u)
+        );
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -340,46 +382,4 @@ mod tests {
         let t = table(&env);
         assert!(t.contains("Maximum pitch") && t.contains("Su needed min–max (0°) [kPa]"));
     }
-}
-
-/// The probability map's figures as text (`mobility envelope --samples N --format table`).
-pub fn probability_table(map: &crate::model::probability::ProbabilityMap) -> String {
-    let mut out = String::new();
-    let u = map.strength_unit;
-    let pct = 100.0 * map.figures.level;
-    let _ = writeln!(out, "{}", crate::chart::probability::title(map));
-    let _ = writeln!(
-        out,
-        "{:<52} {} of {} asked (seed {})",
-        "Samples kept", map.samples, map.asked, map.seed
-    );
-    if map.rejected > 0 {
-        let _ = writeln!(
-            out,
-            "{:<52} {} ({})",
-            "Samples refused (a combination rule broken)",
-            map.rejected,
-            map.first_rejection.as_deref().unwrap_or("")
-        );
-    }
-    let range = |r: Option<[f64; 2]>, unit: &str| match r {
-        Some([a, b]) => format!("{a:.1} … {b:.1} {unit}"),
-        None => "none".into(),
-    };
-    let _ = writeln!(
-        out,
-        "{:<52} {}",
-        format!("Pitch range with P(mobile) ≥ {pct:.0} %"),
-        range(map.figures.pitch_range_deg, "°")
-    );
-    for p in ["-5", "0", "5"] {
-        let v = map.figures.needed.get(p).copied().flatten();
-        let _ = writeln!(
-            out,
-            "{:<52} {}",
-            format!("{} with P(mobile) ≥ {pct:.0} % at {p}°", map.strength_name),
-            range(v, u)
-        );
-    }
-    out
 }

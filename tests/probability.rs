@@ -14,7 +14,7 @@
 use trencher_mobility::model::envelope::EnvelopeOptions;
 use trencher_mobility::model::probability::{probability_map, ProbabilityMap, ProbabilityOptions};
 use trencher_mobility::presets;
-use trencher_mobility::scenario::{Scenario, Spread};
+use trencher_mobility::scenario::Spread;
 
 /// The small map both sides compute: clay, three spreads, 128 samples on a 5° × 5 kPa grid.
 fn golden_map() -> ProbabilityMap {
@@ -58,6 +58,7 @@ mod native {
     use trencher_mobility::model::envelope::envelope;
     use trencher_mobility::model::probability::Accumulator;
     use trencher_mobility::model::stability::Failure;
+    use trencher_mobility::scenario::Scenario;
 
     #[test]
     fn the_same_seed_gives_the_golden_numbers() {
