@@ -17,9 +17,10 @@ what="${1:-all}"
 doc=docs/performance.md
 
 if [ "$what" != "--browser-only" ]; then
-    log "criterion benches (cargo bench --bench envelope, --bench route)"
+    log "criterion benches (cargo bench --bench envelope, --bench route, --bench probability)"
     cargo bench --locked --bench envelope
     cargo bench --locked --bench route
+    cargo bench --locked --bench probability
     log "writing the native section of $doc"
     python3 - "$doc" <<'PY'
 import glob, json, os, platform, subprocess, sys, datetime
@@ -45,7 +46,7 @@ from doc_section import cpu, write_section
 cpu = cpu()
 rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
 out = ["<!-- native:start -->", "## Native: criterion", "",
-       f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope` and `--bench route` (criterion's median and its",
+       f"Written by `bash scripts/performance.sh` from `cargo bench --bench envelope`, `--bench route` and `--bench probability` (criterion's median and its",
        f"95 % interval, `target/criterion/*/new/estimates.json`) on {os.cpu_count()} × {cpu}, {rustc}, release",
        f"profile, {datetime.date.today().isoformat()}. Within a group the alternatives ran side by side in the same run: the",
        "ratio to the group's fastest holds from machine to machine; the milliseconds do not.", "",
@@ -79,6 +80,7 @@ if [ "$what" != "--native-only" ]; then
     node tests/e2e/tool-force.mjs dist --docs
     cargo build --locked --release --bin mobility   # setups.mjs compares the app with the CLI
     node tests/e2e/setups.mjs dist --docs
+    node tests/e2e/probability.mjs dist --docs
     python3 - "$doc" <<'PY'
 import json, os, sys, datetime
 doc = sys.argv[1]

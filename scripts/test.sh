@@ -36,3 +36,4 @@ node tests/e2e/offline.mjs dist
 node tests/e2e/tool-force.mjs dist
 node tests/e2e/setups.mjs dist
 node tests/e2e/stop.mjs dist
+node tests/e2e/probability.mjs dist

@@ -122,6 +122,9 @@ pub struct ChartExtras<'a> {
     pub marker: Option<(f64, f64)>,
     /// Multiplier for line widths and type (device pixel ratio in the browser); 1 = CSS pixels.
     pub scale: f64,
+    /// The probability map is drawn under the curves (issue 18): the title says so, the legend
+    /// names its shade, and the envelope's own mobile shading is left out.
+    pub probability: bool,
 }
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
@@ -283,13 +286,24 @@ fn split_polygons(one: (f64, &[[f64; 2]]), many: (f64, &[[f64; 2]])) -> Option<V
 }
 
 /// The legend: label, colour, dashed, filled swatch.
-fn legend_entries(baseline: bool) -> Vec<(&'static str, RGBAColor, bool, bool)> {
+fn legend_entries(baseline: bool, probability: bool) -> Vec<(&'static str, RGBAColor, bool, bool)> {
     let limit = |f: Failure| (legend_label(f), failure_colour(f).to_rgba(), false, false);
+    let [r, g, b] = probability::MAP_BLUE;
+    let mobile = if probability {
+        (
+            "P(mobile) = 100 %",
+            RGBColor(r, g, b).mix(probability::MAP_ALPHA),
+            false,
+            true,
+        )
+    } else {
+        ("Mobile", MOBILE.mix(0.35), false, true)
+    };
     let mut v = vec![
         limit(Failure::Sinking),
         limit(Failure::DiggingIn),
         limit(Failure::SlippingOnSurface),
-        ("Mobile", MOBILE.mix(0.35), false, true),
+        mobile,
     ];
     if baseline {
         v.push(("Baseline (pinned)", BASELINE.to_rgba(), true, false));
@@ -333,6 +347,7 @@ pub struct StaticKey {
     pub pitch_min: f64,
     pub pitch_max: f64,
     pub baseline: bool,
+    pub probability: bool,
 }
 
 impl StaticKey {
@@ -347,6 +362,7 @@ impl StaticKey {
             pitch_min: env.pitch_deg.first().copied().unwrap_or(-40.0),
             pitch_max: env.pitch_deg.last().copied().unwrap_or(40.0),
             baseline: extras.baseline.is_some(),
+            probability: extras.probability,
         }
     }
 }
@@ -383,14 +399,19 @@ pub fn draw_layers<DB: DrawingBackend>(
     );
     let font = |size: f64| ("sans-serif", size * k).into_font();
     let title = format!(
-        "Mobility envelope, {} soil",
+        "{}, {} soil",
+        if extras.probability {
+            "Mobility envelope and P(mobile) under the spreads"
+        } else {
+            "Mobility envelope"
+        },
         match env.soil {
             crate::scenario::SoilKind::Cohesive => "cohesive",
             crate::scenario::SoilKind::Granular => "granular",
         }
     );
     // Title and legend in a strip above the plot, so that the legend never covers a curve.
-    let legend = legend_entries(extras.baseline.is_some());
+    let legend = legend_entries(extras.baseline.is_some(), extras.probability);
     let label_font = font(if small { 10.5 } else { 12.0 });
     let title_font = font(if small { 13.0 } else { 16.0 });
     let sw = 18.0 * k;
@@ -574,7 +595,9 @@ fn draw_dynamic<DB: DrawingBackend>(
     k: f64,
 ) -> Result<(), String> {
     let px = |v: f64| (v * k).round().max(1.0) as u32;
-    shade(chart, env, MOBILE.mix(0.35))?;
+    if !extras.probability {
+        shade(chart, env, MOBILE.mix(0.35))?;
+    }
     let width = px(2.0);
     if let Some(base) = extras.baseline {
         let all = vec![false; base.pitch_deg.len()];

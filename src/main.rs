@@ -3,7 +3,12 @@
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    trencher_mobility::app::start();
+    // The same wasm runs the probability map's worker (src/app/worker.rs).
+    if trencher_mobility::app::worker::in_worker() {
+        trencher_mobility::app::worker::serve();
+    } else {
+        trencher_mobility::app::start();
+    }
 }
 
 #[cfg(not(target_arch = "wasm32"))]

@@ -405,4 +405,125 @@ mod native {
         let out = mobility(&["envelope", "--samples", "10", "--design", "sobol"]);
         assert_eq!(out.status.code(), Some(2));
     }
+
+    /// A route of 120 stations without strength ranges: a clay slope and a sand stretch.
+    fn plain_route() -> String {
+        let mut csv = String::from("kp_km,depth_m,soil,strength\n");
+        for i in 0..120 {
+            let f = f64::from(i);
+            let depth = 40.0 + 2.0 * (f / 9.0).sin();
+            let (soil, x) = if i < 70 {
+                ("cohesive", 8.0 + 0.5 * f)
+            } else {
+                ("granular", 5.0 + 0.6 * (f - 70.0))
+            };
+            csv += &format!("{:.3},{depth:.3},{soil},{x:.1}\n", f * 0.01);
+        }
+        csv
+    }
+
+    #[test]
+    fn the_route_without_spreads_or_ranges_is_its_deterministic_verdict() {
+        use trencher_mobility::route::{self, probability::route_risk, RouteOptions};
+        let r = route::read(plain_route().as_bytes()).expect("a route");
+        let s = presets::cohesive();
+        let a = route::assess(&s, &r, &RouteOptions::default()).expect("assessed");
+        let o = ProbabilityOptions {
+            samples: 8,
+            ..ProbabilityOptions::default()
+        };
+        let risk = route_risk(&s, &r, &RouteOptions::default(), &o).expect("risk");
+        assert_eq!(risk.stations.len(), a.stations.len());
+        let mut failing = 0;
+        for (st, rk) in a.stations.iter().zip(&risk.stations) {
+            let p = rk.p_fail.expect("assessed");
+            assert_eq!(p, if st.verdict.at_risk() { 1.0 } else { 0.0 }, "KP {}", st.kp_km);
+            if st.verdict.at_risk() {
+                failing += 1;
+                assert_eq!(rk.main_failure, Some(st.verdict), "KP {}", st.kp_km);
+            }
+        }
+        assert!(
+            failing > 5 && failing < 115,
+            "{failing} stations fail: the route tests both"
+        );
+        // The expected length at risk is the length of the failing stations.
+        let at_risk: f64 = a
+            .stations
+            .iter()
+            .filter(|s| s.verdict.at_risk())
+            .map(|s| s.length_km())
+            .sum();
+        assert!((risk.expected_km_at_risk - at_risk).abs() < 1e-9);
+    }
+
+    #[test]
+    fn route_ranges_are_read_as_uniforms() {
+        use trencher_mobility::route::{self, probability::route_risk, RouteOptions};
+        // One station's range spans a limit: P(fail) is the share of the range below it (a
+        // clay at 0° sinks below the vertical limit), within the sampling error.
+        let s = presets::cohesive();
+        let env = trencher_mobility::envelope(&s).expect("valid");
+        let k = env.pitch_deg.iter().position(|&p| p == 0.0).expect("0°");
+        let limit = env.mobile[k][0][0];
+        let (lo, hi) = (limit - 4.0, limit + 12.0);
+        let csv = format!(
+            "kp_km,depth_m,soil,strength,strength_low,strength_high\n0,40,cohesive,{0},{lo},{hi}\n0.5,40,cohesive,{0},{lo},{hi}\n1,40,cohesive,{0},{lo},{hi}\n",
+            limit + 4.0
+        );
+        let r = route::read(csv.as_bytes()).expect("a route");
+        let o = ProbabilityOptions {
+            samples: 640,
+            ..ProbabilityOptions::default()
+        };
+        let risk = route_risk(&s, &r, &RouteOptions::default(), &o).expect("risk");
+        let expect = 4.0 / 16.0;
+        for st in &risk.stations {
+            let p = st.p_fail.expect("assessed");
+            assert!((p - expect).abs() < 0.03, "P(fail) {p} against {expect}");
+            assert_eq!(st.main_failure, Some(trencher_mobility::route::Verdict::Sinking));
+        }
+    }
+
+    #[test]
+    fn the_cli_adds_p_fail_to_the_route_in_every_format() {
+        let route = concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv");
+        let run = |fmt: &str| {
+            let out = mobility(&[
+                "route",
+                "--route",
+                route,
+                "--samples",
+                "64",
+                "--spread",
+                "strength=10",
+                "--format",
+                fmt,
+            ]);
+            assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+            String::from_utf8(out.stdout).expect("utf-8")
+        };
+        let j: serde_json::Value = serde_json::from_str(&run("json")).expect("JSON");
+        let p = &j["probability"];
+        assert_eq!(p["samples"], 64);
+        let stations = p["stations"].as_array().expect("stations");
+        assert_eq!(stations.len(), j["stations"].as_array().map(Vec::len).unwrap_or(0));
+        let csv = run("csv");
+        let mut rd = csv::Reader::from_reader(csv.as_bytes());
+        let headers = rd.headers().expect("header").clone();
+        let col = headers.iter().position(|h| h == "p_fail").expect("a p_fail column");
+        for (rec, st) in rd.records().zip(stations) {
+            let rec = rec.expect("a row");
+            let a: f64 = rec[col].parse().unwrap_or(f64::NAN);
+            let b = st["p_fail"].as_f64().unwrap_or(f64::NAN);
+            assert!((a - b).abs() < 1e-4 || (a.is_nan() && b.is_nan()), "{a} vs {b}");
+        }
+        let table = run("table");
+        assert!(table.contains("expected length at risk"), "{table}");
+        let km = p["expected_km_at_risk"].as_f64().expect("km");
+        assert!(
+            table.contains(&format!("expected length at risk {km:.3} km")),
+            "{table}"
+        );
+    }
 }

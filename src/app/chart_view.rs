@@ -44,6 +44,7 @@ pub fn draw(state: AppState) -> Drawn {
         baseline: base.as_deref(),
         marker,
         scale: dpr,
+        probability: crate::app::probability::shown(),
     };
     let key = StaticKey::new(&env, &extras, w, h);
     let bg_el: &web_sys::HtmlCanvasElement = &bg;
@@ -120,10 +121,11 @@ pub fn ChartView(state: AppState) -> impl IntoView {
                 String::new()
             };
             Some(format!(
-                "pitch {p:.1}°, {} {x:.1} {}: {}{force}",
+                "pitch {p:.1}°, {} {x:.1} {}: {}{force}{}",
                 s.soil.kind.strength_name(),
                 s.soil.kind.strength_unit(),
-                m.failure.text()
+                m.failure.text(),
+                crate::app::probability::hover_text(p, x).unwrap_or_default()
             ))
         });
         state.hover.set(text);
@@ -137,6 +139,8 @@ pub fn ChartView(state: AppState) -> impl IntoView {
         <figure class="chart" id="chart">
             <div class="chart-stack">
             <canvas node_ref=state.canvas_static class="chart-static" aria-hidden="true" data-print-width="700" data-print-height="467"></canvas>
+            // The probability map (issue 18), between the static layer and the curves.
+            <canvas id="prob-map" class="chart-map no-print" aria-hidden="true"></canvas>
             <canvas
                 node_ref=state.canvas
                 id="envelope"

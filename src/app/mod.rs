@@ -12,6 +12,7 @@ mod machine;
 mod machine_note;
 mod observe;
 mod print;
+pub mod probability;
 pub mod route_view;
 pub mod setups;
 mod share_bar;
@@ -21,6 +22,7 @@ mod teach;
 mod thesis_cases;
 pub mod tool_force;
 pub mod trust;
+pub mod worker;
 
 pub use state::AppState;
 
@@ -112,6 +114,7 @@ pub fn App() -> impl IntoView {
                 <h2 class="case-title" id="case-title">{move || title.get()}</h2>
                 <chart_view::ChartView state=state/>
                 <figures::Figures state=state/>
+                <probability::ProbabilityBox state=state/>
                 <machine::Machine state=state/>
                 <breakdown::Breakdown state=state/>
                 <stop::Stop state=state/>

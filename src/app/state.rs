@@ -196,6 +196,7 @@ impl AppState {
                     }
                     self.write_url_later();
                     computed = true;
+                    crate::app::probability::follow(self, &s);
                 }
                 Err(e) => self.problems.set(e.0),
             }
@@ -214,6 +215,7 @@ impl AppState {
         }
         let t1 = io::now_ms();
         let chart = crate::app::chart_view::draw(self);
+        crate::app::probability::draw_if_moved(self);
         let t2 = io::now_ms();
         crate::app::machine::draw(self, &s);
         let t3 = io::now_ms();

@@ -111,6 +111,15 @@ mod cli {
             /// the strip chart with one lane per set-up (svg).
             #[arg(long = "setup", value_name = "NAME=FILE.json", conflicts_with_all = ["preset", "scenario"])]
             setups: Vec<String>,
+            /// Monte Carlo samples of the `--spread`s (and of each station's strength_low …
+            /// strength_high, read as a uniform): adds P(fail) and its main failure per station
+            /// (csv, json), the expected length at risk and the stretches with P(fail) ≥ 10 %
+            /// (table, json).
+            #[arg(long, conflicts_with = "setups")]
+            samples: Option<usize>,
+            /// The seed of the samples.
+            #[arg(long, default_value_t = 1)]
+            seed: u64,
             #[arg(long, value_enum, default_value_t = Format::Table)]
             format: Format,
             /// Write to this file instead of standard output.
@@ -385,6 +394,8 @@ mod cli {
                 direction,
                 step_m,
                 setups,
+                samples,
+                seed,
                 format,
                 out,
             } => {
@@ -436,6 +447,27 @@ mod cli {
                 };
                 let a = trencher_mobility::route::assess(&s, &r, &options)
                     .map_err(|e| bad(format!("{}: {e}", route.display())))?;
+                if let Some(samples) = samples {
+                    use trencher_mobility::route::probability as risk;
+                    let o = trencher_mobility::model::probability::ProbabilityOptions {
+                        samples,
+                        seed,
+                        ..Default::default()
+                    };
+                    let rr =
+                        risk::route_risk(&s, &r, &options, &o).map_err(|e| bad(format!("{}: {e}", route.display())))?;
+                    let text = match format {
+                        Format::Json => risk::json(&a, &rr).map_err(|e| Fail(1, e))?,
+                        Format::Csv => risk::csv(&a, &rr).map_err(|e| Fail(1, e))?,
+                        Format::Table => output::table(&a) + &risk::table(&rr),
+                        Format::Svg => {
+                            return Err(bad(
+                                "--samples with --format svg: the strip chart with P(fail) is not drawn yet; use table, csv or json",
+                            ))
+                        }
+                    };
+                    return emit(&text, out.as_ref());
+                }
                 let text = match format {
                     Format::Json => output::json(&a).map_err(|e| Fail(1, e))?,
                     Format::Csv => output::csv(&a).map_err(|e| Fail(1, e))?,

@@ -10,11 +10,16 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing the probability map: {e:?}")
 }
 
-/// The shade of P: white at 0 to the Okabe–Ito blue at 1.
+/// The map's colour, the Okabe–Ito blue, and its opacity at P = 1: the app draws each cell in
+/// this colour at opacity `MAP_ALPHA · P` over the white chart, the SVG the same colour mixed.
+pub const MAP_BLUE: [u8; 3] = [0, 114, 178];
+pub const MAP_ALPHA: f64 = 0.8;
+
+/// The shade of P on white: white at 0 to [`MAP_BLUE`] at [`MAP_ALPHA`] at 1.
 pub fn shade(p: f64) -> RGBColor {
-    let p = p.clamp(0.0, 1.0);
-    let mix = |a: u8, b: u8| (f64::from(a) + p * (f64::from(b) - f64::from(a))).round() as u8;
-    RGBColor(mix(255, 0), mix(255, 114), mix(255, 178))
+    let a = MAP_ALPHA * p.clamp(0.0, 1.0);
+    let mix = |b: u8| (255.0 + a * (f64::from(b) - 255.0)).round() as u8;
+    RGBColor(mix(MAP_BLUE[0]), mix(MAP_BLUE[1]), mix(MAP_BLUE[2]))
 }
 
 /// Each contour level's line: (width [px], colour).
@@ -173,7 +178,8 @@ mod tests {
     #[test]
     fn shade_runs_from_white_to_blue() {
         assert_eq!(shade(0.0), RGBColor(255, 255, 255));
-        assert_eq!(shade(1.0), RGBColor(0, 114, 178));
+        // 80 % of the blue over white, as the app's canvas blends it.
+        assert_eq!(shade(1.0), RGBColor(51, 142, 193));
         assert_eq!(shade(2.0), shade(1.0));
     }
 }

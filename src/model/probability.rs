@@ -133,6 +133,31 @@ pub fn batch_samples(base: &Scenario, design: Design, seed: u64, batch: usize) -
         .collect()
 }
 
+/// The map's grid: the envelope's pitches and the strength grid's strengths for `s`.
+pub fn axes(s: &Scenario, o: &EnvelopeOptions) -> (Vec<f64>, Vec<f64>) {
+    let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
+        .round()
+        .clamp(1.0, 10_000.0) as usize;
+    let pitch = (0..=steps)
+        .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
+        .collect();
+    let max = s.strength_max();
+    let n = (max / o.strength_step).ceil().clamp(2.0, 10_000.0) as usize;
+    let strength = (0..=n).map(|k| max * k as f64 / n as f64).collect();
+    (pitch, strength)
+}
+
+/// A cell's main failure as a byte (0 where no sample failed, else 1 + its index in [`MODES`]):
+/// what the app's worker sends.
+pub fn failure_code(f: Option<Failure>) -> u8 {
+    f.map_or(0, |f| 1 + mode_index(f) as u8)
+}
+
+/// The failure of a [`failure_code`].
+pub fn failure_of_code(c: u8) -> Option<Failure> {
+    MODES.get(usize::from(c).checked_sub(1)?).copied()
+}
+
 /// Whether `x` lies in one of the closed intervals.
 fn inside(iv: &[[f64; 2]], x: f64) -> bool {
     iv.iter().any(|&[a, b]| a <= x && x <= b)
@@ -142,7 +167,6 @@ fn inside(iv: &[[f64; 2]], x: f64) -> bool {
 pub struct Accumulator {
     base: Scenario,
     options: ProbabilityOptions,
-    pitch: Vec<f64>,
     strength: Vec<f64>,
     /// Per cell (pitch-major): the samples mobile there, and the failing ones by [`MODES`].
     mobile: Vec<u32>,
@@ -167,20 +191,12 @@ impl Accumulator {
                 ),
             }]));
         }
-        let grid = StrengthGrid::new(base, options.envelope.strength_step);
-        let o = &options.envelope;
-        let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
-            .round()
-            .clamp(1.0, 10_000.0) as usize;
-        let pitch: Vec<f64> = (0..=steps)
-            .map(|k| o.pitch_min_deg + k as f64 * o.pitch_step_deg)
-            .collect();
-        let cells = pitch.len() * grid.strengths.len();
+        let (pitch, strength) = axes(base, &options.envelope);
+        let cells = pitch.len() * strength.len();
         Ok(Accumulator {
             base: base.clone(),
             options: *options,
-            pitch,
-            strength: grid.strengths,
+            strength,
             mobile: vec![0; cells],
             modes: vec![[0; 4]; cells],
             accepted: 0,
@@ -288,57 +304,51 @@ impl Accumulator {
         self.pending = pending;
     }
 
+    /// Per cell (pitch-major), the samples mobile there.
+    pub fn mobile_counts(&self) -> &[u32] {
+        &self.mobile
+    }
+
+    /// Per cell, the main failure as a [`failure_code`].
+    pub fn failure_codes(&self) -> Vec<u8> {
+        self.modes.iter().map(|m| failure_code(main_failure(m))).collect()
+    }
+
+    /// Samples kept, samples refused, and the first refusal's reason.
+    pub fn kept(&self) -> (usize, usize, Option<&str>) {
+        (self.accepted, self.rejected, self.first_rejection.as_deref())
+    }
+
     /// The map of the samples taken so far.
     pub fn map(&self) -> ProbabilityMap {
-        let n = self.strength.len();
-        let kept = self.accepted.max(1) as f64;
-        let p_mobile: Vec<Vec<f64>> = self
-            .mobile
-            .chunks(n)
-            .map(|row| row.iter().map(|&c| f64::from(c) / kept).collect())
-            .collect();
-        let main_failure = self
-            .modes
-            .chunks(n)
-            .map(|row| {
-                row.iter()
-                    .map(|m| {
-                        // The most frequent; ties go to the first of MODES.
-                        let (k, c) = m
-                            .iter()
-                            .enumerate()
-                            .fold((0, 0), |best, (k, &c)| if c > best.1 { (k, c) } else { best });
-                        (c > 0).then_some(MODES[k])
-                    })
-                    .collect()
-            })
-            .collect();
-        let contours = LEVELS
-            .iter()
-            .map(|&l| contour::contour(&self.pitch, &self.strength, |i, j| p_mobile[i][j], l))
-            .collect();
-        let figures = figures(&self.pitch, &self.strength, &p_mobile);
-        let s = &self.base;
-        ProbabilityMap {
-            soil: s.soil.kind,
-            strength_name: s.soil.kind.strength_name(),
-            strength_unit: s.soil.kind.strength_unit(),
-            strength_max: s.strength_max(),
-            samples: self.accepted,
+        let counts = Counts {
+            mobile: &self.mobile,
+            failures: &self.failure_codes(),
+            kept: self.accepted,
             rejected: self.rejected,
             first_rejection: self.first_rejection.clone(),
-            asked: self.options.samples,
-            seed: self.options.seed,
-            design: self.options.design,
-            spreads: s.spreads.clone(),
-            pitch_deg: self.pitch.clone(),
-            strength: self.strength.clone(),
-            p_mobile,
-            main_failure,
-            contours,
-            figures,
-        }
+        };
+        ProbabilityMap::from_counts(&self.base, &self.options, &counts)
     }
+}
+
+/// The most frequent failure of a cell's counts; ties go to the first of [`MODES`].
+fn main_failure(m: &[u32; 4]) -> Option<Failure> {
+    let (k, c) = m
+        .iter()
+        .enumerate()
+        .fold((0, 0), |best, (k, &c)| if c > best.1 { (k, c) } else { best });
+    (c > 0).then_some(MODES[k])
+}
+
+/// A map's counts as the worker sends them: per cell (pitch-major) the samples mobile and the
+/// main failure's [`failure_code`]; the samples kept and refused.
+pub struct Counts<'a> {
+    pub mobile: &'a [u32],
+    pub failures: &'a [u8],
+    pub kept: usize,
+    pub rejected: usize,
+    pub first_rejection: Option<String>,
 }
 
 /// Name the cells `lo..=hi` of a run of horizontal failures whose ends read `mlo` and `mhi`.
@@ -435,6 +445,52 @@ pub struct ProbabilityMap {
 }
 
 impl ProbabilityMap {
+    /// The map of `counts` on `base`'s grid: P, the main failures, the contours and figures.
+    /// Cells missing from short counts read 0 and no failure.
+    pub fn from_counts(base: &Scenario, options: &ProbabilityOptions, counts: &Counts<'_>) -> ProbabilityMap {
+        let (pitch, strength) = axes(base, &options.envelope);
+        let n = strength.len();
+        let kept = counts.kept.max(1) as f64;
+        let p_mobile: Vec<Vec<f64>> = (0..pitch.len())
+            .map(|i| {
+                (0..n)
+                    .map(|j| f64::from(counts.mobile.get(i * n + j).copied().unwrap_or(0)) / kept)
+                    .collect()
+            })
+            .collect();
+        let main_failure = (0..pitch.len())
+            .map(|i| {
+                (0..n)
+                    .map(|j| failure_of_code(counts.failures.get(i * n + j).copied().unwrap_or(0)))
+                    .collect()
+            })
+            .collect();
+        let contours = LEVELS
+            .iter()
+            .map(|&l| contour::contour(&pitch, &strength, |i, j| p_mobile[i][j], l))
+            .collect();
+        let figures = figures(&pitch, &strength, &p_mobile);
+        ProbabilityMap {
+            soil: base.soil.kind,
+            strength_name: base.soil.kind.strength_name(),
+            strength_unit: base.soil.kind.strength_unit(),
+            strength_max: base.strength_max(),
+            samples: counts.kept,
+            rejected: counts.rejected,
+            first_rejection: counts.first_rejection.clone(),
+            asked: options.samples,
+            seed: options.seed,
+            design: options.design,
+            spreads: base.spreads.clone(),
+            pitch_deg: pitch,
+            strength,
+            p_mobile,
+            main_failure,
+            contours,
+            figures,
+        }
+    }
+
     /// The grid cell nearest (pitch, strength): (pitch index, strength index).
     pub fn cell(&self, pitch_deg: f64, strength: f64) -> Option<(usize, usize)> {
         let nearest = |xs: &[f64], x: f64| -> Option<usize> {

@@ -17,6 +17,7 @@ pub mod chart;
 pub mod compare;
 pub mod output;
 pub mod parse;
+pub mod probability;
 pub mod seabed;
 pub mod stations;
 pub mod summary;

@@ -42,12 +42,36 @@ pub struct Uniform {
     pub high: f64,
 }
 
-/// The spread of one input.
+/// The spread of one input: `{"sd": …}` or `{"low": …, "high": …}` in JSON.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
+#[serde(try_from = "RawSpread")]
 pub enum Spread {
     Normal(Normal),
     Uniform(Uniform),
+}
+
+/// What a spread reads from JSON before it is one or the other: the three possible fields
+/// read once, and a clear message for any other combination (serde's untagged enums buffer
+/// their input and say only "did not match any variant").
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSpread {
+    sd: Option<f64>,
+    low: Option<f64>,
+    high: Option<f64>,
+}
+
+impl TryFrom<RawSpread> for Spread {
+    type Error = &'static str;
+
+    fn try_from(r: RawSpread) -> Result<Spread, Self::Error> {
+        match (r.sd, r.low, r.high) {
+            (Some(sd), None, None) => Ok(Spread::normal(sd)),
+            (None, Some(low), Some(high)) => Ok(Spread::uniform(low, high)),
+            _ => Err("a spread is {\"sd\": SD} (a normal) or {\"low\": LOW, \"high\": HIGH} (a uniform)"),
+        }
+    }
 }
 
 impl Spread {
@@ -132,6 +156,35 @@ impl Target {
 fn range_text(lo: f64, hi: f64, unit: &str) -> String {
     let unit = if unit == "-" { String::new() } else { format!(" {unit}") };
     format!("{} … {}{}", fields::fmt_num(lo), fields::fmt_num(hi), unit)
+}
+
+/// The usual spreads (issue 18 item 1), about the scenario's values: submerged weight ± 2 %,
+/// tool force ± 10 %, current 0 … 0.5 m/s from −30 … 30°, roll ± 2°, unit weight ± 5 %, the
+/// strength ± 10 %; in clay the sensitivity ± 0.5 and kc ± 10 %, in sand E′ ± 10 %. The
+/// benchmark's and the app's "usual spreads" button's set.
+pub fn usual(s: &Scenario) -> Spreads {
+    let mut out = Spreads::new();
+    let mut put = |k: &str, sp: Spread| {
+        out.insert(k.into(), sp);
+    };
+    put(
+        "submerged_weight_t",
+        Spread::normal(0.02 * s.trencher.submerged_weight_t),
+    );
+    put("cutting_force_kn", Spread::normal(0.1 * s.tool.cutting_force_kn));
+    put("current_speed_ms", Spread::uniform(0.0, 0.5));
+    put("current_angle_deg", Spread::uniform(-30.0, 30.0));
+    put("roll_deg", Spread::normal(2.0));
+    put("unit_weight_knm3", Spread::normal(0.05 * s.soil.unit_weight_knm3));
+    put(STRENGTH, Spread::normal(10.0));
+    match s.soil.kind {
+        super::SoilKind::Cohesive => {
+            put("sensitivity", Spread::normal(0.5));
+            put("kc", Spread::normal(0.1 * s.soil.kc));
+        }
+        super::SoilKind::Granular => put("e_modulus_kpa", Spread::normal(0.1 * s.soil.e_modulus_kpa)),
+    }
+    out
 }
 
 /// Every problem of the scenario's spreads, each naming the key, its unit and the allowed range.
@@ -252,5 +305,13 @@ mod tests {
         assert!(find(STRENGTH).contains("0 … 100 %"), "{e:?}");
         assert_eq!(e.len(), 5);
         assert!(s.validate().is_err());
+    }
+
+    #[test]
+    fn the_usual_spreads_are_valid_on_both_presets() {
+        for mut s in [presets::cohesive(), presets::granular()] {
+            s.spreads = usual(&s);
+            assert!(check(&s).is_empty(), "{:?}", check(&s));
+        }
     }
 }

@@ -1,0 +1,805 @@
+//! The probability of mobility in the app (issue 18), the page's side: the spreads box, the
+//! map drawn on its own canvas between the chart's static layer and its curves, the legend,
+//! the progress, the P ≥ 90 % figures and the hover's P.
+//!
+//! The map is computed in a Web Worker ([`crate::app::worker`]) running the app's own wasm:
+//! the page sends the scenario (with its spreads) and gets the counts back chunk by chunk, a
+//! coarse map first. Every change of the inputs while the map is shown sends a new request,
+//! which the worker takes instead of the old one; counts for an older request are dropped. The
+//! deterministic envelope stays on the main thread as before.
+//!
+//! Like the stop box, the box is plain HTML read and written by id with one click handler: the
+//! release wasm is over its size target, and Leptos views cost several times this code.
+
+use crate::app::{io, AppState};
+use crate::chart::probability::{contour_style, MAP_ALPHA, MAP_BLUE};
+use crate::model::probability::{Counts, ProbabilityMap, ProbabilityOptions};
+use crate::model::stability::Failure;
+use crate::scenario::fields::fmt_num;
+use crate::scenario::spread::{self, Spread, Spreads, Target};
+use crate::scenario::{FieldError, Scenario};
+use leptos::prelude::*;
+use std::cell::RefCell;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+/// Samples when the box opens.
+pub const DEFAULT_SAMPLES: usize = 500;
+
+/// The least time between two maps rebuilt and drawn while the samples come in [ms].
+pub const REFINE_MS: f64 = 150.0;
+
+/// The most samples the app asks for (the CLI takes up to 100,000).
+pub const MAX_APP_SAMPLES: usize = 20_000;
+
+#[derive(Default)]
+struct Prob {
+    /// The map is wanted (after "Show the map", until "Hide the map").
+    on: bool,
+    worker: Option<web_sys::Worker>,
+    ready: bool,
+    /// A request waiting for the worker to be ready.
+    pending: Option<js_sys::Object>,
+    id: u32,
+    /// What the current request is for.
+    requested: Option<(Scenario, ProbabilityOptions)>,
+    /// The latest map of the current request.
+    map: Option<ProbabilityMap>,
+    /// When the current request was sent [ms], and its first map's arrival.
+    sent_at: f64,
+    first_ms: Option<f64>,
+    worker_ms: f64,
+    /// The page's own time on the maps received [ms], summed.
+    page_ms: f64,
+    /// Of it, building the maps from the counts and drawing them [ms], and the maps drawn.
+    build_ms: f64,
+    draw_ms: f64,
+    maps: u32,
+    /// Bumped with every map received or hidden: what the map canvas shows.
+    version: u64,
+    /// The last map drawing's time [ms].
+    last_draw_ms: f64,
+    /// When the map was last rebuilt from the counts [ms].
+    last_full: f64,
+    /// What the map canvas was last drawn for: the map's version, the plot area, the bitmap size.
+    drawn: Option<(u64, crate::chart::ChartGeometry, u32, u32)>,
+}
+
+thread_local! {
+    static PROB: RefCell<Prob> = RefCell::new(Prob::default());
+    /// The map's cells as an image, one pixel per grid point (not in the page).
+    static CELLS: RefCell<Option<web_sys::HtmlCanvasElement>> = const { RefCell::new(None) };
+}
+
+fn element(id: &str) -> Option<web_sys::Element> {
+    web_sys::window()?.document()?.get_element_by_id(id)
+}
+
+fn set_text(id: &str, text: &str) {
+    if let Some(e) = element(id) {
+        e.set_text_content(Some(text));
+    }
+}
+
+fn textarea() -> Option<web_sys::HtmlTextAreaElement> {
+    element("spreads-text")?.dyn_into().ok()
+}
+
+fn input_value(id: &str) -> String {
+    element(id)
+        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
+        .map(|i| i.value())
+        .unwrap_or_default()
+}
+
+/// The spreads as the box writes them: one `KEY=SD` or `KEY=LOW..HIGH` per line.
+pub fn spreads_text(spreads: &Spreads) -> String {
+    spreads.iter().map(|(k, s)| format!("{k}={}\n", s.text())).collect()
+}
+
+/// Read the box's lines into spreads on `base` (empty lines and `#` comments skipped); every
+/// problem names its line, the key, its unit and the allowed range.
+pub fn parse_spreads(text: &str, base: &Scenario) -> Result<Spreads, Vec<FieldError>> {
+    let mut out = Spreads::new();
+    let mut errors = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("").trim();
+        if line.is_empty() {
+            continue;
+        }
+        let field = format!("line {}", n + 1);
+        let Some((k, v)) = line.split_once('=') else {
+            errors.push(FieldError {
+                field,
+                message: format!("`{line}`: expected KEY=SD or KEY=LOW..HIGH"),
+            });
+            continue;
+        };
+        match Spread::parse(v) {
+            Ok(s) => {
+                out.insert(k.trim().to_string(), s);
+            }
+            Err(e) => errors.push(FieldError {
+                field,
+                message: format!("`{line}`: {e}; expected KEY=SD or KEY=LOW..HIGH"),
+            }),
+        }
+    }
+    let mut t = base.clone();
+    t.spreads = out.clone();
+    errors.extend(spread::check(&t));
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(errors)
+    }
+}
+
+fn show_errors(e: &[FieldError]) {
+    let Some(ul) = element("spreads-error") else { return };
+    ul.set_text_content(None);
+    for e in e {
+        if let Some(li) = web_sys::window()
+            .and_then(|w| w.document())
+            .and_then(|d| d.create_element("li").ok())
+        {
+            li.set_text_content(Some(&e.to_string()));
+            let _ = ul.append_child(&li);
+        }
+    }
+}
+
+/// The samples and seed boxes, checked.
+fn options() -> Result<ProbabilityOptions, Vec<FieldError>> {
+    let mut errors = Vec::new();
+    let samples = input_value("prob-samples").trim().parse::<usize>().unwrap_or(0);
+    if !(1..=MAX_APP_SAMPLES).contains(&samples) {
+        errors.push(FieldError {
+            field: "samples".into(),
+            message: format!("samples must be a whole number; allowed 1 … {MAX_APP_SAMPLES}"),
+        });
+    }
+    let seed = input_value("prob-seed").trim().parse::<u64>();
+    if seed.is_err() {
+        errors.push(FieldError {
+            field: "seed".into(),
+            message: "the seed must be a whole number; allowed 0 … 18446744073709551615".into(),
+        });
+    }
+    if errors.is_empty() {
+        Ok(ProbabilityOptions {
+            samples,
+            seed: seed.unwrap_or(1),
+            ..ProbabilityOptions::default()
+        })
+    } else {
+        Err(errors)
+    }
+}
+
+/// The URLs of the app's JS glue and wasm, from the preload links trunk writes.
+fn app_files() -> Option<(String, String)> {
+    let doc = web_sys::window()?.document()?;
+    let href = |sel: &str| -> Option<String> {
+        doc.query_selector(sel)
+            .ok()??
+            .dyn_into::<web_sys::HtmlLinkElement>()
+            .ok()
+            .map(|l| l.href())
+    };
+    Some((
+        href("link[rel=modulepreload][href$='.js']")?,
+        href("link[rel=preload][href$='.wasm']")?,
+    ))
+}
+
+fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
+    let (js, wasm) = app_files().ok_or("the page does not name the app's files (a release build does)")?;
+    let opts = web_sys::WorkerOptions::new();
+    opts.set_type(web_sys::WorkerType::Module);
+    let w = web_sys::Worker::new_with_options("probability-worker.js", &opts)
+        .map_err(|e| format!("the map's worker did not start: {e:?}"))?;
+    let on_message =
+        Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| receive(state, &ev.data()));
+    w.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    on_message.forget();
+    let init = js_sys::Object::new();
+    let _ = js_sys::Reflect::set(&init, &"js".into(), &js.into());
+    let _ = js_sys::Reflect::set(&init, &"wasm".into(), &wasm.into());
+    w.post_message(&init).map_err(|e| format!("{e:?}"))?;
+    Ok(w)
+}
+
+/// Ask for the map of `s` if it is not the one asked for already.
+fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
+    let started = PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        if p.requested.as_ref().is_some_and(|(rs, ro)| rs == s && *ro == o) {
+            return Ok(true);
+        }
+        if p.worker.is_none() {
+            match start_worker(state) {
+                Ok(w) => p.worker = Some(w),
+                Err(e) => return Err(e),
+            }
+        }
+        p.id += 1;
+        let msg = js_sys::Object::new();
+        let json = serde_json::to_string(s).unwrap_or_default();
+        let _ = js_sys::Reflect::set(&msg, &"id".into(), &f64::from(p.id).into());
+        let _ = js_sys::Reflect::set(&msg, &"scenario".into(), &json.into());
+        let _ = js_sys::Reflect::set(&msg, &"samples".into(), &(o.samples as f64).into());
+        let _ = js_sys::Reflect::set(&msg, &"seed".into(), &(o.seed as f64).into());
+        p.requested = Some((s.clone(), o));
+        p.sent_at = io::now_ms();
+        p.first_ms = None;
+        if p.ready {
+            if let Some(w) = &p.worker {
+                let _ = w.post_message(&msg);
+            }
+        } else {
+            p.pending = Some(msg);
+        }
+        Ok(false)
+    });
+    match started {
+        Ok(same) => {
+            if !same {
+                set_text("prob-count", "Sampling…");
+                if let Some(e) = element("prob-box") {
+                    let _ = e.set_attribute("data-state", "running");
+                }
+            }
+        }
+        Err(e) => show_errors(&[FieldError {
+            field: "map".into(),
+            message: e,
+        }]),
+    }
+}
+
+fn receive(state: AppState, data: &JsValue) {
+    let get = |k: &str| js_sys::Reflect::get(data, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    if get("ready").is_truthy() {
+        PROB.with(|p| {
+            let mut p = p.borrow_mut();
+            p.ready = true;
+            let pending = p.pending.take();
+            if let (Some(w), Some(m)) = (&p.worker, pending) {
+                let _ = w.post_message(&m);
+            }
+        });
+        return;
+    }
+    let id = get("id").as_f64().unwrap_or(-1.0);
+    let current = PROB.with(|p| f64::from(p.borrow().id) == id);
+    if let Some(e) = get("error").as_string() {
+        if current || id < 0.0 {
+            show_errors(&[FieldError {
+                field: "map".into(),
+                message: e,
+            }]);
+        }
+        return;
+    }
+    if !current {
+        return;
+    }
+    let t0 = io::now_ms();
+    let num = |k: &str| get(k).as_f64().unwrap_or(0.0);
+    let Some((s, o)) = PROB.with(|p| p.borrow().requested.clone()) else {
+        return;
+    };
+    let taken = num("taken") as usize;
+    let done = taken >= o.samples;
+    let (first, worker_ms, full) = PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        let is_first = p.first_ms.is_none();
+        if is_first {
+            p.first_ms = Some(t0 - p.sent_at);
+        }
+        p.worker_ms = num("workerMs");
+        // The map is rebuilt and drawn for the first chunk, the last, and at most every
+        // REFINE_MS between: the page's share stays small however fast the chunks come.
+        let full = is_first || done || t0 - p.last_full >= REFINE_MS;
+        if full {
+            p.last_full = t0;
+        }
+        (p.first_ms, p.worker_ms, full)
+    });
+    if !full {
+        show_progress(taken, o.samples, done);
+        record(taken, o.samples, first, worker_ms, done);
+        return;
+    }
+    let mobile = get("mobile")
+        .dyn_into::<js_sys::Uint32Array>()
+        .map(|a| a.to_vec())
+        .unwrap_or_default();
+    let failures = get("failures")
+        .dyn_into::<js_sys::Uint8Array>()
+        .map(|a| a.to_vec())
+        .unwrap_or_default();
+    let counts = Counts {
+        mobile: &mobile,
+        failures: &failures,
+        kept: num("kept") as usize,
+        rejected: num("rejected") as usize,
+        first_rejection: get("firstRejection").as_string(),
+    };
+    let map = ProbabilityMap::from_counts(&s, &o, &counts);
+    let t_built = io::now_ms();
+    show_status(&map, taken, done, first, worker_ms);
+    show_figures(&map);
+    let was_shown = shown();
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.map = Some(map);
+        p.version += 1;
+    });
+    if was_shown {
+        draw(state);
+    } else {
+        // The chart's static layer names the map once it is shown: a whole redraw.
+        state.schedule(false);
+    }
+    let t_end = io::now_ms();
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.page_ms += t_end - t0;
+        p.build_ms += t_built - t0;
+        p.maps += 1;
+        if was_shown {
+            p.draw_ms += p.last_draw_ms;
+        }
+    });
+    record(taken, o.samples, first, worker_ms, done);
+}
+
+/// The progress indicator alone (a chunk whose map is not drawn).
+fn show_progress(taken: usize, asked: usize, done: bool) {
+    if let Some(p) = element("prob-progress") {
+        let _ = p.set_attribute("max", &asked.to_string());
+        let _ = p.set_attribute("value", &taken.to_string());
+    }
+    set_text(
+        "prob-count",
+        &format!(
+            "{} {taken} of {asked} samples",
+            if done { "Done:" } else { "Sampling:" }
+        ),
+    );
+}
+
+/// The timings on `window.__mobilityProbability` for the e2e: per map received, the samples
+/// taken, the first map's time after the request, the worker's time so far and the page's.
+fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: bool) {
+    let Some(w) = web_sys::window() else { return };
+    let o = js_sys::Object::new();
+    let (page_ms, build_ms, draw_ms, maps) = PROB.with(|p| {
+        let p = p.borrow();
+        (p.page_ms, p.build_ms, p.draw_ms, p.maps)
+    });
+    for (k, v) in [
+        ("buildMs", build_ms),
+        ("drawMs", draw_ms),
+        ("maps", f64::from(maps)),
+        ("taken", taken as f64),
+        ("asked", asked as f64),
+        ("firstMs", first.unwrap_or(f64::NAN)),
+        ("workerMs", worker_ms),
+        ("pageMs", page_ms),
+    ] {
+        let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
+    }
+    let _ = js_sys::Reflect::set(&o, &"done".into(), &done.into());
+    let _ = js_sys::Reflect::set(&w, &"__mobilityProbability".into(), &o);
+}
+
+fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64>, worker_ms: f64) {
+    if let Some(p) = element("prob-progress") {
+        let _ = p.set_attribute("max", &map.asked.to_string());
+        let _ = p.set_attribute("value", &taken.to_string());
+    }
+    let refused = if map.rejected > 0 {
+        format!(
+            " ({} refused: {})",
+            map.rejected,
+            map.first_rejection.as_deref().unwrap_or("a combination rule broken")
+        )
+    } else {
+        String::new()
+    };
+    set_text(
+        "prob-count",
+        &format!(
+            "{} {taken} of {} samples (Latin hypercube, seed {}){refused}; first map after {:.0} ms, worker {:.0} ms",
+            if done { "Done:" } else { "Sampling:" },
+            map.asked,
+            map.seed,
+            first.unwrap_or(0.0),
+            worker_ms
+        ),
+    );
+    if let Some(e) = element("prob-box") {
+        let _ = e.set_attribute("data-state", if done { "done" } else { "running" });
+    }
+}
+
+fn show_figures(map: &ProbabilityMap) {
+    let pct = 100.0 * map.figures.level;
+    let range = |r: Option<[f64; 2]>, unit: &str| match r {
+        Some([a, b]) => format!("{a:.1}–{b:.1} {unit}"),
+        None => "none".into(),
+    };
+    let mut h = format!(
+        r#"<table class="prob-figures"><caption>Figures at P(mobile) ≥ {pct:.0} % over {} samples</caption><tbody><tr><th scope="row">Pitch range [°]</th><td class="num" id="prob-pitch-range">{}</td></tr>"#,
+        map.samples,
+        range(map.figures.pitch_range_deg, "°")
+    );
+    for (p, label) in [("0", "0°"), ("5", "5°"), ("-5", "−5°")] {
+        let v = map.figures.needed.get(p).copied().flatten();
+        h.push_str(&format!(
+            r#"<tr><th scope="row">{} needed at {label} [{}]</th><td class="num" data-pitch="{p}">{}</td></tr>"#,
+            map.strength_name,
+            map.strength_unit,
+            range(v, map.strength_unit)
+        ));
+    }
+    h.push_str("</tbody></table>");
+    if let Some(e) = element("prob-figures") {
+        e.set_inner_html(&h);
+    }
+}
+
+/// Draw the map's canvas again where the plot area, the bitmap or the map changed since it was
+/// last drawn (a slider step moves none of them: the map follows with the worker's answer).
+pub fn draw_if_moved(state: AppState) {
+    let Some(envelope) = element("envelope").and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok()) else {
+        return;
+    };
+    let now = state.geometry.get_untracked().map(|g| {
+        (
+            PROB.with(|p| p.borrow().version),
+            g,
+            envelope.width(),
+            envelope.height(),
+        )
+    });
+    if now.is_some() && PROB.with(|p| p.borrow().drawn) != now {
+        draw(state);
+    }
+}
+
+/// The map's canvas, fitted and drawn from the chart's geometry; cleared when the map is off.
+pub fn draw(state: AppState) {
+    let t0 = io::now_ms();
+    draw_map(state);
+    let ms = io::now_ms() - t0;
+    PROB.with(|p| p.borrow_mut().last_draw_ms = ms);
+}
+
+fn draw_map(state: AppState) {
+    let Some(canvas) = element("prob-map").and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok()) else {
+        return;
+    };
+    let Some(envelope) = element("envelope").and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok()) else {
+        return;
+    };
+    // The same bitmap size as the curves' canvas above it.
+    if canvas.width() != envelope.width() || canvas.height() != envelope.height() {
+        canvas.set_width(envelope.width());
+        canvas.set_height(envelope.height());
+    }
+    io::clear_canvas(&canvas);
+    let Some(ctx) = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok())
+    else {
+        return;
+    };
+    let geometry = state.geometry.get_untracked();
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.drawn = geometry.map(|g| (p.version, g, envelope.width(), envelope.height()));
+        match (geometry, p.map.as_ref(), p.on) {
+            (Some(g), Some(map), true) => paint(&canvas, &ctx, g, map),
+            _ => {
+                let _ = canvas.remove_attribute("data-plot");
+            }
+        }
+    });
+}
+
+/// Paint `map` on the map's canvas (already cleared) in the plot area `g`.
+fn paint(
+    canvas: &web_sys::HtmlCanvasElement,
+    ctx: &web_sys::CanvasRenderingContext2d,
+    g: crate::chart::ChartGeometry,
+    map: &ProbabilityMap,
+) {
+    let (l, t, r, b) = (
+        f64::from(g.left),
+        f64::from(g.top),
+        f64::from(g.right),
+        f64::from(g.bottom),
+    );
+    let x = |p: f64| l + (p - g.pitch_min) / (g.pitch_max - g.pitch_min) * (r - l);
+    let y = |s: f64| b - s / g.strength_max * (b - t);
+    ctx.save();
+    ctx.begin_path();
+    ctx.rect(l, t, r - l, b - t);
+    ctx.clip();
+    // The cells as an image of one pixel per grid point, drawn scaled with no smoothing: each
+    // cell spans half a step either side of its grid point, cut at the axes by the clip.
+    let (np, ns) = (map.pitch_deg.len(), map.strength.len());
+    if np == 0 || ns == 0 {
+        ctx.restore();
+        return;
+    }
+    let [br, bg, bb] = MAP_BLUE;
+    let mut px = vec![0u8; np * ns * 4];
+    for (i, row) in map.p_mobile.iter().enumerate() {
+        for (j, &p) in row.iter().enumerate() {
+            let k = ((ns - 1 - j) * np + i) * 4;
+            if let Some(c) = px.get_mut(k..k + 4) {
+                c.copy_from_slice(&[br, bg, bb, (MAP_ALPHA * p * 255.0).round() as u8]);
+            }
+        }
+    }
+    let step = |xs: &[f64]| if xs.len() > 1 { xs[1] - xs[0] } else { 1.0 };
+    let (dp, dsx) = (step(&map.pitch_deg), step(&map.strength));
+    let image = web_sys::ImageData::new_with_u8_clamped_array_and_sh(wasm_bindgen::Clamped(&px), np as u32, ns as u32);
+    let cells = CELLS.with(|c| {
+        let mut c = c.borrow_mut();
+        if c.is_none() {
+            *c = web_sys::window()
+                .and_then(|w| w.document())
+                .and_then(|d| d.create_element("canvas").ok())
+                .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok());
+        }
+        c.clone()
+    });
+    if let (Ok(image), Some(cells)) = (image, cells) {
+        cells.set_width(np as u32);
+        cells.set_height(ns as u32);
+        let cctx = cells
+            .get_context("2d")
+            .ok()
+            .flatten()
+            .and_then(|c| c.dyn_into::<web_sys::CanvasRenderingContext2d>().ok());
+        if let Some(cctx) = cctx {
+            let _ = cctx.put_image_data(&image, 0.0, 0.0);
+            ctx.set_image_smoothing_enabled(false);
+            let (p0, p1) = (map.pitch_deg[0] - dp / 2.0, map.pitch_deg[np - 1] + dp / 2.0);
+            let (s0, s1) = (map.strength[0] - dsx / 2.0, map.strength[ns - 1] + dsx / 2.0);
+            let _ = ctx.draw_image_with_html_canvas_element_and_dw_and_dh(
+                &cells,
+                x(p0),
+                y(s1),
+                x(p1) - x(p0),
+                y(s0) - y(s1),
+            );
+        }
+    }
+    let dpr = io::device_pixel_ratio();
+    let mut counts = Vec::new();
+    for c in &map.contours {
+        let (width, colour) = contour_style(c.level);
+        ctx.set_stroke_style_str(&format!("rgb({},{},{})", colour.0, colour.1, colour.2));
+        ctx.set_line_width(f64::from(width) * dpr);
+        ctx.begin_path();
+        for s in &c.segments {
+            ctx.move_to(x(s[0][0]), y(s[0][1]));
+            ctx.line_to(x(s[1][0]), y(s[1][1]));
+        }
+        ctx.stroke();
+        counts.push(c.segments.len().to_string());
+    }
+    ctx.restore();
+    let _ = canvas.set_attribute(
+        "data-plot",
+        &format!("{l} {t} {r} {b} {} {} {}", g.pitch_min, g.pitch_max, g.strength_max),
+    );
+    let _ = canvas.set_attribute("data-segments", &counts.join(" "));
+    let sum: f64 = map.p_mobile.iter().flatten().sum();
+    let _ = canvas.set_attribute("data-sum", &format!("{sum:.6}"));
+}
+
+/// The hover's words on the map: P(mobile) at the nearest cell and the main failure there.
+pub fn hover_text(pitch: f64, strength: f64) -> Option<String> {
+    PROB.with(|p| {
+        let p = p.borrow();
+        let map = p.map.as_ref().filter(|_| p.on)?;
+        let (i, j) = map.cell(pitch, strength)?;
+        let pm = map.p_mobile[i][j];
+        let fail = match map.main_failure[i][j] {
+            Some(f) if f != Failure::None => format!(", main failure {}", f.label()),
+            _ => String::new(),
+        };
+        Some(format!(
+            "; P(mobile) {:.0} % at {}°, {} {} (over {} samples{fail})",
+            100.0 * pm,
+            fmt_num(map.pitch_deg[i]),
+            fmt_num(map.strength[j]),
+            map.strength_unit,
+            map.samples
+        ))
+    })
+}
+
+/// Whether the map is shown (the chart then leaves out its own mobile shading).
+pub fn shown() -> bool {
+    PROB.with(|p| {
+        let p = p.borrow();
+        p.on && p.map.is_some()
+    })
+}
+
+/// Follow an input change while the map is shown: a new request with the scenario on screen.
+pub fn follow(state: AppState, s: &Scenario) {
+    let (on, o) = PROB.with(|p| {
+        let p = p.borrow();
+        (p.on, p.requested.as_ref().map(|r| r.1))
+    });
+    if let (true, Some(o)) = (on, o) {
+        if s.validate().is_ok() {
+            request(state, s, o);
+        }
+    }
+}
+
+/// Put a spread on `key` from its "±" button: 10 % of its value (10 % of its range at 0) on a
+/// new line of the box, which opens.
+pub fn add_spread(key: &str) {
+    let Some(target) = Target::of(key) else { return };
+    let Some(ta) = textarea() else { return };
+    let text = ta.value();
+    if text.lines().any(|l| l.split('=').next().map(str::trim) == Some(key)) {
+        return;
+    }
+    if let Some(d) = element("prob-details") {
+        let _ = d.set_attribute("open", "");
+    }
+    let value = PROB_BASE.with(|b| b.borrow().as_ref().map(|f| f(key))).flatten();
+    let (lo, hi) = target.range();
+    let sd = match value {
+        Some(v) if v != 0.0 => 0.1 * v.abs(),
+        _ => 0.1 * (hi - lo),
+    };
+    let sd = (sd * 1000.0).round() / 1000.0;
+    let sep = if text.is_empty() || text.ends_with('\n') {
+        ""
+    } else {
+        "\n"
+    };
+    ta.set_value(&format!("{text}{sep}{key}={}\n", fmt_num(sd)));
+    let _ = ta.focus();
+}
+
+type FieldValue = Box<dyn Fn(&str) -> Option<f64>>;
+
+thread_local! {
+    /// Reads a field's current value, for the "±" buttons (set by the box).
+    static PROB_BASE: RefCell<Option<FieldValue>> = RefCell::new(None);
+}
+
+/// "Show the map": the spreads and samples read, the map asked for.
+fn run(state: AppState) {
+    let s = state.scenario.get_untracked();
+    let text = textarea().map(|t| t.value()).unwrap_or_default();
+    let spreads = parse_spreads(&text, &s);
+    let o = options();
+    let (spreads, o) = match (spreads, o) {
+        (Ok(sp), Ok(o)) => (sp, o),
+        (a, b) => {
+            let mut e = a.err().unwrap_or_default();
+            e.extend(b.err().unwrap_or_default());
+            return show_errors(&e);
+        }
+    };
+    show_errors(&[]);
+    PROB.with(|p| p.borrow_mut().on = true);
+    if let Some(e) = element("prob-box") {
+        let _ = e.set_attribute("data-on", "true");
+    }
+    // The spreads become the scenario's: a slider step then restarts the map with them.
+    let mut t = s.clone();
+    t.spreads = spreads.clone();
+    if s.spreads != spreads {
+        state.scenario.update(|s| s.spreads = spreads);
+    }
+    if t.validate().is_ok() {
+        request(state, &t, o);
+    }
+}
+
+fn stop(state: AppState) {
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.on = false;
+        p.map = None;
+        p.requested = None;
+        p.version += 1;
+        // Tell the worker to drop its map: a request it refuses.
+        p.id += 1;
+        p.pending = None;
+        let msg = js_sys::Object::new();
+        let _ = js_sys::Reflect::set(&msg, &"id".into(), &f64::from(p.id).into());
+        if let (Some(w), true) = (&p.worker, p.ready) {
+            let _ = w.post_message(&msg);
+        }
+    });
+    if let Some(e) = element("prob-box") {
+        let _ = e.set_attribute("data-on", "false");
+        let _ = e.set_attribute("data-state", "off");
+    }
+    set_text("prob-count", "");
+    if let Some(e) = element("prob-figures") {
+        e.set_inner_html("");
+    }
+    state.schedule(false);
+    draw(state);
+}
+
+/// The legend: the shade from 0 to 100 % and the three contours, in the styles drawn.
+fn legend_html() -> String {
+    let [r, g, b] = MAP_BLUE;
+    let mut h = format!(
+        r#"<div class="prob-legend" id="prob-legend"><span class="prob-scale-label">P(mobile)</span><span class="prob-scale" style="background:linear-gradient(to right,rgba({r},{g},{b},0),rgba({r},{g},{b},{MAP_ALPHA}))"></span><span class="prob-ends">0 %</span><span class="prob-ends">100 %</span>"#
+    );
+    for level in crate::model::probability::LEVELS {
+        let (w, c) = contour_style(level);
+        h.push_str(&format!(
+            r#"<span class="prob-contour" data-level="{level}"><span class="prob-line" style="border-top:{w}px solid rgb({},{},{})"></span>{:.0} % contour</span>"#,
+            c.0,
+            c.1,
+            c.2,
+            100.0 * level
+        ));
+    }
+    h.push_str("</div>");
+    h
+}
+
+const BOX_HEAD: &str = concat!(
+    r#"<details id="prob-details"><summary id="prob-summary">Probability of mobility</summary>"#,
+    r#"<p class="prob-help">No one knows the soil or the loads exactly. Give inputs a spread and the chart shades, cell by cell, the share of samples that drive there: P(mobile), with the 10, 50 and 90 % contours; the hover reads P and the main failure. One spread per line, in the input's unit: <code>KEY=SD</code> (a normal about the value, cut at the input's range) or <code>KEY=LOW..HIGH</code> (a uniform); <code>strength=SD</code> is the scatter of the chart's strength in %. The “±” beside an input adds it.</p>"#,
+    r#"<textarea id="spreads-text" rows="5" spellcheck="false" aria-label="Spreads, one KEY=SD or KEY=LOW..HIGH per line" placeholder="sensitivity=0.5&#10;current_speed_ms=0..0.5&#10;strength=10"></textarea>"#,
+    r#"<div class="prob-form"><label for="prob-samples">Samples</label><input id="prob-samples" type="text" inputmode="numeric" value="500" title="allowed 1 … 20000"><label for="prob-seed">Seed</label><input id="prob-seed" type="text" inputmode="numeric" value="1" title="the same seed, the same numbers"></div>"#,
+    r#"<div class="buttons"><button type="button" id="prob-usual">Map with the usual spreads</button><button type="button" id="prob-run">Show the map</button><button type="button" id="prob-stop">Hide the map</button></div>"#,
+    r#"<ul class="table-errors" id="spreads-error" role="alert"></ul>"#,
+    r#"<div class="prob-status"><progress id="prob-progress" max="500" value="0"></progress> <span id="prob-count" role="status"></span></div>"#,
+);
+
+/// The box (not printed), under the figures.
+#[component]
+pub fn ProbabilityBox(state: AppState) -> impl IntoView {
+    PROB_BASE.with(|b| {
+        *b.borrow_mut() = Some(Box::new(move |key: &str| {
+            let f = crate::scenario::fields::find(key)?;
+            state.scenario.try_with_untracked(|s| (f.get)(s))
+        }))
+    });
+    let click = move |ev: web_sys::MouseEvent| {
+        let Some(e) = ev.target().and_then(|t| t.dyn_into::<web_sys::Element>().ok()) else {
+            return;
+        };
+        match e.id().as_str() {
+            "prob-usual" => {
+                let s = state.scenario.get_untracked();
+                if let Some(t) = textarea() {
+                    t.set_value(&spreads_text(&spread::usual(&s)));
+                }
+                run(state);
+            }
+            "prob-run" => run(state),
+            "prob-stop" => stop(state),
+            _ => {}
+        }
+    };
+    let html = format!(r#"{BOX_HEAD}{}<div id="prob-figures"></div></details>"#, legend_html());
+    view! { <section class="prob-panel no-print" id="prob-box" data-on="false" data-state="off" aria-label="Probability of mobility" on:click=click inner_html=html></section> }
+}

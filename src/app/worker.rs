@@ -1,0 +1,138 @@
+//! The probability map's worker (issue 18), the side that runs in the Web Worker: the app's own
+//! wasm, loaded there by `assets/probability-worker.js`, with `main` finding no window and
+//! calling [`serve`] instead of mounting the page.
+//!
+//! A request `{id, scenario (JSON), samples, seed}` starts a map ([`Accumulator`]) and drops
+//! any map before it. The samples are taken in chunks, a first small one for a coarse map at
+//! once, then larger ones; after each chunk the counts go back to the page
+//! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`), and the
+//! next chunk waits for a zero timeout, so a newer request is read in between and replaces it.
+
+use crate::model::probability::{Accumulator, ProbabilityOptions};
+use crate::scenario::Scenario;
+use std::cell::{Cell, RefCell};
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
+
+/// Samples in the first chunk: a coarse map within about 50 ms.
+pub const FIRST_CHUNK: usize = 16;
+/// Samples in every later chunk.
+pub const CHUNK: usize = 32;
+
+struct Job {
+    id: f64,
+    acc: Accumulator,
+    spent_ms: f64,
+}
+
+thread_local! {
+    static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
+    static STEP: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
+    static SCHEDULED: Cell<bool> = const { Cell::new(false) };
+}
+
+/// Whether this wasm instance runs in a worker (no window).
+pub fn in_worker() -> bool {
+    web_sys::window().is_none()
+}
+
+fn scope() -> web_sys::DedicatedWorkerGlobalScope {
+    js_sys::global().unchecked_into()
+}
+
+fn set(o: &js_sys::Object, k: &str, v: JsValue) {
+    let _ = js_sys::Reflect::set(o, &JsValue::from_str(k), &v);
+}
+
+fn post(o: &js_sys::Object) {
+    let _ = scope().post_message(o);
+}
+
+/// Answer requests from the page.
+pub fn serve() {
+    console_error_panic_hook::set_once();
+    let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(|ev: web_sys::MessageEvent| receive(&ev.data()));
+    scope().set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+    on_message.forget();
+    STEP.with(|s| *s.borrow_mut() = Some(Closure::new(step)));
+    let ready = js_sys::Object::new();
+    set(&ready, "ready", JsValue::TRUE);
+    post(&ready);
+}
+
+fn receive(data: &JsValue) {
+    let get = |k: &str| js_sys::Reflect::get(data, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    let id = get("id").as_f64().unwrap_or(0.0);
+    let options = ProbabilityOptions {
+        samples: get("samples").as_f64().unwrap_or(0.0) as usize,
+        seed: get("seed").as_f64().unwrap_or(1.0) as u64,
+        ..ProbabilityOptions::default()
+    };
+    let text = get("scenario").as_string().unwrap_or_default();
+    let job = Scenario::from_json(&text)
+        .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
+        .map(|acc| Job { id, acc, spent_ms: 0.0 });
+    match job {
+        Ok(job) => {
+            JOB.with(|j| *j.borrow_mut() = Some(job));
+            schedule();
+        }
+        Err(e) => {
+            JOB.with(|j| *j.borrow_mut() = None);
+            let o = js_sys::Object::new();
+            set(&o, "id", id.into());
+            set(&o, "error", e.into());
+            post(&o);
+        }
+    }
+}
+
+fn schedule() {
+    if SCHEDULED.with(|s| s.replace(true)) {
+        return;
+    }
+    STEP.with(|s| {
+        if let Some(c) = s.borrow().as_ref() {
+            let _ = scope().set_timeout_with_callback_and_timeout_and_arguments_0(c.as_ref().unchecked_ref(), 0);
+        }
+    });
+}
+
+fn step() {
+    SCHEDULED.with(|s| s.set(false));
+    let more = JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else { return false };
+        let t0 = js_sys::Date::now();
+        let taken = job.acc.taken();
+        job.acc.run(taken + if taken == 0 { FIRST_CHUNK } else { CHUNK });
+        job.spent_ms += js_sys::Date::now() - t0;
+        let o = js_sys::Object::new();
+        let (kept, rejected, first) = job.acc.kept();
+        set(&o, "id", job.id.into());
+        set(&o, "taken", (job.acc.taken() as f64).into());
+        set(&o, "kept", (kept as f64).into());
+        set(&o, "rejected", (rejected as f64).into());
+        set(
+            &o,
+            "firstRejection",
+            first.map(JsValue::from_str).unwrap_or(JsValue::NULL),
+        );
+        set(&o, "workerMs", job.spent_ms.into());
+        set(&o, "mobile", js_sys::Uint32Array::from(job.acc.mobile_counts()).into());
+        set(
+            &o,
+            "failures",
+            js_sys::Uint8Array::from(&job.acc.failure_codes()[..]).into(),
+        );
+        post(&o);
+        let done = job.acc.done();
+        if done {
+            *j = None;
+        }
+        !done
+    });
+    if more {
+        schedule();
+    }
+}

@@ -1,0 +1,234 @@
+// End-to-end test of the probability of mobility (issue 18) against the release build (dist/),
+// served on 127.0.0.1, in headless Chromium. One click from the default case ("Map with the
+// usual spreads") starts the map in the Web Worker; the progress indicator counts the samples,
+// the legend names the shade and the three contours, and the finished map is the CLI's: with
+// the same spreads and seed `mobility envelope --samples 500 --format json` (target/release,
+// built by `cargo test --release`) gives the same contour segments, the same P ≥ 90 % figures
+// and the same P under the hover. The map's canvas is read back: a cell the CLI calls certain
+// is drawn in the map's blue at its full opacity, an impossible one not at all, one between at
+// its P (the opacity within 2 of 255 × 0.8 × P, the colour within the canvas's premultiplied
+// rounding), at the pixel of its grid point from the plot area the canvas states (data-plot). A
+// slider step restarts the map; a bad spread is refused with its line, key, unit and range and
+// the map stays; "±" adds a spread; hiding the map clears it; no console error.
+//
+// Speed (printed, and with --docs written to docs/performance.md by scripts/performance.sh):
+// the worker's time for 500 samples, the first coarse map's time after a slider step, and the
+// main thread's busy time per slider step with the map running and hidden, in turn in one run.
+//
+// Usage: node tests/e2e/probability.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium)
+
+import { tally, serve, launch, e2eSetup, openApp, finish, taskMetrics, drawnThenFrame } from './harness.mjs';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { execFileSync } from 'node:child_process';
+
+const { root, args, dist, outDir, browserPath } = e2eSetup(import.meta.url);
+const writeDocs = args.includes('--docs');
+const cli = path.join(root, 'target', 'release', 'mobility');
+
+const t = tally();
+const check = t.check;
+const { server, base } = await serve(dist);
+const browser = await launch(browserPath);
+const consoleErrors = [];
+const timing = {};
+
+const prob = (page) => page.evaluate(() => window.__mobilityProbability || null);
+async function waitDone(page, timeout = 60000) {
+  await page.waitForFunction(() => (window.__mobilityProbability || {}).done === true, null, { timeout });
+  return prob(page);
+}
+const spreadArgs = (text) => text.split('\n').map((l) => l.trim()).filter(Boolean).flatMap((l) => ['--spread', l]);
+
+try {
+  const page = await openApp(browser, base, consoleErrors);
+  check('the map is off when the app opens', await page.evaluate(() => document.getElementById('prob-box').dataset.on === 'false'
+    && !document.getElementById('prob-map').hasAttribute('data-plot')));
+
+  // --- One click from the default case ---
+  await page.evaluate(() => { const d = document.getElementById('prob-details'); if (!d.open) document.getElementById('prob-summary').click(); });
+  await page.click('#prob-usual');
+  const spreads = await page.inputValue('#spreads-text');
+  check('the usual spreads are written in the box', spreads.includes('strength=10') && spreads.includes('submerged_weight_t='), spreads);
+  await page.waitForFunction(() => (window.__mobilityProbability || {}).taken > 0, null, { timeout: 30000 });
+  const first = await prob(page);
+  const prog = await page.evaluate(() => ({ value: Number(document.getElementById('prob-progress').getAttribute('value')),
+    max: Number(document.getElementById('prob-progress').getAttribute('max')), text: document.getElementById('prob-count').innerText }));
+  check('a first coarse map comes before the last sample', first.taken < 500 && first.taken > 0, JSON.stringify(first));
+  check('the progress indicator counts the samples', prog.max === 500 && prog.value > 0 && /of 500 samples/.test(prog.text), JSON.stringify(prog));
+  timing.coldFirstMs = first.firstMs;
+  const legend = await page.evaluate(() => ({ text: document.getElementById('prob-legend').innerText,
+    visible: getComputedStyle(document.getElementById('prob-legend')).display !== 'none',
+    contours: [...document.querySelectorAll('#prob-legend .prob-contour')].map((e) => e.dataset.level) }));
+  check('the legend shows the shade and the 10, 50 and 90 % contours', legend.visible && legend.text.includes('P(mobile)')
+    && legend.contours.join(' ') === '0.1 0.5 0.9', JSON.stringify(legend));
+  const done = await waitDone(page);
+  timing.worker500Ms = done.workerMs;
+  timing.pageMs = done.pageMs;
+  check('the map completes its 500 samples', done.taken === 500 && /Done: 500 of 500/.test(await page.innerText('#prob-count')));
+
+  // --- The CLI's map, the same spreads and seed ---
+  const hasCli = fs.existsSync(cli);
+  const cliMap = hasCli ? JSON.parse(execFileSync(cli, ['envelope', '--samples', '500', '--seed', '1', ...spreadArgs(spreads), '--format', 'json'],
+    { maxBuffer: 1 << 26 }).toString()) : null;
+  check('the CLI is built (cargo test --release builds it)', hasCli, cli);
+  if (cliMap) {
+    const segs = await page.evaluate(() => document.getElementById('prob-map').dataset.segments);
+    check('the drawn contours are the CLI\'s, segment for segment', segs === cliMap.contours.map((c) => c.segments.length).join(' '),
+      `${segs} vs ${cliMap.contours.map((c) => c.segments.length).join(' ')}`);
+    const fig = await page.innerText('#prob-pitch-range');
+    const [lo, hi] = cliMap.figures.pitch_range_deg;
+    check('the P ≥ 90 % pitch range is the CLI\'s', fig === `${lo.toFixed(1)}–${hi.toFixed(1)} °`, `${fig} vs ${lo}, ${hi}`);
+
+    // Cells: certain, impossible, and between with no contour in the cell or its neighbours.
+    const P = cliMap.p_mobile;
+    const around = (i, j, ok) => [-1, 0, 1].every((di) => [-1, 0, 1].every((dj) => P[i + di] && P[i + di][j + dj] !== undefined && ok(P[i + di][j + dj])));
+    const find = (ok) => { for (let i = 1; i < P.length - 1; i += 1) for (let j = 1; j < P[i].length - 1; j += 1) if (around(i, j, ok)) return [i, j]; return null; };
+    const cells = { certain: find((p) => p === 1), impossible: find((p) => p === 0), between: find((p) => p > 0.15 && p < 0.45) };
+    const plot = (await page.evaluate(() => document.getElementById('prob-map').dataset.plot)).split(' ').map(Number);
+    const [l, tp, r, b, pmin, pmax, smax] = plot;
+    for (const [name, cell] of Object.entries(cells)) {
+      if (!cell) { check(`a ${name} cell was found`, false); continue; }
+      const [i, j] = cell;
+      const px = l + (cliMap.pitch_deg[i] - pmin) / (pmax - pmin) * (r - l);
+      const py = b - cliMap.strength[j] / smax * (b - tp);
+      const rgba = await page.evaluate(([x, y]) => Array.from(document.getElementById('prob-map').getContext('2d').getImageData(Math.round(x), Math.round(y), 1, 1).data), [px, py]);
+      const alpha = Math.round(0.8 * P[i][j] * 255);
+      const ok = P[i][j] === 0 ? rgba[3] === 0 : Math.abs(rgba[3] - alpha) <= 2 && Math.abs(rgba[0] - 0) <= 6 && Math.abs(rgba[1] - 114) <= 6 && Math.abs(rgba[2] - 178) <= 6;
+      check(`the ${name} cell (${cliMap.pitch_deg[i]}°, ${cliMap.strength[j]} kPa, P ${P[i][j]}) is drawn at its P`, ok, JSON.stringify(rgba));
+      // The hover reads the CLI's P there (the chart scrolled into view first).
+      await page.locator('#envelope').scrollIntoViewIfNeeded();
+      const box = await page.locator('#envelope').boundingBox();
+      await page.mouse.move(box.x + px, box.y + py);
+      const hover = await page.innerText('.chart .hover');
+      const pct = `P(mobile) ${(100 * P[i][j]).toFixed(0)} %`;
+      check(`the hover at the ${name} cell reads ${pct}`, hover.includes(pct) && hover.includes('over 500 samples'), hover);
+      if (P[i][j] < 1) {
+        const f = (cliMap.main_failure[i][j] || '').replace(/_/g, ' ');
+        const label = f === 'slipping on surface' ? 'slipping on the surface' : f;
+        check(`and its main failure (${label})`, hover.includes(`main failure ${label}`), hover);
+      }
+    }
+  }
+
+  // --- A slider step restarts the map (the roll: its spread is about its value) ---
+  const segsBefore = await page.evaluate(() => document.getElementById('prob-map').dataset.sum);
+  await page.focus('#sl-roll_deg');
+  await page.keyboard.press('ArrowRight');
+  await page.waitForFunction(() => document.getElementById('prob-box').dataset.state === 'running', null, { timeout: 5000 }).catch(() => {});
+  await page.waitForFunction(() => { const p = window.__mobilityProbability || {}; return p.taken > 0 && p.taken < 500; }, null, { timeout: 20000 });
+  const restarted = await prob(page);
+  check('a slider step restarts the map (a new coarse map first)', restarted.taken < 500, JSON.stringify(restarted));
+  timing.warmFirstMs = restarted.firstMs;
+  const again = await waitDone(page);
+  const sumAfter = await page.evaluate(() => document.getElementById('prob-map').dataset.sum);
+  const segsAfter = await page.evaluate(() => document.getElementById('prob-map').dataset.segments);
+  check('and the new map differs from the old one (ΣP over the cells)', again.done && sumAfter !== segsBefore, `${segsBefore} → ${sumAfter}`);
+  timing.perMap = { maps: again.maps, buildMs: again.buildMs / again.maps, drawMs: again.drawMs / again.maps, pageMs: again.pageMs / again.maps };
+
+  // --- A bad spread: refused, the map stays ---
+  await page.fill('#spreads-text', 'roll_deg=-50..3\nkc');
+  await page.click('#prob-run');
+  const errs = await page.innerText('#spreads-error');
+  check('a bad spread is refused with its key, unit and range', errs.includes('spread.roll_deg') && errs.includes('°') && errs.includes('-30 … 30'), errs);
+  check('a line that is no spread is refused with its line', errs.includes('line 2') && errs.includes('KEY=SD'), errs);
+  check('the map on screen stays', (await page.evaluate(() => document.getElementById('prob-map').dataset.segments)) === segsAfter);
+
+  // --- "±" adds a spread ---
+  await page.fill('#spreads-text', '');
+  await page.click('.spread-btn[data-spread="sensitivity"] >> nth=0');
+  const added = await page.inputValue('#spreads-text');
+  check('"±" beside an input adds its spread', /^sensitivity=\S+/m.test(added), added);
+
+  // --- Speed: slider steps with the map running and hidden, in turn ---
+  await page.fill('#spreads-text', spreads);
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
+  const frames = () => page.evaluate(() => (window.__mobilityTimings || []).length);
+  async function step(i) {
+    const n = await frames();
+    const m0 = await taskMetrics(cdp);
+    await page.focus('#sl-current_speed_ms');
+    await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
+    await page.evaluate(drawnThenFrame, n);
+    const m1 = await taskMetrics(cdp);
+    const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
+    return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), total: x ? x.total : null };
+  }
+  const on = [];
+  const off = [];
+  for (let block = 0; block < 6; block += 1) {
+    const running = block % 2 === 0;
+    if (running) await page.click('#prob-run'); else await page.click('#prob-stop');
+    await page.waitForTimeout(100);
+    for (let i = 0; i < 8; i += 1) (running ? on : off).push(await step(i));
+  }
+  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+  const stat = (xs, k) => ({ median: q(xs.map((x) => x[k]), 0.5), p95: q(xs.map((x) => x[k]), 0.95) });
+  timing.busyOn = stat(on, 'busy');
+  timing.busyOff = stat(off, 'busy');
+  timing.totalOn = stat(on.filter((x) => x.total !== null), 'total');
+  timing.totalOff = stat(off.filter((x) => x.total !== null), 'total');
+  check('every step was timed with the map running and hidden', on.length === 24 && off.length === 24);
+
+  // --- Hide the map ---
+  await page.click('#prob-stop');
+  await page.waitForTimeout(100);
+  check('hiding the map clears its canvas', await page.evaluate(() => document.getElementById('prob-box').dataset.on === 'false'
+    && !document.getElementById('prob-map').hasAttribute('data-plot')));
+  await page.locator('#envelope').scrollIntoViewIfNeeded();
+  const box = await page.locator('#envelope').boundingBox();
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  check('and the hover no longer reads P', !(await page.innerText('.chart .hover')).includes('P(mobile)'));
+  check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
+} catch (e) {
+  check('end-to-end run completed', false, String(e && e.stack || e));
+} finally {
+  await browser.close();
+  server.close();
+}
+
+const ms = (x) => (typeof x === 'number' && Number.isFinite(x) ? `${x.toFixed(1)} ms` : '—');
+const cpu = os.cpus();
+const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
+fs.writeFileSync(path.join(outDir, 'probability-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, timing }, null, 1));
+if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs)} (build ${ms(timing.perMap.buildMs)}, draw ${ms(timing.perMap.drawMs)}) over ${timing.perMap.maps} maps`);
+console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; first map after the request: ${ms(timing.coldFirstMs)} (the worker starting), ${ms(timing.warmFirstMs)} (after a slider step)`);
+if (timing.busyOn) {
+  console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
+}
+if (writeDocs && timing.busyOn) {
+  const section = `<!-- probability:start -->
+## Browser: the probability map (issue 18)
+
+Measured by \`node tests/e2e/probability.mjs dist --docs\` (run by \`bash scripts/performance.sh\`) on the
+release build in headless Chromium (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}: the clay
+base case with the usual spreads ("Map with the usual spreads"), 500 Latin-hypercube samples in the
+Web Worker (chunks of 16, then 32).
+
+| Measure | Value |
+|---|---:|
+| Worker time for 500 samples | ${ms(timing.worker500Ms)} |
+| First coarse map after the request, the worker starting (its wasm compiled) | ${ms(timing.coldFirstMs)} |
+| First coarse map after a slider step (the worker running) | ${ms(timing.warmFirstMs)} |
+| Page's own time on the maps received (500 samples, summed) | ${ms(timing.pageMs)} |
+
+Slider steps of the current speed, 8 per block, blocks with the map running and hidden taken in
+turn (3 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
+commands, input to drawn the app's own record:
+
+| Map | Busy, median | Busy, p95 | Input to drawn, median | Input to drawn, p95 |
+|---|---:|---:|---:|---:|
+| running | ${ms(timing.busyOn.median)} | ${ms(timing.busyOn.p95)} | ${ms(timing.totalOn.median)} | ${ms(timing.totalOn.p95)} |
+| hidden | ${ms(timing.busyOff.median)} | ${ms(timing.busyOff.p95)} | ${ms(timing.totalOff.median)} | ${ms(timing.totalOff.p95)} |
+<!-- probability:end -->
+`;
+  const perfFile = path.join(root, 'docs', 'performance.md');
+  let doc = fs.readFileSync(perfFile, 'utf8');
+  doc = doc.includes('<!-- probability:start -->')
+    ? doc.replace(/<!-- probability:start -->[\s\S]*<!-- probability:end -->\n?/, section)
+    : `${doc.trimEnd()}\n\n${section}`;
+  fs.writeFileSync(perfFile, doc);
+}
+finish(t, 'probability e2e: ');
