@@ -518,6 +518,12 @@ mod native {
             let b = st["p_fail"].as_f64().unwrap_or(f64::NAN);
             assert!((a - b).abs() < 1e-4 || (a.is_nan() && b.is_nan()), "{a} vs {b}");
         }
+        let svg = run("svg");
+        assert!(
+            svg.contains("Route risk and P(fail) over 64 samples (line: 10 %)"),
+            "the title"
+        );
+        assert!(svg.lines().any(|l| l.trim() == "P(fail)"), "the band's label");
         let table = run("table");
         assert!(table.contains("expected length at risk"), "{table}");
         let km = p["expected_km_at_risk"].as_f64().expect("km");
@@ -525,5 +531,84 @@ mod native {
             table.contains(&format!("expected length at risk {km:.3} km")),
             "{table}"
         );
+    }
+
+    use proptest::prelude::*;
+
+    /// Inputs that apply to both soils, to put random spreads on.
+    const KEYS: [&str; 8] = [
+        "submerged_weight_t",
+        "cog_x_m",
+        "cutting_force_kn",
+        "current_speed_ms",
+        "roll_deg",
+        "unit_weight_knm3",
+        "slip_ratio",
+        "grouser_height_m",
+    ];
+
+    fn arb_spreads() -> impl Strategy<Value = (bool, Vec<(usize, f64, bool)>, f64)> {
+        (
+            any::<bool>(),
+            prop::collection::vec((0..KEYS.len(), 0.0f64..0.3, any::<bool>()), 1..4),
+            0.0f64..25.0,
+        )
+    }
+
+    /// A scenario with random spreads: each a normal of SD `w` × the field's range, or a uniform
+    /// of that width about the value, within the range.
+    fn with_spreads(granular: bool, spreads: &[(usize, f64, bool)], strength: f64, scale: f64) -> Scenario {
+        let mut s = if granular {
+            presets::granular()
+        } else {
+            presets::cohesive()
+        };
+        for &(k, w, normal) in spreads {
+            let f = trencher_mobility::scenario::fields::find(KEYS[k]).expect("a field");
+            let v = (f.get)(&s);
+            let width = scale * w * (f.max - f.min);
+            let sp = if normal {
+                Spread::normal(width)
+            } else {
+                Spread::uniform((v - width / 2.0).max(f.min), (v + width / 2.0).min(f.max))
+            };
+            s.spreads.insert(KEYS[k].into(), sp);
+        }
+        s.spreads.insert("strength".into(), Spread::normal(scale * strength));
+        s
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+        #[test]
+        fn p_is_a_share_and_names_a_failure_wherever_one_fails((granular, spreads, strength) in arb_spreads()) {
+            let s = with_spreads(granular, &spreads, strength, 1.0);
+            let m = probability_map(&s, &ProbabilityOptions { samples: 8, ..ProbabilityOptions::default() }).expect("valid");
+            prop_assert_eq!(m.samples + m.rejected, 8);
+            for (row, fails) in m.p_mobile.iter().zip(&m.main_failure) {
+                for (&p, f) in row.iter().zip(fails) {
+                    prop_assert!((0.0..=1.0).contains(&p));
+                    // A multiple of 1/kept.
+                    let k = p * m.samples as f64;
+                    prop_assert!((k - k.round()).abs() < 1e-9, "P {} over {}", p, m.samples);
+                    prop_assert_eq!(f.is_some(), p < 1.0);
+                }
+            }
+        }
+
+        #[test]
+        fn spreads_scaled_to_zero_give_the_deterministic_envelope((granular, spreads, strength) in arb_spreads()) {
+            let s = with_spreads(granular, &spreads, strength, 0.0);
+            let m = probability_map(&s, &ProbabilityOptions { samples: 2, ..ProbabilityOptions::default() }).expect("valid");
+            let e = envelope(&s).expect("valid");
+            for (i, row) in m.p_mobile.iter().enumerate() {
+                for (j, &p) in row.iter().enumerate() {
+                    let x = m.strength[j];
+                    let det = e.mobile[i].iter().any(|&[a, b]| a <= x && x <= b);
+                    prop_assert_eq!(p, if det { 1.0 } else { 0.0 });
+                }
+            }
+        }
     }
 }

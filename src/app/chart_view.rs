@@ -44,7 +44,9 @@ pub fn draw(state: AppState) -> Drawn {
         baseline: base.as_deref(),
         marker,
         scale: dpr,
-        probability: crate::app::probability::shown(),
+        // The printed report leaves the map out (its canvas is not printed), so its chart's
+        // title and legend do not name it.
+        probability: crate::app::probability::shown() && !observe::printing(&fg),
     };
     let key = StaticKey::new(&env, &extras, w, h);
     let bg_el: &web_sys::HtmlCanvasElement = &bg;

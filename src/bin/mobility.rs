@@ -460,11 +460,7 @@ mod cli {
                         Format::Json => risk::json(&a, &rr).map_err(|e| Fail(1, e))?,
                         Format::Csv => risk::csv(&a, &rr).map_err(|e| Fail(1, e))?,
                         Format::Table => output::table(&a) + &risk::table(&rr),
-                        Format::Svg => {
-                            return Err(bad(
-                                "--samples with --format svg: the strip chart with P(fail) is not drawn yet; use table, csv or json",
-                            ))
-                        }
+                        Format::Svg => strip::svg_risk(&a, &rr, 1200, 760).map_err(|e| Fail(1, e))?,
                     };
                     return emit(&text, out.as_ref());
                 }

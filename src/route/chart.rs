@@ -186,7 +186,7 @@ pub fn draw<DB: DrawingBackend>(
     a: &Assessment,
     extras: &StripExtras,
 ) -> Result<StripGeometry, String> {
-    draw_with(root, a, &[], extras)
+    draw_with(root, a, &[], extras, None)
 }
 
 /// The strip chart of set-ups compared along one route ([`super::compare`]): the seabed, the
@@ -201,7 +201,34 @@ pub fn draw_lanes<DB: DrawingBackend>(
     let Some(&(_, first)) = lanes.first() else {
         return Err("no set-up to draw".into());
     };
-    draw_with(root, first, lanes, extras)
+    draw_with(root, first, lanes, extras, None)
+}
+
+/// [`draw`] with the probability of failing (issue 18 item 3) as a band on top of the ribbon:
+/// per station a bar of height P(fail) in the colour of its main failure, with the 10 % level
+/// marked.
+pub fn draw_risk<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    a: &Assessment,
+    risk: &super::probability::RouteRisk,
+    extras: &StripExtras,
+) -> Result<StripGeometry, String> {
+    draw_with(root, a, &[], extras, Some(risk))
+}
+
+/// The strip chart with the P(fail) band as an SVG document.
+pub fn svg_risk(
+    a: &Assessment,
+    risk: &super::probability::RouteRisk,
+    width: u32,
+    height: u32,
+) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (width, height)).into_drawing_area();
+        draw_risk(&root, a, risk, &StripExtras::default())?;
+    }
+    Ok(out)
 }
 
 /// Widest lane label [backend pixels] before a name is cut with "…".
@@ -212,6 +239,7 @@ fn draw_with<DB: DrawingBackend>(
     a: &Assessment,
     lanes: &[(&str, &Assessment)],
     extras: &StripExtras,
+    risk: Option<&super::probability::RouteRisk>,
 ) -> Result<StripGeometry, String> {
     let k = if extras.scale > 0.0 { extras.scale } else { 1.0 };
     let px = |v: f64| (v * k).round().max(1.0) as u32;
@@ -230,7 +258,17 @@ fn draw_with<DB: DrawingBackend>(
     let (title, body) = root.split_vertically(title_h);
     title
         .draw_text(
-            &if lanes.is_empty() {
+            &if let Some(r) = risk {
+                format!(
+                    "Route risk and P(fail) over {} samples (line: {:.0} %), driven {} (KP {:.3} … {:.3} km) — {}",
+                    r.samples,
+                    100.0 * r.risk_level,
+                    a.direction.as_str(),
+                    kp0,
+                    kp1,
+                    a.scenario
+                )
+            } else if lanes.is_empty() {
                 format!(
                     "Route risk, driven {} (KP {:.3} … {:.3} km) — {}",
                     a.direction.as_str(),
@@ -448,7 +486,7 @@ fn draw_with<DB: DrawingBackend>(
     } else {
         vec![row("CPT", st, |s| s.verdict)]
     };
-    let nrows = rows.len() as f64;
+    let nrows = rows.len() as f64 + if risk.is_some() { 1.0 } else { 0.0 };
     let mut c = ChartBuilder::on(&p_ribbon)
         .margin_right(right)
         .margin_bottom(px(4.0))
@@ -499,6 +537,31 @@ fn draw_with<DB: DrawingBackend>(
         c.draw_series(std::iter::once(Text::new(
             label.to_string(),
             (kp0, r as f64 + 0.5),
+            font(10.5).color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center)),
+        )))
+        .map_err(err)?;
+    }
+    if let Some(r) = risk {
+        // The band on top: a bar of height P(fail) per station, in its main failure's colour.
+        let (y0, y1) = (rows.len() as f64 + 0.06, rows.len() as f64 + 0.94);
+        let bars = st.iter().zip(&r.stations).filter_map(|(s, k)| {
+            let p = k.p_fail.filter(|p| *p > 0.0)?;
+            let colour = verdict_color(k.main_failure.unwrap_or(Verdict::Sinking));
+            Some(Rectangle::new(
+                [(s.from_kp_km, y0), (s.to_kp_km.max(s.from_kp_km), y0 + p * (y1 - y0))],
+                colour.filled(),
+            ))
+        });
+        c.draw_series(bars).map_err(err)?;
+        let level = y0 + r.risk_level * (y1 - y0);
+        c.draw_series(std::iter::once(PathElement::new(
+            vec![(kp0, level), (kp1, level)],
+            line(RGBColor(90, 90, 90), 1.0),
+        )))
+        .map_err(err)?;
+        c.draw_series(std::iter::once(Text::new(
+            "P(fail)".to_string(),
+            (kp0, rows.len() as f64 + 0.5),
             font(10.5).color(&BLACK).pos(Pos::new(HPos::Right, VPos::Center)),
         )))
         .map_err(err)?;

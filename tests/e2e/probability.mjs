@@ -154,7 +154,7 @@ try {
     await page.evaluate(drawnThenFrame, n);
     const m1 = await taskMetrics(cdp);
     const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
-    return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), total: x ? x.total : null };
+    return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), cpu: m1.thread - m0.thread, total: x ? x.total : null };
   }
   const on = [];
   const off = [];
@@ -168,6 +168,8 @@ try {
   const stat = (xs, k) => ({ median: q(xs.map((x) => x[k]), 0.5), p95: q(xs.map((x) => x[k]), 0.95) });
   timing.busyOn = stat(on, 'busy');
   timing.busyOff = stat(off, 'busy');
+  timing.cpuOn = stat(on, 'cpu');
+  timing.cpuOff = stat(off, 'cpu');
   timing.totalOn = stat(on.filter((x) => x.total !== null), 'total');
   timing.totalOff = stat(off.filter((x) => x.total !== null), 'total');
   check('every step was timed with the map running and hidden', on.length === 24 && off.length === 24);
@@ -197,6 +199,7 @@ if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs
 console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; first map after the request: ${ms(timing.coldFirstMs)} (the worker starting), ${ms(timing.warmFirstMs)} (after a slider step)`);
 if (timing.busyOn) {
   console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
+  console.log(`main-thread CPU time per slider step: map running ${ms(timing.cpuOn.median)} / ${ms(timing.cpuOn.p95)}, hidden ${ms(timing.cpuOff.median)} / ${ms(timing.cpuOff.p95)} (median / p95)`);
 }
 if (writeDocs && timing.busyOn) {
   const section = `<!-- probability:start -->
@@ -218,10 +221,15 @@ Slider steps of the current speed, 8 per block, blocks with the map running and 
 turn (3 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
 commands, input to drawn the app's own record:
 
-| Map | Busy, median | Busy, p95 | Input to drawn, median | Input to drawn, p95 |
-|---|---:|---:|---:|---:|
-| running | ${ms(timing.busyOn.median)} | ${ms(timing.busyOn.p95)} | ${ms(timing.totalOn.median)} | ${ms(timing.totalOn.p95)} |
-| hidden | ${ms(timing.busyOff.median)} | ${ms(timing.busyOff.p95)} | ${ms(timing.totalOff.median)} | ${ms(timing.totalOff.p95)} |
+| Map | Busy, median | Busy, p95 | Main-thread CPU, median | CPU, p95 | Input to drawn, median | Input to drawn, p95 |
+|---|---:|---:|---:|---:|---:|---:|
+| running | ${ms(timing.busyOn.median)} | ${ms(timing.busyOn.p95)} | ${ms(timing.cpuOn.median)} | ${ms(timing.cpuOn.p95)} | ${ms(timing.totalOn.median)} | ${ms(timing.totalOn.p95)} |
+| hidden | ${ms(timing.busyOff.median)} | ${ms(timing.busyOff.p95)} | ${ms(timing.cpuOff.median)} | ${ms(timing.cpuOff.p95)} | ${ms(timing.totalOff.median)} | ${ms(timing.totalOff.p95)} |
+
+Per map received the page spends ${ms(timing.perMap && timing.perMap.pageMs)} (building it from the counts ${ms(timing.perMap && timing.perMap.buildMs)},
+drawing it ${ms(timing.perMap && timing.perMap.drawMs)}), over ${timing.perMap ? timing.perMap.maps : '—'} maps of a 500-sample run (at most one every 150 ms besides the first and the last).
+Busy is wall-clock time in the main thread's tasks, CPU its thread time: the worker takes one of the machine's cores
+while it runs, and the main thread's tasks then wait for the other.
 <!-- probability:end -->
 `;
   const perfFile = path.join(root, 'docs', 'performance.md');
