@@ -23,9 +23,12 @@
 //! `target/criterion/methods-summary.txt` (read from criterion's `estimates.json`).
 
 use criterion::{criterion_group, Criterion};
+
+#[path = "support/criterion_files.rs"]
+mod criterion_files;
+use criterion_files::{criterion_dir, median_ns};
 use std::fmt::Write as _;
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 use std::time::Duration;
 use trencher_mobility::model::envelope::{envelope_by_traction, envelope_grid_scan, Method};
 use trencher_mobility::model::shear::SoilState;
@@ -109,26 +112,6 @@ fn parts(c: &mut Criterion) {
         g.bench_function("traction_knots", |b| b.iter(|| black_box(&pc).traction_knots()));
         g.finish();
     }
-}
-
-/// criterion's directory (CARGO_TARGET_DIR or the workspace's target/).
-fn criterion_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    target.join("criterion")
-}
-
-/// The median [ns] criterion stored for one benchmark, if it ran.
-fn median_ns(dir: &Path, group: &str, name: &str) -> Option<f64> {
-    let file = dir
-        .join(group.replace('/', "_"))
-        .join(name)
-        .join("new")
-        .join("estimates.json");
-    let text = std::fs::read_to_string(file).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    v.get("median")?.get("point_estimate")?.as_f64()
 }
 
 /// Medians and ratios of the `methods` group, as a small table.

@@ -18,8 +18,11 @@
 //! are written to `target/criterion/probability-summary.txt`.
 
 use criterion::{criterion_group, Criterion};
+
+#[path = "support/criterion_files.rs"]
+mod criterion_files;
+use criterion_files::{criterion_dir, median_ns};
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
 use std::time::Duration;
 use trencher_mobility::model::probability::sampling::BATCH;
 use trencher_mobility::model::probability::{batch_samples, probability_map, ProbabilityOptions};
@@ -57,23 +60,6 @@ fn maps(c: &mut Criterion) {
         });
         g.finish();
     }
-}
-
-fn criterion_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("target"));
-    target.join("criterion")
-}
-
-fn median_ns(dir: &Path, group: &str, name: &str) -> Option<f64> {
-    let file = dir
-        .join(group.replace('/', "_"))
-        .join(name)
-        .join("new")
-        .join("estimates.json");
-    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(file).ok()?).ok()?;
-    v.get("median")?.get("point_estimate")?.as_f64()
 }
 
 fn write_summary() {

@@ -101,6 +101,18 @@ mod native {
         assert_ne!(whole.p_mobile, other.p_mobile, "another seed, other samples");
     }
 
+    /// The map of `s` with `samples` samples and the default seed.
+    fn map_of(s: &Scenario, samples: usize) -> ProbabilityMap {
+        probability_map(
+            s,
+            &ProbabilityOptions {
+                samples,
+                ..ProbabilityOptions::default()
+            },
+        )
+        .expect("valid")
+    }
+
     /// Whether the strength `x` at grid pitch `i` is within `d` of an edge of the envelope's
     /// mobile intervals.
     fn near_edge(mobile: &[[f64; 2]], x: f64, d: f64) -> bool {
@@ -177,14 +189,7 @@ mod native {
             let mut s = base.clone();
             s.spreads.insert("submerged_weight_t".into(), Spread::normal(10.0 * sd));
             s.spreads.insert("current_speed_ms".into(), Spread::normal(sd));
-            let m = probability_map(
-                &s,
-                &ProbabilityOptions {
-                    samples: 64,
-                    ..ProbabilityOptions::default()
-                },
-            )
-            .expect("valid");
+            let m = map_of(&s, 64);
             let mut n = 0;
             for (i, row) in m.p_mobile.iter().enumerate() {
                 for (j, &p) in row.iter().enumerate() {
@@ -214,14 +219,7 @@ mod native {
         s.spreads.insert("cog_x_m".into(), Spread::uniform(-1.5, -0.5));
         s.spreads.insert("slip_ratio".into(), Spread::normal(0.05));
         s.spreads.insert("strength".into(), Spread::normal(20.0));
-        let m = probability_map(
-            &s,
-            &ProbabilityOptions {
-                samples: 64,
-                ..ProbabilityOptions::default()
-            },
-        )
-        .expect("valid");
+        let m = map_of(&s, 64);
         for (i, row) in m.p_mobile.iter().enumerate() {
             for (j, &p) in row.iter().enumerate() {
                 assert!((0.0..=1.0).contains(&p));

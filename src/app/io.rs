@@ -196,3 +196,19 @@ pub fn set_document_title(title: &str) {
         d.set_title(title);
     }
 }
+
+/// Write `errors` as the list items of the list `id` (none: the list is empty, and CSS hides
+/// it): the boxes that are plain HTML (a stop explained, the spreads) show their refusals so.
+pub fn show_errors(id: &str, errors: &[crate::scenario::FieldError]) {
+    let Some(doc) = window().and_then(|w| w.document()) else {
+        return;
+    };
+    let Some(ul) = doc.get_element_by_id(id) else { return };
+    ul.set_text_content(None);
+    for e in errors {
+        if let Ok(li) = doc.create_element("li") {
+            li.set_text_content(Some(&e.to_string()));
+            let _ = ul.append_child(&li);
+        }
+    }
+}

@@ -20,6 +20,7 @@ use crate::scenario::spread::{self, Spread, Spreads, Target};
 use crate::scenario::{FieldError, Scenario};
 use leptos::prelude::*;
 use std::cell::RefCell;
+use std::sync::Arc;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -61,6 +62,21 @@ struct Prob {
     last_draw_ms: f64,
     /// When the map was last rebuilt from the counts [ms].
     last_full: f64,
+    /// The spreads of "Show the map", put on the inputs on screen for every request.
+    spreads: Spreads,
+    /// The Route view's signals, to read its route and redraw its chart.
+    route_state: Option<crate::app::route_view::RouteState>,
+    route_id: u32,
+    /// The assessment (its address) the route request in flight is for, and the stations'
+    /// places.
+    route_for: usize,
+    route_spans: Vec<crate::route::probability::Span>,
+    /// A route request waiting for the worker to be ready.
+    route_pending: Option<js_sys::Object>,
+    /// When the route's risk was last rebuilt and drawn [ms].
+    route_last_full: f64,
+    /// The route's risk received, and the assessment it is for.
+    route_risk: Option<(usize, crate::route::probability::RouteRisk)>,
     /// What the map canvas was last drawn for: the map's version, the plot area, the bitmap size.
     drawn: Option<(u64, crate::chart::ChartGeometry, u32, u32)>,
 }
@@ -136,17 +152,7 @@ pub fn parse_spreads(text: &str, base: &Scenario) -> Result<Spreads, Vec<FieldEr
 }
 
 fn show_errors(e: &[FieldError]) {
-    let Some(ul) = element("spreads-error") else { return };
-    ul.set_text_content(None);
-    for e in e {
-        if let Some(li) = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.create_element("li").ok())
-        {
-            li.set_text_content(Some(&e.to_string()));
-            let _ = ul.append_child(&li);
-        }
-    }
+    io::show_errors("spreads-error", e);
 }
 
 /// The samples and seed boxes, checked.
@@ -203,6 +209,25 @@ fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
         Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| receive(state, &ev.data()));
     w.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     on_message.forget();
+    // A worker that fails (its script not found, a panic in the map) says so in the box.
+    let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(|ev: web_sys::Event| {
+        let message = js_sys::Reflect::get(&ev, &"message".into())
+            .ok()
+            .and_then(|m| m.as_string())
+            .unwrap_or_else(|| "no message".into());
+        show_errors(&[FieldError {
+            field: "map".into(),
+            message: format!("the map's worker stopped: {message}; hide and show the map to start it again"),
+        }]);
+        PROB.with(|p| {
+            let mut p = p.borrow_mut();
+            p.worker = None;
+            p.ready = false;
+            p.requested = None;
+        });
+    });
+    w.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+    on_error.forget();
     let init = js_sys::Object::new();
     let _ = js_sys::Reflect::set(&init, &"js".into(), &js.into());
     let _ = js_sys::Reflect::set(&init, &"wasm".into(), &wasm.into());
@@ -264,12 +289,16 @@ fn receive(state: AppState, data: &JsValue) {
         PROB.with(|p| {
             let mut p = p.borrow_mut();
             p.ready = true;
-            let pending = p.pending.take();
-            if let (Some(w), Some(m)) = (&p.worker, pending) {
-                let _ = w.post_message(&m);
+            for pending in [p.pending.take(), p.route_pending.take()].into_iter().flatten() {
+                if let Some(w) = &p.worker {
+                    let _ = w.post_message(&pending);
+                }
             }
         });
         return;
+    }
+    if get("kind").as_string().as_deref() == Some("route") {
+        return receive_route(&get);
     }
     let id = get("id").as_f64().unwrap_or(-1.0);
     let current = PROB.with(|p| f64::from(p.borrow().id) == id);
@@ -645,10 +674,224 @@ pub fn follow(state: AppState, s: &Scenario) {
         (p.on, p.requested.as_ref().map(|r| r.1))
     });
     if let (true, Some(o)) = (on, o) {
-        if s.validate().is_ok() {
-            request(state, s, o);
+        let mut t = s.clone();
+        t.spreads = PROB.with(|p| p.borrow().spreads.clone());
+        if t.validate().is_ok() {
+            request(state, &t, o);
         }
     }
+}
+
+/// The Route view's signals (set when it is built).
+pub fn set_route_state(rs: crate::app::route_view::RouteState) {
+    PROB.with(|p| p.borrow_mut().route_state = Some(rs));
+}
+
+fn route_html(html: &str) {
+    if let Some(e) = element("route-risk") {
+        e.set_inner_html(html);
+    }
+}
+
+/// With the map shown, ask for the P(fail) of the Route view's assessment on screen (one lane:
+/// set-ups compared get none).
+pub fn follow_route(state: AppState) {
+    let Some(rs) = PROB.with(|p| p.borrow().route_state) else {
+        return;
+    };
+    let (on, options, spreads) = PROB.with(|p| {
+        let p = p.borrow();
+        (p.on, p.requested.as_ref().map(|r| r.1), p.spreads.clone())
+    });
+    let (Some(Some(a)), Some(Some(loaded)), Some(direction), Some(mut s)) = (
+        rs.assessed.try_get_untracked(),
+        rs.route.try_get_untracked(),
+        rs.direction.try_get_untracked(),
+        state.scenario.try_get_untracked(),
+    ) else {
+        return;
+    };
+    let (true, Some(o), None, Some(one)) = (on, options, a.compared(), a.assessment()) else {
+        return;
+    };
+    s.spreads = spreads;
+    if s.validate().is_err() {
+        return;
+    }
+    let spans = one
+        .stations
+        .iter()
+        .map(|st| crate::route::probability::Span {
+            kp_km: st.kp_km,
+            from_kp_km: st.from_kp_km,
+            to_kp_km: st.to_kp_km,
+        })
+        .collect();
+    let ptr = Arc::as_ptr(&a) as usize;
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        if p.route_for == ptr {
+            return;
+        }
+        p.route_id += 1;
+        p.route_for = ptr;
+        p.route_spans = spans;
+        let msg = js_sys::Object::new();
+        let set = |k: &str, v: JsValue| {
+            let _ = js_sys::Reflect::set(&msg, &k.into(), &v);
+        };
+        set("kind", "route".into());
+        set("id", f64::from(p.route_id).into());
+        set("scenario", serde_json::to_string(&s).unwrap_or_default().into());
+        set("csv", JsValue::from_str(&loaded.text));
+        set("direction", direction.as_str().into());
+        set("samples", (o.samples as f64).into());
+        set("seed", (o.seed as f64).into());
+        match (&p.worker, p.ready) {
+            (Some(w), true) => {
+                let _ = w.post_message(&msg);
+            }
+            _ => p.route_pending = Some(msg),
+        }
+    });
+    route_html(&format!(
+        "<p class=\"route-risk-status\">P(fail) along the route: sampling {} samples…</p>",
+        o.samples
+    ));
+}
+
+/// The route's risk for the assessment `a`, if it has come.
+pub fn route_risk_for(a: &crate::app::route_view::Assessed) -> Option<crate::route::probability::RouteRisk> {
+    let ptr = a as *const crate::app::route_view::Assessed as usize;
+    PROB.with(|p| {
+        let p = p.borrow();
+        match &p.route_risk {
+            Some((for_ptr, r)) if *for_ptr == ptr && p.on => Some(r.clone()),
+            _ => None,
+        }
+    })
+}
+
+/// The hover's words on a station's P(fail).
+pub fn station_risk_text(a: &crate::app::route_view::Assessed, i: usize) -> String {
+    route_risk_for(a)
+        .and_then(|r| {
+            let s = r.stations.get(i)?;
+            let p = s.p_fail?;
+            Some(format!(
+                "; P(fail) {:.0} % over {} samples{}",
+                100.0 * p,
+                r.samples,
+                s.main_failure
+                    .map(|v| format!(", main failure {}", v.label()))
+                    .unwrap_or_default()
+            ))
+        })
+        .unwrap_or_default()
+}
+
+fn receive_route(get: &dyn Fn(&str) -> JsValue) {
+    let id = get("id").as_f64().unwrap_or(-1.0);
+    let Some((current, rs, o)) = PROB.with(|p| {
+        let p = p.borrow();
+        Some((f64::from(p.route_id) == id, p.route_state?, p.requested.as_ref()?.1))
+    }) else {
+        return;
+    };
+    if !current {
+        return;
+    }
+    if let Some(e) = get("error").as_string() {
+        route_html(&format!(
+            "<p class=\"route-risk-status\">P(fail) along the route could not be computed: {}</p>",
+            crate::route::compare::escape(&e)
+        ));
+        return;
+    }
+    let num = |k: &str| get(k).as_f64().unwrap_or(0.0);
+    let taken = num("taken") as usize;
+    // Rebuilt and drawn for the first chunk, the last, and at most every REFINE_MS between (each
+    // draws the strip chart again).
+    let now = io::now_ms();
+    let full = PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        let first = !matches!(&p.route_risk, Some((ptr, _)) if *ptr == p.route_for);
+        let full = first || taken >= o.samples || now - p.route_last_full >= REFINE_MS;
+        if full {
+            p.route_last_full = now;
+        }
+        full
+    });
+    if !full {
+        return;
+    }
+    let u32s = |k: &str| {
+        get(k)
+            .dyn_into::<js_sys::Uint32Array>()
+            .map(|a| a.to_vec())
+            .unwrap_or_default()
+    };
+    let (fails, modes) = (u32s("fails"), u32s("modes"));
+    let assessed = get("assessed")
+        .dyn_into::<js_sys::Uint8Array>()
+        .map(|a| a.to_vec())
+        .unwrap_or_default();
+    let risk = PROB.with(|p| {
+        let p = p.borrow();
+        crate::route::probability::RouteRisk::from_counts(
+            &p.route_spans,
+            &crate::route::probability::Counts {
+                fails: &fails,
+                modes: &modes,
+                assessed: &assessed,
+                kept: num("kept") as usize,
+                rejected: num("rejected") as usize,
+                seed: o.seed,
+            },
+        )
+    });
+    route_html(&route_risk_html(&risk, taken, o.samples, num("workerMs")));
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        let ptr = p.route_for;
+        p.route_risk = Some((ptr, risk));
+    });
+    crate::app::route_view::draw(rs);
+    if let Some(e) = element("route-risk") {
+        let _ = e.set_attribute("data-taken", &taken.to_string());
+        let _ = e.set_attribute("data-done", if taken >= o.samples { "true" } else { "false" });
+    }
+}
+
+fn route_risk_html(r: &crate::route::probability::RouteRisk, taken: usize, asked: usize, worker_ms: f64) -> String {
+    let mut h = format!(
+        "<p class=\"route-risk-status\"><progress max=\"{asked}\" value=\"{taken}\"></progress> P(fail) along the route, {taken} of {asked} samples (strength_low … strength_high read as a uniform; worker {worker_ms:.0} ms): expected length at risk <strong id=\"route-risk-km\" data-km=\"{}\">{:.3} km</strong>.</p>",
+        r.expected_km_at_risk, r.expected_km_at_risk
+    );
+    if r.stretches.is_empty() {
+        h.push_str(&format!(
+            "<p>No stretch with P(fail) ≥ {:.0} %.</p>",
+            100.0 * r.risk_level
+        ));
+        return h;
+    }
+    h.push_str(&format!(
+        "<table class=\"route-risk-table\" id=\"route-risk-table\"><caption>Stretches with P(fail) ≥ {:.0} %</caption><thead><tr><th>From KP [km]</th><th>To KP [km]</th><th>At risk [km]</th><th>Max P(fail)</th><th>At KP [km]</th><th>Main failure</th></tr></thead><tbody>",
+        100.0 * r.risk_level
+    ));
+    for s in &r.stretches {
+        h.push_str(&format!(
+            "<tr><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.0} %</td><td class=\"num\">{:.3}</td><td>{}</td></tr>",
+            s.start_kp_km,
+            s.end_kp_km,
+            s.length_km,
+            100.0 * s.max_p_fail,
+            s.max_kp_km,
+            s.main_failure.map(|v| v.label()).unwrap_or("—")
+        ));
+    }
+    h.push_str("</tbody></table>");
+    h
 }
 
 /// Put a spread on `key` from its "±" button: 10 % of its value (10 % of its range at 0) on a
@@ -701,19 +944,24 @@ fn run(state: AppState) {
         }
     };
     show_errors(&[]);
-    PROB.with(|p| p.borrow_mut().on = true);
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.on = true;
+        p.spreads = spreads.clone();
+        // A new route request with these spreads.
+        p.route_for = 0;
+    });
     if let Some(e) = element("prob-box") {
         let _ = e.set_attribute("data-on", "true");
     }
-    // The spreads become the scenario's: a slider step then restarts the map with them.
+    // The spreads go on the inputs on screen at every request: a slider step restarts the map
+    // with them, a preset or a thesis case keeps them.
     let mut t = s.clone();
-    t.spreads = spreads.clone();
-    if s.spreads != spreads {
-        state.scenario.update(|s| s.spreads = spreads);
-    }
+    t.spreads = spreads;
     if t.validate().is_ok() {
         request(state, &t, o);
     }
+    follow_route(state);
 }
 
 fn stop(state: AppState) {
@@ -723,11 +971,15 @@ fn stop(state: AppState) {
         p.map = None;
         p.requested = None;
         p.version += 1;
+        p.route_risk = None;
+        p.route_for = 0;
+        p.route_pending = None;
         // Tell the worker to drop its map: a request it refuses.
         p.id += 1;
         p.pending = None;
         let msg = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&msg, &"id".into(), &f64::from(p.id).into());
+        let _ = js_sys::Reflect::set(&msg, &"kind".into(), &"stop".into());
         if let (Some(w), true) = (&p.worker, p.ready) {
             let _ = w.post_message(&msg);
         }
@@ -740,8 +992,12 @@ fn stop(state: AppState) {
     if let Some(e) = element("prob-figures") {
         e.set_inner_html("");
     }
+    route_html("");
     state.schedule(false);
     draw(state);
+    if let Some(rs) = PROB.with(|p| p.borrow().route_state) {
+        crate::app::route_view::draw(rs);
+    }
 }
 
 /// The legend: the shade from 0 to 100 % and the three contours, in the styles drawn.

@@ -101,6 +101,8 @@ impl StationInputs {
 pub struct LoadedRoute {
     pub name: String,
     pub route: Route,
+    /// The file's text, for the probability map's worker (issue 18), which reads it again.
+    pub text: Arc<str>,
 }
 
 /// One finished assessment with the stations it was made from.
@@ -457,6 +459,8 @@ fn slice(rs: RouteState, state: AppState) {
             let t2 = io::now_ms();
             draw(rs);
             let t3 = io::now_ms();
+            // With the probability map shown, the route's P(fail) for this assessment.
+            crate::app::probability::follow_route(state);
             let current = WANTED.with(|w| w.get()) == generation;
             record_timing(&[
                 ("stations", n as f64),
@@ -544,7 +548,10 @@ fn draw_assessed<DB: DrawingBackend>(
             let lanes: Vec<(&str, &Assessment)> = c.lanes.iter().map(|l| (l.name.as_str(), &l.assessment)).collect();
             strip::draw_lanes(root, &lanes, extras)
         }
-        (None, Some(one)) => strip::draw(root, one, extras),
+        (None, Some(one)) => match crate::app::probability::route_risk_for(a) {
+            Some(risk) => strip::draw_risk(root, one, &risk, extras),
+            None => strip::draw(root, one, extras),
+        },
         (None, None) => Err("no route assessed".into()),
     }
 }
@@ -592,6 +599,7 @@ pub fn load_bytes(rs: RouteState, name: &str, bytes: &[u8]) {
             rs.route.set(Some(Arc::new(LoadedRoute {
                 name: name.to_string(),
                 route: r,
+                text: String::from_utf8_lossy(bytes).into(),
             })));
         }
         Err(e) => rs.file_error.set(Some(format!(
@@ -945,6 +953,7 @@ pub fn RouteView(state: AppState) -> impl IntoView {
         setups: RwSignal::new(Vec::new()),
         canvas: NodeRef::new(),
     };
+    crate::app::probability::set_route_state(rs);
     // Every change the route depends on reassesses it.
     Effect::new(move |_| {
         state.scenario.track();
@@ -1023,7 +1032,11 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                             crate::app::setups::verdicts_at(c, s.kp_km),
                             station_text(&s)
                         ),
-                        None => station_text(&s),
+                        None => format!(
+                            "{}{}",
+                            station_text(&s),
+                            crate::app::probability::station_risk_text(a, i.unwrap_or(0))
+                        ),
                     })
                 })
                 .unwrap_or_else(|| {
@@ -1153,6 +1166,8 @@ pub fn RouteView(state: AppState) -> impl IntoView {
                     )
                 }).unwrap_or_default()
             })></div>
+            // The route's P(fail) with the probability map shown (app/probability.rs writes it).
+            <div class="route-risk" id="route-risk" role="status"></div>
             <div class="route-summary" id="route-summary">
                 {move || rs.assessed.get().and_then(|a| a.assessment().map(summary_view))}
             </div>

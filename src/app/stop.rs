@@ -221,17 +221,7 @@ fn set_value(id: &str, v: &str) {
 
 /// The errors, as list items of text (none: the list is empty, and hidden by CSS).
 fn show_errors(e: &[FieldError]) {
-    let Some(ul) = element("stop-error") else { return };
-    ul.set_text_content(None);
-    for e in e {
-        if let Some(li) = web_sys::window()
-            .and_then(|w| w.document())
-            .and_then(|d| d.create_element("li").ok())
-        {
-            li.set_text_content(Some(&e.to_string()));
-            let _ = ul.append_child(&li);
-        }
-    }
+    io::show_errors("stop-error", e);
 }
 
 fn tool_text(active: bool) -> &'static str {

@@ -7,8 +7,14 @@
 //! once, then larger ones; after each chunk the counts go back to the page
 //! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`), and the
 //! next chunk waits for a zero timeout, so a newer request is read in between and replaces it.
+//!
+//! A request with `kind: "route"` (and the route's CSV, its direction) does the same for the
+//! route's P(fail) ([`RouteAccumulator`]; `{kind, id, taken, kept, rejected, workerMs, fails,
+//! modes, assessed}` back); the map's chunks go first while both run. `kind: "stop"` drops both.
 
 use crate::model::probability::{Accumulator, ProbabilityOptions};
+use crate::route::probability::RouteAccumulator;
+use crate::route::{Direction, RouteOptions};
 use crate::scenario::Scenario;
 use std::cell::{Cell, RefCell};
 use wasm_bindgen::prelude::*;
@@ -18,6 +24,8 @@ use wasm_bindgen::JsCast;
 pub const FIRST_CHUNK: usize = 16;
 /// Samples in every later chunk.
 pub const CHUNK: usize = 32;
+/// Samples per chunk of a route (each assesses every station).
+pub const ROUTE_CHUNK: usize = 8;
 
 struct Job {
     id: f64,
@@ -25,8 +33,15 @@ struct Job {
     spent_ms: f64,
 }
 
+struct RouteJob {
+    id: f64,
+    acc: RouteAccumulator,
+    spent_ms: f64,
+}
+
 thread_local! {
     static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
+    static ROUTE_JOB: RefCell<Option<RouteJob>> = const { RefCell::new(None) };
     static STEP: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
     static SCHEDULED: Cell<bool> = const { Cell::new(false) };
 }
@@ -69,6 +84,45 @@ fn receive(data: &JsValue) {
         ..ProbabilityOptions::default()
     };
     let text = get("scenario").as_string().unwrap_or_default();
+    match get("kind").as_string().as_deref() {
+        Some("stop") => {
+            JOB.with(|j| *j.borrow_mut() = None);
+            ROUTE_JOB.with(|j| *j.borrow_mut() = None);
+            return;
+        }
+        Some("route") => {
+            let csv = get("csv").as_string().unwrap_or_default();
+            let direction = if get("direction").as_string().as_deref() == Some("reverse") {
+                Direction::Reverse
+            } else {
+                Direction::Forward
+            };
+            let route_options = RouteOptions {
+                direction,
+                step_m: None,
+            };
+            let job = Scenario::from_json(&text).and_then(|s| {
+                let route = crate::route::read(csv.as_bytes()).map_err(|e| e.to_string())?;
+                RouteAccumulator::new(&s, route, &route_options, &options).map_err(|e| e.to_string())
+            });
+            match job {
+                Ok(acc) => {
+                    ROUTE_JOB.with(|j| *j.borrow_mut() = Some(RouteJob { id, acc, spent_ms: 0.0 }));
+                    schedule();
+                }
+                Err(e) => {
+                    ROUTE_JOB.with(|j| *j.borrow_mut() = None);
+                    let o = js_sys::Object::new();
+                    set(&o, "kind", "route".into());
+                    set(&o, "id", id.into());
+                    set(&o, "error", e.into());
+                    post(&o);
+                }
+            }
+            return;
+        }
+        _ => {}
+    }
     let job = Scenario::from_json(&text)
         .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
         .map(|acc| Job { id, acc, spent_ms: 0.0 });
@@ -100,7 +154,56 @@ fn schedule() {
 
 fn step() {
     SCHEDULED.with(|s| s.set(false));
-    let more = JOB.with(|j| {
+    let map_more = map_step();
+    // The route's chunk only when no map is running: the map is the one on screen.
+    let route_more = if JOB.with(|j| j.borrow().is_none()) {
+        route_step()
+    } else {
+        ROUTE_JOB.with(|j| j.borrow().is_some())
+    };
+    if map_more || route_more {
+        schedule();
+    }
+}
+
+/// One chunk of the route's samples, and its counts posted; whether more are to come.
+fn route_step() -> bool {
+    ROUTE_JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else { return false };
+        let t0 = js_sys::Date::now();
+        let taken = job.acc.taken();
+        let result = job.acc.run(taken + ROUTE_CHUNK);
+        job.spent_ms += js_sys::Date::now() - t0;
+        let o = js_sys::Object::new();
+        set(&o, "kind", "route".into());
+        set(&o, "id", job.id.into());
+        if let Err(e) = result {
+            set(&o, "error", e.to_string().into());
+            post(&o);
+            *j = None;
+            return false;
+        }
+        let c = job.acc.counts();
+        set(&o, "taken", (job.acc.taken() as f64).into());
+        set(&o, "kept", (c.kept as f64).into());
+        set(&o, "rejected", (c.rejected as f64).into());
+        set(&o, "workerMs", job.spent_ms.into());
+        set(&o, "fails", js_sys::Uint32Array::from(c.fails).into());
+        set(&o, "modes", js_sys::Uint32Array::from(c.modes).into());
+        set(&o, "assessed", js_sys::Uint8Array::from(c.assessed).into());
+        post(&o);
+        let done = job.acc.done();
+        if done {
+            *j = None;
+        }
+        !done
+    })
+}
+
+/// One chunk of the map's samples, and its counts posted; whether more are to come.
+fn map_step() -> bool {
+    JOB.with(|j| {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
@@ -131,8 +234,5 @@ fn step() {
             *j = None;
         }
         !done
-    });
-    if more {
-        schedule();
-    }
+    })
 }

@@ -256,37 +256,40 @@ fn draw_with<DB: DrawingBackend>(
 
     let title_h = (26.0 * k) as u32;
     let (title, body) = root.split_vertically(title_h);
+    // The title, shortened until it fits the width: the KP range first, then the scenario.
+    let title_font = font(15.0);
+    let what = if let Some(r) = risk {
+        format!(
+            "Route risk and P(fail) over {} samples (line: {:.0} %)",
+            r.samples,
+            100.0 * r.risk_level
+        )
+    } else if lanes.is_empty() {
+        "Route risk".to_string()
+    } else {
+        format!("Route risk of {} set-ups", lanes.len())
+    };
+    let whose = if lanes.is_empty() {
+        a.scenario.clone()
+    } else {
+        lanes.iter().map(|l| l.0).collect::<Vec<_>>().join(" · ")
+    };
+    let sep = if lanes.is_empty() { " — " } else { ": " };
+    let dir = a.direction.as_str();
+    let candidates = [
+        format!("{what}, driven {dir} (KP {kp0:.3} … {kp1:.3} km){sep}{whose}"),
+        format!("{what}, driven {dir}{sep}{whose}"),
+        format!("{what}, driven {dir}"),
+    ];
+    let fits = |s: &str| {
+        root.estimate_text_size(s, &title_font.clone().into())
+            .map_or(true, |(tw, _)| f64::from(tw) <= f64::from(w) - 16.0 * k)
+    };
+    let chosen = candidates.iter().find(|c| fits(c)).unwrap_or(&candidates[2]);
     title
         .draw_text(
-            &if let Some(r) = risk {
-                format!(
-                    "Route risk and P(fail) over {} samples (line: {:.0} %), driven {} (KP {:.3} … {:.3} km) — {}",
-                    r.samples,
-                    100.0 * r.risk_level,
-                    a.direction.as_str(),
-                    kp0,
-                    kp1,
-                    a.scenario
-                )
-            } else if lanes.is_empty() {
-                format!(
-                    "Route risk, driven {} (KP {:.3} … {:.3} km) — {}",
-                    a.direction.as_str(),
-                    kp0,
-                    kp1,
-                    a.scenario
-                )
-            } else {
-                format!(
-                    "Route risk of {} set-ups, driven {} (KP {:.3} … {:.3} km): {}",
-                    lanes.len(),
-                    a.direction.as_str(),
-                    kp0,
-                    kp1,
-                    lanes.iter().map(|l| l.0).collect::<Vec<_>>().join(" · ")
-                )
-            },
-            &font(15.0).color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
+            chosen,
+            &title_font.color(&BLACK).pos(Pos::new(HPos::Center, VPos::Top)),
             ((w / 2) as i32, (6.0 * k) as i32),
         )
         .map_err(err)?;

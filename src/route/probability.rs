@@ -21,7 +21,7 @@
 use super::stations::StationPoint;
 use super::verdicts::{evaluate, Verdict};
 use super::{Route, RouteError, RouteOptions};
-use crate::model::probability::sampling::batch_points;
+use crate::model::probability::sampling::{batch_points, BATCH};
 use crate::model::probability::{batch_samples, ProbabilityOptions};
 use crate::scenario::Scenario;
 use serde::Serialize;
@@ -88,6 +88,177 @@ fn sampled_strength(p: &StationPoint, u: f64, f: f64) -> f64 {
     }
 }
 
+/// A station's place on the route: its KP and the stretch it stands for [km].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Span {
+    pub kp_km: f64,
+    pub from_kp_km: f64,
+    pub to_kp_km: f64,
+}
+
+impl Span {
+    fn length(&self) -> f64 {
+        (self.to_kp_km - self.from_kp_km).abs()
+    }
+}
+
+/// The counts per station so far, as the app's worker sends them: failing samples, failing
+/// samples by [`MODES`] (4 per station), whether it is assessed, and the samples kept.
+pub struct Counts<'a> {
+    pub fails: &'a [u32],
+    pub modes: &'a [u32],
+    pub assessed: &'a [u8],
+    pub kept: usize,
+    pub rejected: usize,
+    pub seed: u64,
+}
+
+/// The route's counts, refined sample by sample (the app's worker takes them in chunks).
+pub struct RouteAccumulator {
+    base: Scenario,
+    route: Route,
+    options: RouteOptions,
+    o: ProbabilityOptions,
+    points: Vec<StationPoint>,
+    fails: Vec<u32>,
+    modes: Vec<u32>,
+    assessed: Vec<u8>,
+    kept: usize,
+    rejected: usize,
+    taken: usize,
+}
+
+impl RouteAccumulator {
+    /// Start on `route` with `base` and its spreads, no sample taken.
+    pub fn new(
+        base: &Scenario,
+        route: Route,
+        options: &RouteOptions,
+        o: &ProbabilityOptions,
+    ) -> Result<Self, RouteError> {
+        base.validate().map_err(|e| RouteError::whole(e.to_string()))?;
+        if !(1..=crate::model::probability::MAX_SAMPLES).contains(&o.samples) {
+            return Err(RouteError::whole(format!(
+                "samples = {} is out of range; allowed 1 … {}",
+                o.samples,
+                crate::model::probability::MAX_SAMPLES
+            )));
+        }
+        let points = route.stations(base.tracks.track_length_m, options)?;
+        let n = points.len();
+        Ok(RouteAccumulator {
+            base: base.clone(),
+            route,
+            options: *options,
+            o: *o,
+            points,
+            fails: vec![0; n],
+            modes: vec![0; 4 * n],
+            assessed: vec![1; n],
+            kept: 0,
+            rejected: 0,
+            taken: 0,
+        })
+    }
+
+    pub fn taken(&self) -> usize {
+        self.taken
+    }
+
+    pub fn done(&self) -> bool {
+        self.taken >= self.o.samples
+    }
+
+    /// The stations' places.
+    pub fn spans(&self) -> Vec<Span> {
+        self.points
+            .iter()
+            .map(|p| Span {
+                kp_km: p.kp_km,
+                from_kp_km: p.from_kp_km,
+                to_kp_km: p.to_kp_km,
+            })
+            .collect()
+    }
+
+    /// The counts so far.
+    pub fn counts(&self) -> Counts<'_> {
+        Counts {
+            fails: &self.fails,
+            modes: &self.modes,
+            assessed: &self.assessed,
+            kept: self.kept,
+            rejected: self.rejected,
+            seed: self.o.seed,
+        }
+    }
+
+    /// Take the samples up to `upto` (at most the samples asked for), batch by batch.
+    pub fn run(&mut self, upto: usize) -> Result<(), RouteError> {
+        let upto = upto.min(self.o.samples);
+        while self.taken < upto {
+            let batch = self.taken / BATCH;
+            let samples = batch_samples(&self.base, self.o.design, self.o.seed, batch);
+            // The station quantile: one more dimension, its own Latin hypercube.
+            let quantiles = batch_points(self.o.design, self.o.seed ^ 0x5354_4154_494f_4e53, batch, 1);
+            let first = self.taken - batch * BATCH;
+            let last = (upto - batch * BATCH).min(BATCH);
+            for k in first..last {
+                let (Some(sample), Some(u)) = (samples.get(k), quantiles.get(k)) else {
+                    break;
+                };
+                self.add(sample, u[0])?;
+            }
+            self.taken = batch * BATCH + last;
+        }
+        Ok(())
+    }
+
+    fn add(&mut self, sample: &crate::model::probability::Sample, u: f64) -> Result<(), RouteError> {
+        let s = &sample.scenario;
+        if s.validate().is_err() {
+            self.rejected += 1;
+            return Ok(());
+        }
+        let own;
+        let base_points = if s.tracks.track_length_m == self.base.tracks.track_length_m {
+            &self.points
+        } else {
+            own = self.route.stations(s.tracks.track_length_m, &self.options)?;
+            &own
+        };
+        let mut points = base_points.clone();
+        for p in &mut points {
+            p.strength = sampled_strength(p, u, sample.strength_factor);
+            p.strength_low = None;
+            p.strength_high = None;
+        }
+        let Ok(stations) = evaluate(s, &points) else {
+            self.rejected += 1;
+            return Ok(());
+        };
+        self.kept += 1;
+        for (k, st) in stations.iter().enumerate().take(self.fails.len()) {
+            match st.verdict {
+                Verdict::NotAssessed => self.assessed[k] = 0,
+                Verdict::Mobile => {}
+                v => {
+                    self.fails[k] += 1;
+                    if let Some(m) = MODES.iter().position(|&x| x == v) {
+                        self.modes[4 * k + m] += 1;
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The risk of the samples taken so far.
+    pub fn risk(&self) -> RouteRisk {
+        RouteRisk::from_counts(&self.spans(), &self.counts())
+    }
+}
+
 /// P(fail) per station over `o.samples` samples of `base`'s spreads.
 pub fn route_risk(
     base: &Scenario,
@@ -95,160 +266,109 @@ pub fn route_risk(
     options: &RouteOptions,
     o: &ProbabilityOptions,
 ) -> Result<RouteRisk, RouteError> {
-    base.validate().map_err(|e| RouteError::whole(e.to_string()))?;
-    if !(1..=crate::model::probability::MAX_SAMPLES).contains(&o.samples) {
-        return Err(RouteError::whole(format!(
-            "samples = {} is out of range; allowed 1 … {}",
-            o.samples,
-            crate::model::probability::MAX_SAMPLES
-        )));
-    }
-    let base_points = route.stations(base.tracks.track_length_m, options)?;
-    let n = base_points.len();
-    let mut fails = vec![0u32; n];
-    let mut modes = vec![[0u32; 4]; n];
-    let mut assessed = vec![true; n];
-    let (mut kept, mut rejected) = (0usize, 0usize);
-    let mut taken = 0;
-    let mut batch = 0;
-    while taken < o.samples {
-        let samples = batch_samples(base, o.design, o.seed, batch);
-        // The station quantile: one more dimension, its own Latin hypercube.
-        let quantiles = batch_points(o.design, o.seed ^ 0x5354_4154_494f_4e53, batch, 1);
-        for (sample, u) in samples.iter().zip(&quantiles).take(o.samples - taken) {
-            taken += 1;
-            let s = &sample.scenario;
-            if s.validate().is_err() {
-                rejected += 1;
-                continue;
+    let mut acc = RouteAccumulator::new(base, route.clone(), options, o)?;
+    acc.run(o.samples)?;
+    Ok(acc.risk())
+}
+
+impl RouteRisk {
+    /// The risk of `counts` at the stations `spans`: P(fail), the main failures, the expected
+    /// length at risk and the stretches.
+    pub fn from_counts(spans: &[Span], c: &Counts<'_>) -> RouteRisk {
+        let n = spans.len();
+        let modes_of = |k: usize| -> [u32; 4] {
+            let mut m = [0u32; 4];
+            for (i, v) in m.iter_mut().enumerate() {
+                *v = c.modes.get(4 * k + i).copied().unwrap_or(0);
             }
-            let points = if s.tracks.track_length_m == base.tracks.track_length_m {
-                None
-            } else {
-                Some(route.stations(s.tracks.track_length_m, options)?)
-            };
-            let mut points = points.unwrap_or_else(|| base_points.clone());
-            for p in &mut points {
-                p.strength = sampled_strength(p, u[0], sample.strength_factor);
-                p.strength_low = None;
-                p.strength_high = None;
-            }
-            let stations = match evaluate(s, &points) {
-                Ok(st) => st,
-                Err(_) => {
-                    rejected += 1;
-                    continue;
+            m
+        };
+        let main = |m: &[u32; 4]| -> Option<Verdict> {
+            let (k, count) = m
+                .iter()
+                .enumerate()
+                .fold((0, 0), |best, (k, &x)| if x > best.1 { (k, x) } else { best });
+            (count > 0).then_some(MODES[k])
+        };
+        let denom = c.kept.max(1) as f64;
+        let stations: Vec<StationRisk> = (0..n)
+            .map(|k| StationRisk {
+                kp_km: spans[k].kp_km,
+                p_fail: (c.assessed.get(k).copied().unwrap_or(0) == 1 && c.kept > 0)
+                    .then(|| f64::from(c.fails.get(k).copied().unwrap_or(0)) / denom),
+                main_failure: main(&modes_of(k)),
+            })
+            .collect();
+        let expected_km_at_risk = stations
+            .iter()
+            .zip(spans)
+            .map(|(s, p)| s.p_fail.unwrap_or(0.0) * p.length())
+            .sum();
+        let at_risk = |k: usize| stations[k].p_fail.is_some_and(|p| p >= RISK_LEVEL);
+        // Runs of stations at or above the level, then runs less than MERGE_GAP_M apart joined.
+        let mut runs: Vec<(usize, usize)> = Vec::new();
+        let mut run: Option<(usize, usize)> = None;
+        for k in 0..n {
+            run = match (run, at_risk(k)) {
+                (None, true) => Some((k, k)),
+                (Some((a, _)), true) => Some((a, k)),
+                (Some(r), false) => {
+                    runs.push(r);
+                    None
                 }
+                (None, false) => None,
             };
-            kept += 1;
-            for (k, st) in stations.iter().enumerate().take(n) {
-                match st.verdict {
-                    Verdict::NotAssessed => assessed[k] = false,
-                    Verdict::Mobile => {}
-                    v => {
-                        fails[k] += 1;
-                        if let Some(m) = MODES.iter().position(|&x| x == v) {
-                            modes[k][m] += 1;
-                        }
+        }
+        runs.extend(run);
+        let mut joined: Vec<(usize, usize)> = Vec::new();
+        for r in runs {
+            match joined.last_mut() {
+                Some(last)
+                    if (spans[r.0].kp_km - spans[last.1].kp_km).abs() * 1000.0
+                        < super::MERGE_GAP_M + spans[r.0].length() * 1000.0 =>
+                {
+                    last.1 = r.1
+                }
+                _ => joined.push(r),
+            }
+        }
+        let stretches = joined
+            .into_iter()
+            .map(|(a, b)| {
+                let mut m = [0u32; 4];
+                let (mut max_p, mut max_kp) = (0.0, spans[a].kp_km);
+                for (k, st) in stations.iter().enumerate().take(b + 1).skip(a) {
+                    for (i, v) in modes_of(k).iter().enumerate() {
+                        m[i] += v;
+                    }
+                    let p = st.p_fail.unwrap_or(0.0);
+                    if p > max_p {
+                        max_p = p;
+                        max_kp = st.kp_km;
                     }
                 }
-            }
-        }
-        batch += 1;
-    }
-    let main = |m: &[u32; 4]| -> Option<Verdict> {
-        let (k, c) = m
-            .iter()
-            .enumerate()
-            .fold((0, 0), |best, (k, &c)| if c > best.1 { (k, c) } else { best });
-        (c > 0).then_some(MODES[k])
-    };
-    let denom = kept.max(1) as f64;
-    let stations: Vec<StationRisk> = base_points
-        .iter()
-        .enumerate()
-        .map(|(k, p)| StationRisk {
-            kp_km: p.kp_km,
-            p_fail: (assessed[k] && kept > 0).then(|| f64::from(fails[k]) / denom),
-            main_failure: main(&modes[k]),
-        })
-        .collect();
-    let length = |p: &StationPoint| (p.to_kp_km - p.from_kp_km).abs();
-    let expected_km_at_risk = stations
-        .iter()
-        .zip(&base_points)
-        .map(|(s, p)| s.p_fail.unwrap_or(0.0) * length(p))
-        .sum();
-    // The stretches: runs of stations at or above the level, in KP order.
-    let mut stretches: Vec<RiskStretch> = Vec::new();
-    let mut run: Option<(usize, usize)> = None;
-    let close = |a: usize, b: usize, out: &mut Vec<RiskStretch>| {
-        let mut m = [0u32; 4];
-        let (mut max_p, mut max_kp) = (0.0, base_points[a].kp_km);
-        for k in a..=b {
-            for i in 0..4 {
-                m[i] += modes[k][i];
-            }
-            let p = stations[k].p_fail.unwrap_or(0.0);
-            if p > max_p {
-                max_p = p;
-                max_kp = stations[k].kp_km;
-            }
-        }
-        let (s0, s1) = (&base_points[a], &base_points[b]);
-        let (start, end) = (s0.from_kp_km.min(s1.to_kp_km), s0.from_kp_km.max(s1.to_kp_km));
-        out.push(RiskStretch {
-            start_kp_km: start,
-            end_kp_km: end,
-            length_km: (a..=b)
-                .filter(|&k| stations[k].p_fail.is_some_and(|p| p >= RISK_LEVEL))
-                .map(|k| length(&base_points[k]))
-                .sum(),
-            max_p_fail: max_p,
-            max_kp_km: max_kp,
-            main_failure: main(&m),
-        });
-    };
-    // Runs of stations at or above the level, then runs less than MERGE_GAP_M apart joined.
-    let mut runs: Vec<(usize, usize)> = Vec::new();
-    for (k, s) in stations.iter().enumerate() {
-        let hit = s.p_fail.is_some_and(|p| p >= RISK_LEVEL);
-        run = match (run, hit) {
-            (None, true) => Some((k, k)),
-            (Some((a, _)), true) => Some((a, k)),
-            (Some(r), false) => {
-                runs.push(r);
-                None
-            }
-            (None, false) => None,
-        };
-    }
-    runs.extend(run);
-    let mut joined: Vec<(usize, usize)> = Vec::new();
-    for r in runs {
-        match joined.last_mut() {
-            Some(last)
-                if (base_points[r.0].kp_km - base_points[last.1].kp_km).abs() * 1000.0
-                    < super::MERGE_GAP_M + length(&base_points[r.0]) * 1000.0 =>
-            {
-                last.1 = r.1
-            }
-            _ => joined.push(r),
+                let (s0, s1) = (&spans[a], &spans[b]);
+                RiskStretch {
+                    start_kp_km: s0.from_kp_km.min(s1.to_kp_km),
+                    end_kp_km: s0.from_kp_km.max(s1.to_kp_km),
+                    length_km: (a..=b).filter(|&k| at_risk(k)).map(|k| spans[k].length()).sum(),
+                    max_p_fail: max_p,
+                    max_kp_km: max_kp,
+                    main_failure: main(&m),
+                }
+            })
+            .collect();
+        RouteRisk {
+            samples: c.kept,
+            rejected: c.rejected,
+            seed: c.seed,
+            strength_range: "uniform between strength_low and strength_high",
+            stations,
+            expected_km_at_risk,
+            risk_level: RISK_LEVEL,
+            stretches,
         }
     }
-    for (a, b) in joined {
-        close(a, b, &mut stretches);
-    }
-    Ok(RouteRisk {
-        samples: kept,
-        rejected,
-        seed: o.seed,
-        strength_range: "uniform between strength_low and strength_high",
-        stations,
-        expected_km_at_risk,
-        risk_level: RISK_LEVEL,
-        stretches,
-    })
 }
 
 /// The risk as text, after the route's own table.

@@ -93,6 +93,11 @@ export function tenThousandRoute() {
   return csv;
 }
 
+/// The p-quantile of `xs` (the nearest rank: the smallest value with at least p of them at or
+/// below it), and the median and 95th percentile of field `k` over a list of timings.
+export const quantile = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
+export const stats = (ts, k) => ({ median: quantile(ts.map((x) => x[k]), 0.5), p95: quantile(ts.map((x) => x[k]), 0.95) });
+
 /// What every e2e script starts with: the project's root, the build to serve (the first
 /// argument that is not a flag, else dist/), the flags, target/e2e/ for what it writes, and
 /// the browser to drive (CHROMIUM, Debian's by default).

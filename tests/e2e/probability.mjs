@@ -9,7 +9,9 @@
 // its P (the opacity within 2 of 255 × 0.8 × P, the colour within the canvas's premultiplied
 // rounding), at the pixel of its grid point from the plot area the canvas states (data-plot). A
 // slider step restarts the map; a bad spread is refused with its line, key, unit and range and
-// the map stays; "±" adds a spread; hiding the map clears it; no console error.
+// the map stays; "±" adds a spread; hiding the map clears it; on the example route the Route
+// view's P(fail) is the CLI's (`mobility route --samples 500`: the expected length at risk,
+// the stretches, a station's hover); no console error.
 //
 // Speed (printed, and with --docs written to docs/performance.md by scripts/performance.sh):
 // the worker's time for 500 samples, the first coarse map's time after a slider step, and the
@@ -17,7 +19,7 @@
 //
 // Usage: node tests/e2e/probability.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium)
 
-import { tally, serve, launch, e2eSetup, openApp, finish, taskMetrics, drawnThenFrame } from './harness.mjs';
+import { tally, serve, launch, e2eSetup, openApp, finish, taskMetrics, drawnThenFrame, stats } from './harness.mjs';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -164,8 +166,7 @@ try {
     await page.waitForTimeout(100);
     for (let i = 0; i < 8; i += 1) (running ? on : off).push(await step(i));
   }
-  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
-  const stat = (xs, k) => ({ median: q(xs.map((x) => x[k]), 0.5), p95: q(xs.map((x) => x[k]), 0.95) });
+  const stat = stats;
   timing.busyOn = stat(on, 'busy');
   timing.busyOff = stat(off, 'busy');
   timing.cpuOn = stat(on, 'cpu');
@@ -183,6 +184,39 @@ try {
   const box = await page.locator('#envelope').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
   check('and the hover no longer reads P', !(await page.innerText('.chart .hover')).includes('P(mobile)'));
+
+  // --- Along a route: the example route's P(fail) in the Route view against the CLI ---
+  const drawsBefore = await page.evaluate(() => (window.__mobilityRouteTimings || []).length);
+  await page.click('#route-example');
+  await page.waitForFunction((n) => (window.__mobilityRouteTimings || []).length > n, drawsBefore, { timeout: 30000 });
+  await page.fill('#spreads-text', spreads);
+  await page.click('#prob-run');
+  await page.waitForFunction(() => document.getElementById('route-risk')?.dataset.done === 'true', null, { timeout: 120000 });
+  const routeRisk = await page.evaluate(() => ({ km: Number(document.getElementById('route-risk-km')?.dataset.km),
+    rows: document.querySelectorAll('#route-risk-table tbody tr').length, text: document.getElementById('route-risk').innerText }));
+  check('the Route view gives the expected length at risk', Number.isFinite(routeRisk.km) && /expected length at risk/.test(routeRisk.text), routeRisk.text);
+  if (hasCli) {
+    const exampleRoute = path.join(root, 'assets', 'example-route.csv');
+    const r = JSON.parse(execFileSync(cli, ['route', '--route', exampleRoute, '--preset', 'cbt2400-cohesive', '--samples', '500', '--seed', '1',
+      ...spreadArgs(spreads), '--format', 'json'], { maxBuffer: 1 << 26 }).toString()).probability;
+    check('the expected length at risk is the CLI\'s', Math.abs(routeRisk.km - r.expected_km_at_risk) < 1e-9, `${routeRisk.km} vs ${r.expected_km_at_risk}`);
+    check('and so are the stretches with P(fail) ≥ 10 %', routeRisk.rows === r.stretches.length, `${routeRisk.rows} vs ${r.stretches.length}`);
+    // The hover over a station of the strip chart reads its P(fail), the CLI's.
+    await page.locator('#route-chart').scrollIntoViewIfNeeded();
+    const plot = (await page.evaluate(() => document.getElementById('route-chart').dataset.plot)).split(',').map(Number);
+    const [left, , right, bottom, k0, k1] = plot;
+    const k = r.stations.findIndex((s) => s.p_fail > 0.2 && s.p_fail < 0.9);
+    if (k >= 0) {
+      const st = r.stations[k];
+      const box = await page.locator('#route-chart').boundingBox();
+      await page.mouse.move(box.x + left + ((st.kp_km - k0) / (k1 - k0)) * (right - left), box.y + bottom - 10);
+      const hover = await page.innerText('#route-hover');
+      const m = hover.match(/KP ([0-9.]+)/);
+      const at = m ? r.stations.find((s) => Math.abs(s.kp_km - Number(m[1])) < 0.0006) : null;
+      const want = at && at.p_fail !== null ? `P(fail) ${(100 * at.p_fail).toFixed(0)} %` : 'P(fail)';
+      check(`the route's hover reads the station's P(fail) (${want})`, hover.includes(want) && hover.includes('over 500 samples'), hover);
+    }
+  }
   check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
 } catch (e) {
   check('end-to-end run completed', false, String(e && e.stack || e));

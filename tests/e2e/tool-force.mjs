@@ -11,7 +11,7 @@
 //
 // Usage: node tests/e2e/tool-force.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch, taskMetrics, drawnThenFrame, e2eSetup, openApp, finish } from './harness.mjs';
+import { tally, serve, launch, taskMetrics, drawnThenFrame, e2eSetup, openApp, finish, stats } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
@@ -178,8 +178,7 @@ try {
     if (k) (i % 2 ? steps : stepsEq).push(k);
   }
   check('every switch and step was timed', switches.length >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${steps.length}, ${stepsEq.length}`);
-  const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
-  const stat = (ts, k) => ({ median: q(ts.map((x) => x[k]), 0.5), p95: q(ts.map((x) => x[k]), 0.95) });
+  const stat = stats;
   const ms = (x) => `${x.toFixed(1)} ms`;
   const cpu = os.cpus();
   const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
