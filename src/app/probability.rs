@@ -289,6 +289,9 @@ fn receive(state: AppState, data: &JsValue) {
         PROB.with(|p| {
             let mut p = p.borrow_mut();
             p.ready = true;
+            if let Some(e) = element("prob-box") {
+                let _ = e.set_attribute("data-worker", "ready");
+            }
             for pending in [p.pending.take(), p.route_pending.take()].into_iter().flatten() {
                 if let Some(w) = &p.worker {
                     let _ = w.post_message(&pending);
@@ -1021,7 +1024,7 @@ fn legend_html() -> String {
 }
 
 const BOX_HEAD: &str = concat!(
-    r#"<details id="prob-details"><summary id="prob-summary">Probability of mobility</summary>"#,
+    r#"<details id="prob-details"><summary id="prob-summary">Probability of mobility <button type="button" id="prob-quick" class="prob-quick" title="Open this box, put the usual spreads on the inputs on screen and show the map">Map with the usual spreads</button></summary>"#,
     r#"<p class="prob-help">No one knows the soil or the loads exactly. Give inputs a spread and the chart shades, cell by cell, the share of samples that drive there: P(mobile), with the 10, 50 and 90 % contours; the hover reads P and the main failure. One spread per line, in the input's unit: <code>KEY=SD</code> (a normal about the value, cut at the input's range) or <code>KEY=LOW..HIGH</code> (a uniform); <code>strength=SD</code> is the scatter of the chart's strength in %. The “±” beside an input adds it.</p>"#,
     r#"<textarea id="spreads-text" rows="5" spellcheck="false" aria-label="Spreads, one KEY=SD or KEY=LOW..HIGH per line" placeholder="sensitivity=0.5&#10;current_speed_ms=0..0.5&#10;strength=10"></textarea>"#,
     r#"<div class="prob-form"><label for="prob-samples">Samples</label><input id="prob-samples" type="text" inputmode="numeric" value="500" title="allowed 1 … 20000"><label for="prob-seed">Seed</label><input id="prob-seed" type="text" inputmode="numeric" value="1" title="the same seed, the same numbers"></div>"#,
@@ -1044,7 +1047,14 @@ pub fn ProbabilityBox(state: AppState) -> impl IntoView {
             return;
         };
         match e.id().as_str() {
-            "prob-usual" => {
+            "prob-usual" | "prob-quick" => {
+                if e.id() == "prob-quick" {
+                    // One click from the closed box: opened (not toggled shut when it is open).
+                    ev.prevent_default();
+                    if let Some(d) = element("prob-details") {
+                        let _ = d.set_attribute("open", "");
+                    }
+                }
                 let s = state.scenario.get_untracked();
                 if let Some(t) = textarea() {
                     t.set_value(&spreads_text(&spread::usual(&s)));
@@ -1053,6 +1063,23 @@ pub fn ProbabilityBox(state: AppState) -> impl IntoView {
             }
             "prob-run" => run(state),
             "prob-stop" => stop(state),
+            // Opening the box starts the worker (its wasm compiled once), so that the first map
+            // after "Show the map" does not wait for it.
+            "prob-summary" => {
+                let started = PROB.with(|p| {
+                    let mut p = p.borrow_mut();
+                    if p.worker.is_some() {
+                        return Ok(());
+                    }
+                    start_worker(state).map(|w| p.worker = Some(w))
+                });
+                if let Err(e) = started {
+                    show_errors(&[FieldError {
+                        field: "map".into(),
+                        message: e,
+                    }]);
+                }
+            }
             _ => {}
         }
     };

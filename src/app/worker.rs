@@ -11,6 +11,9 @@
 //! A request with `kind: "route"` (and the route's CSV, its direction) does the same for the
 //! route's P(fail) ([`RouteAccumulator`]; `{kind, id, taken, kept, rejected, workerMs, fails,
 //! modes, assessed}` back); the map's chunks go first while both run. `kind: "stop"` drops both.
+//!
+//! A map request that comes within [`DRAG_GAP_MS`] of the one before (a slider being dragged)
+//! starts only after [`QUIET_MS`] with no newer one: the worker computes when the drag rests.
 
 use crate::model::probability::{Accumulator, ProbabilityOptions};
 use crate::route::probability::RouteAccumulator;
@@ -26,11 +29,20 @@ pub const FIRST_CHUNK: usize = 16;
 pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
 pub const ROUTE_CHUNK: usize = 8;
+/// A request less than this after the one before is part of a drag [ms] …
+pub const DRAG_GAP_MS: f64 = 100.0;
+/// … and waits this long for the next before it starts [ms]: while a slider is dragged the
+/// worker leaves the machine's cores to the page (on a 2-core machine a computing worker makes
+/// the page's tasks wait for the other core), and the map follows once the drag rests.
+pub const QUIET_MS: f64 = 50.0;
 
 struct Job {
     id: f64,
     acc: Accumulator,
     spent_ms: f64,
+    /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
+    /// [`DRAG_GAP_MS`] of the one before, at once otherwise.
+    start_after: f64,
 }
 
 struct RouteJob {
@@ -44,6 +56,8 @@ thread_local! {
     static ROUTE_JOB: RefCell<Option<RouteJob>> = const { RefCell::new(None) };
     static STEP: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
     static SCHEDULED: Cell<bool> = const { Cell::new(false) };
+    /// When the last map request came [ms, `Date.now()`].
+    static LAST_REQUEST: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
 }
 
 /// Whether this wasm instance runs in a worker (no window).
@@ -123,9 +137,17 @@ fn receive(data: &JsValue) {
         }
         _ => {}
     }
+    let now = js_sys::Date::now();
+    let dragging = now - LAST_REQUEST.with(|l| l.replace(now)) < DRAG_GAP_MS;
+    let start_after = if dragging { now + QUIET_MS } else { now };
     let job = Scenario::from_json(&text)
         .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
-        .map(|acc| Job { id, acc, spent_ms: 0.0 });
+        .map(|acc| Job {
+            id,
+            acc,
+            spent_ms: 0.0,
+            start_after,
+        });
     match job {
         Ok(job) => {
             JOB.with(|j| *j.borrow_mut() = Some(job));
@@ -142,18 +164,36 @@ fn receive(data: &JsValue) {
 }
 
 fn schedule() {
+    schedule_in(0.0);
+}
+
+/// The next step in `ms` (unless one is due already).
+fn schedule_in(ms: f64) {
     if SCHEDULED.with(|s| s.replace(true)) {
         return;
     }
     STEP.with(|s| {
         if let Some(c) = s.borrow().as_ref() {
-            let _ = scope().set_timeout_with_callback_and_timeout_and_arguments_0(c.as_ref().unchecked_ref(), 0);
+            let _ = scope()
+                .set_timeout_with_callback_and_timeout_and_arguments_0(c.as_ref().unchecked_ref(), ms.ceil() as i32);
         }
     });
 }
 
 fn step() {
     SCHEDULED.with(|s| s.set(false));
+    // A map asked for during a drag waits until the drag rests (nothing else runs meanwhile).
+    let wait = JOB.with(|j| {
+        j.borrow()
+            .as_ref()
+            .filter(|job| job.acc.taken() == 0)
+            .map(|job| job.start_after - js_sys::Date::now())
+            .filter(|w| *w > 0.0)
+    });
+    if let Some(w) = wait {
+        schedule_in(w);
+        return;
+    }
     let map_more = map_step();
     // The route's chunk only when no map is running: the map is the one on screen.
     let route_more = if JOB.with(|j| j.borrow().is_none()) {

@@ -34,7 +34,7 @@ const args = process.argv.slice(2);
 // HTML strings): over issue 19's 420 KiB target by 15.5 KiB, which this budget does not hide
 // (the e2e prints the size; the note of that change says where the bytes went). Issue 18's
 // probability of mobility (the spreads box, the map's drawing, the worker's side of the same
-// wasm, the route's P(fail) in the Route view) took it to 488,972 B (477.5 KiB, 2026-12-18;
+// wasm, the route's P(fail) in the Route view) took it to 489,191 B (477.7 KiB, 2026-12-18;
 // docs/performance.md, "With the probability of mobility"): the budget is that plus 5 %.
 const WASM_GZIP_BUDGET = 513 * 1000;
 const writeDocs = args.includes('--docs');

@@ -49,7 +49,10 @@ try {
     && !document.getElementById('prob-map').hasAttribute('data-plot')));
 
   // --- One click from the default case ---
-  await page.evaluate(() => { const d = document.getElementById('prob-details'); if (!d.open) document.getElementById('prob-summary').click(); });
+  const tOpen = await page.evaluate(() => { const t0 = performance.now(); const d = document.getElementById('prob-details'); if (!d.open) document.getElementById('prob-summary').click(); return t0; });
+  await page.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
+  timing.workerStartMs = await page.evaluate((t0) => performance.now() - t0, tOpen);
+  check('opening the box starts the worker', true);
   await page.click('#prob-usual');
   const spreads = await page.inputValue('#spreads-text');
   check('the usual spreads are written in the box', spreads.includes('strength=10') && spreads.includes('submerged_weight_t='), spreads);
@@ -59,7 +62,7 @@ try {
     max: Number(document.getElementById('prob-progress').getAttribute('max')), text: document.getElementById('prob-count').innerText }));
   check('a first coarse map comes before the last sample', first.taken < 500 && first.taken > 0, JSON.stringify(first));
   check('the progress indicator counts the samples', prog.max === 500 && prog.value > 0 && /of 500 samples/.test(prog.text), JSON.stringify(prog));
-  timing.coldFirstMs = first.firstMs;
+  timing.readyFirstMs = first.firstMs;
   const legend = await page.evaluate(() => ({ text: document.getElementById('prob-legend').innerText,
     visible: getComputedStyle(document.getElementById('prob-legend')).display !== 'none',
     contours: [...document.querySelectorAll('#prob-legend .prob-contour')].map((e) => e.dataset.level) }));
@@ -217,6 +220,12 @@ try {
       check(`the route's hover reads the station's P(fail) (${want})`, hover.includes(want) && hover.includes('over 500 samples'), hover);
     }
   }
+  // --- One click from the default case, on a fresh page ---
+  const fresh = await openApp(browser, base, consoleErrors);
+  await fresh.click('#prob-quick');
+  await fresh.waitForFunction(() => (window.__mobilityProbability || {}).taken > 0, null, { timeout: 30000 });
+  check('one click from the default case opens the box and shows the map', await fresh.evaluate(() => document.getElementById('prob-details').open
+    && document.getElementById('prob-box').dataset.on === 'true' && document.getElementById('prob-map').hasAttribute('data-plot')));
   check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
 } catch (e) {
   check('end-to-end run completed', false, String(e && e.stack || e));
@@ -230,7 +239,7 @@ const cpu = os.cpus();
 const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
 fs.writeFileSync(path.join(outDir, 'probability-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, timing }, null, 1));
 if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs)} (build ${ms(timing.perMap.buildMs)}, draw ${ms(timing.perMap.drawMs)}) over ${timing.perMap.maps} maps`);
-console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; first map after the request: ${ms(timing.coldFirstMs)} (the worker starting), ${ms(timing.warmFirstMs)} (after a slider step)`);
+console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; the worker ready ${ms(timing.workerStartMs)} after the box opened; first map after the request: ${ms(timing.readyFirstMs)} (the first), ${ms(timing.warmFirstMs)} (after a slider step)`);
 if (timing.busyOn) {
   console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
   console.log(`main-thread CPU time per slider step: map running ${ms(timing.cpuOn.median)} / ${ms(timing.cpuOn.p95)}, hidden ${ms(timing.cpuOff.median)} / ${ms(timing.cpuOff.p95)} (median / p95)`);
@@ -247,9 +256,13 @@ Web Worker (chunks of 16, then 32).
 | Measure | Value |
 |---|---:|
 | Worker time for 500 samples | ${ms(timing.worker500Ms)} |
-| First coarse map after the request, the worker starting (its wasm compiled) | ${ms(timing.coldFirstMs)} |
+| The worker ready after the box is opened (it loads and compiles the app's wasm once) | ${ms(timing.workerStartMs)} |
+| First coarse map after "Map with the usual spreads" | ${ms(timing.readyFirstMs)} |
 | First coarse map after a slider step (the worker running) | ${ms(timing.warmFirstMs)} |
 | Page's own time on the maps received (500 samples, summed) | ${ms(timing.pageMs)} |
+
+While a slider is dragged (requests less than 100 ms apart) the worker starts a map only after
+50 ms with no newer request, so the steps below, about 40–60 ms apart, leave it mostly idle.
 
 Slider steps of the current speed, 8 per block, blocks with the map running and hidden taken in
 turn (3 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
