@@ -388,12 +388,17 @@ fn receive(state: AppState, data: &JsValue) {
     record(taken, o.samples, first, worker_ms, done);
 }
 
-/// The progress indicator alone (a chunk whose map is not drawn).
-fn show_progress(taken: usize, asked: usize, done: bool) {
+/// The progress bar at `taken` of `asked`.
+fn set_progress_bar(taken: usize, asked: usize) {
     if let Some(p) = element("prob-progress") {
         let _ = p.set_attribute("max", &asked.to_string());
         let _ = p.set_attribute("value", &taken.to_string());
     }
+}
+
+/// The progress indicator alone (a chunk whose map is not drawn).
+fn show_progress(taken: usize, asked: usize, done: bool) {
+    set_progress_bar(taken, asked);
     set_text(
         "prob-count",
         &format!(
@@ -429,10 +434,7 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
 }
 
 fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64>, worker_ms: f64) {
-    if let Some(p) = element("prob-progress") {
-        let _ = p.set_attribute("max", &map.asked.to_string());
-        let _ = p.set_attribute("value", &taken.to_string());
-    }
+    set_progress_bar(taken, map.asked);
     let refused = if map.rejected > 0 {
         format!(
             " ({} refused: {})",
@@ -487,6 +489,14 @@ fn show_figures(map: &ProbabilityMap) {
 /// Draw the map's canvas again where the plot area, the bitmap or the map changed since it was
 /// last drawn (a slider step moves none of them: the map follows with the worker's answer).
 pub fn draw_if_moved(state: AppState) {
+    // Hidden and already cleared: nothing to draw, whatever the size (no DOM read per frame).
+    let idle = PROB.with(|p| {
+        let p = p.borrow();
+        !p.on && p.drawn.is_some_and(|d| d.0 == p.version)
+    });
+    if idle {
+        return;
+    }
     let Some(envelope) = element("envelope").and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok()) else {
         return;
     };

@@ -182,13 +182,10 @@ impl Accumulator {
     /// Start a map of `base` (validated, with its spreads) with no sample yet.
     pub fn new(base: &Scenario, options: &ProbabilityOptions) -> Result<Accumulator, ValidationErrors> {
         base.validate()?;
-        if !(1..=MAX_SAMPLES).contains(&options.samples) {
+        if let Some(message) = samples_problem(options.samples) {
             return Err(ValidationErrors(vec![FieldError {
                 field: "samples".into(),
-                message: format!(
-                    "samples = {} is out of range; allowed 1 … {MAX_SAMPLES}",
-                    options.samples
-                ),
+                message,
             }]));
         }
         let (pitch, strength) = axes(base, &options.envelope);
@@ -249,6 +246,10 @@ impl Accumulator {
         let n = self.strength.len();
         let max = s.strength_max();
         let factor = sample.strength_factor;
+        // The indices below cannot leave their vectors: the sample's strength grid and slices
+        // have the map's axes (`axes`: the same step, strength maximum and soil, which no
+        // spread changes), so j < n = grid.strengths.len() = grid.soils.len() and the rows
+        // i·n … i·n + n lie in the counts for every pitch i of the slices.
         let x_at = |j: usize| (grid.strengths[j] * factor).min(max);
         let mut pending = std::mem::take(&mut self.pending);
         for (i, (slice, case)) in slices.slices.iter().zip(&slices.cases).enumerate() {
@@ -334,11 +335,23 @@ impl Accumulator {
 
 /// The most frequent failure of a cell's counts; ties go to the first of [`MODES`].
 fn main_failure(m: &[u32; 4]) -> Option<Failure> {
-    let (k, c) = m
+    most_frequent(m, &MODES)
+}
+
+/// The mode counted most often in `counts` (ties go to the first), `None` where none was: the
+/// main failure of a cell here and of a station along a route (`route::probability`).
+pub fn most_frequent<T: Copy>(counts: &[u32; 4], modes: &[T; 4]) -> Option<T> {
+    let (k, c) = counts
         .iter()
         .enumerate()
         .fold((0, 0), |best, (k, &c)| if c > best.1 { (k, c) } else { best });
-    (c > 0).then_some(MODES[k])
+    (c > 0).then_some(modes[k])
+}
+
+/// Why `samples` is not a sample count a map or a route takes, or `None`.
+pub fn samples_problem(samples: usize) -> Option<String> {
+    (!(1..=MAX_SAMPLES).contains(&samples))
+        .then(|| format!("samples = {samples} is out of range; allowed 1 … {MAX_SAMPLES}"))
 }
 
 /// A map's counts as the worker sends them: per cell (pitch-major) the samples mobile and the

@@ -137,12 +137,8 @@ impl RouteAccumulator {
         o: &ProbabilityOptions,
     ) -> Result<Self, RouteError> {
         base.validate().map_err(|e| RouteError::whole(e.to_string()))?;
-        if !(1..=crate::model::probability::MAX_SAMPLES).contains(&o.samples) {
-            return Err(RouteError::whole(format!(
-                "samples = {} is out of range; allowed 1 … {}",
-                o.samples,
-                crate::model::probability::MAX_SAMPLES
-            )));
+        if let Some(message) = crate::model::probability::samples_problem(o.samples) {
+            return Err(RouteError::whole(message));
         }
         let points = route.stations(base.tracks.track_length_m, options)?;
         let n = points.len();
@@ -283,13 +279,7 @@ impl RouteRisk {
             }
             m
         };
-        let main = |m: &[u32; 4]| -> Option<Verdict> {
-            let (k, count) = m
-                .iter()
-                .enumerate()
-                .fold((0, 0), |best, (k, &x)| if x > best.1 { (k, x) } else { best });
-            (count > 0).then_some(MODES[k])
-        };
+        let main = |m: &[u32; 4]| crate::model::probability::most_frequent(m, &MODES);
         let denom = c.kept.max(1) as f64;
         let stations: Vec<StationRisk> = (0..n)
             .map(|k| StationRisk {
