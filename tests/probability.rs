@@ -101,6 +101,57 @@ mod native {
         assert_ne!(whole.p_mobile, other.p_mobile, "another seed, other samples");
     }
 
+    #[test]
+    fn sample_by_sample_as_the_worker_takes_them_gives_the_map_and_the_route_at_once() {
+        use trencher_mobility::route::probability::{route_risk, RouteAccumulator};
+        use trencher_mobility::route::{self, RouteOptions};
+        // The worker takes a sample at a time between its messages (src/app/worker.rs): the
+        // batch's samples, drawn once and kept, serve each sample as they serve a whole run.
+        // (That a batch is the one of its index, the golden map above holds.)
+        let mut s = presets::cohesive();
+        s.spreads.insert("sensitivity".into(), Spread::normal(1.0));
+        s.spreads.insert("strength".into(), Spread::normal(10.0));
+        let o = ProbabilityOptions {
+            samples: 70,
+            seed: 11,
+            envelope: EnvelopeOptions {
+                pitch_step_deg: 5.0,
+                strength_step: 5.0,
+                ..EnvelopeOptions::default()
+            },
+            ..ProbabilityOptions::default()
+        };
+        let whole = probability_map(&s, &o).expect("valid");
+        let mut acc = Accumulator::new(&s, &o).expect("valid");
+        while !acc.done() {
+            acc.run(acc.taken() + 1);
+        }
+        let one = acc.map();
+        assert_eq!(whole.p_mobile, one.p_mobile);
+        assert_eq!(whole.main_failure, one.main_failure);
+
+        let csv =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/assets/example-route.csv")).expect("route");
+        let r = route::read(csv.as_bytes()).expect("a route");
+        let o = ProbabilityOptions {
+            samples: 66,
+            seed: 5,
+            ..ProbabilityOptions::default()
+        };
+        let at_once = route_risk(&s, &r, &RouteOptions::default(), &o).expect("risk");
+        let mut acc = RouteAccumulator::new(&s, r, &RouteOptions::default(), &o).expect("valid");
+        while !acc.done() {
+            acc.run(acc.taken() + 1).expect("assessed");
+        }
+        let risk = acc.risk();
+        assert_eq!(at_once.stations.len(), risk.stations.len());
+        for (a, b) in at_once.stations.iter().zip(&risk.stations) {
+            assert_eq!(a.p_fail, b.p_fail);
+            assert_eq!(a.main_failure, b.main_failure);
+        }
+        assert_eq!(at_once.expected_km_at_risk, risk.expected_km_at_risk);
+    }
+
     /// The map of `s` with `samples` samples and the default seed.
     fn map_of(s: &Scenario, samples: usize) -> ProbabilityMap {
         probability_map(

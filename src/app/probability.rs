@@ -235,6 +235,23 @@ fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
     Ok(w)
 }
 
+/// Tell the worker that an input's frame is coming: it takes no sample until the frame's
+/// request (or [`worker::PAUSE_MS`](crate::app::worker::PAUSE_MS) without one), so the
+/// envelope is computed and drawn with the machine's cores to itself.
+pub fn pause() {
+    PROB.with(|p| {
+        let p = p.borrow();
+        if !(p.on && p.ready) {
+            return;
+        }
+        if let Some(w) = &p.worker {
+            let msg = js_sys::Object::new();
+            let _ = js_sys::Reflect::set(&msg, &"kind".into(), &"pause".into());
+            let _ = w.post_message(&msg);
+        }
+    });
+}
+
 /// Ask for the map of `s` if it is not the one asked for already.
 fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
     let started = PROB.with(|p| {

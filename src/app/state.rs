@@ -124,6 +124,8 @@ impl AppState {
         INPUT_AT.with(|c| {
             if c.get().is_none() {
                 c.set(Some(time_stamp_ms));
+                // The map's worker leaves the cores to this input's frame.
+                crate::app::probability::pause();
             }
         });
     }

@@ -5,8 +5,11 @@
 //! A request `{id, scenario (JSON), samples, seed}` starts a map ([`Accumulator`]) and drops
 //! any map before it. The samples are taken in chunks, a first small one for a coarse map at
 //! once, then larger ones; after each chunk the counts go back to the page
-//! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`), and the
-//! next chunk waits for a zero timeout, so a newer request is read in between and replaces it.
+//! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`). A chunk
+//! is taken a sample at a time in slices of at most [`SLICE_MS`], each its own task (queued
+//! through a `MessageChannel`, which has no timer's clamp), so a newer request is read within
+//! a slice and replaces the map: an input change stops the old map's work at once, and the
+//! page's next step does not wait for a core the old map holds.
 //!
 //! A request with `kind: "route"` (and the route's CSV, its direction) does the same for the
 //! route's P(fail) ([`RouteAccumulator`]; `{kind, id, taken, kept, rejected, workerMs, fails,
@@ -29,19 +32,29 @@ pub const FIRST_CHUNK: usize = 16;
 pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
 pub const ROUTE_CHUNK: usize = 8;
+/// The longest a slice of samples runs before the worker reads its messages [ms]; a slice
+/// ends after the sample that passes it (a sample of the base case takes about 2 ms).
+pub const SLICE_MS: f64 = 4.0;
 /// A request less than this after the one before is part of a drag [ms] …
 pub const DRAG_GAP_MS: f64 = 100.0;
 /// … and waits this long for the next before it starts [ms]: while a slider is dragged the
 /// worker leaves the machine's cores to the page (on a 2-core machine a computing worker makes
 /// the page's tasks wait for the other core), and the map follows once the drag rests.
 pub const QUIET_MS: f64 = 50.0;
+/// A request that is no part of a drag starts after this [ms], when its page's frame is drawn.
+pub const START_MS: f64 = 20.0;
+/// A `pause` (the page has an input's frame to compute and draw) holds every sample for at
+/// most this long [ms], or until the frame's request comes.
+pub const PAUSE_MS: f64 = 100.0;
 
 struct Job {
     id: f64,
     acc: Accumulator,
     spent_ms: f64,
+    /// The counts go back when this many samples are taken.
+    post_at: usize,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
-    /// [`DRAG_GAP_MS`] of the one before, at once otherwise.
+    /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise.
     start_after: f64,
 }
 
@@ -49,15 +62,24 @@ struct RouteJob {
     id: f64,
     acc: RouteAccumulator,
     spent_ms: f64,
+    post_at: usize,
 }
 
 thread_local! {
     static JOB: RefCell<Option<Job>> = const { RefCell::new(None) };
     static ROUTE_JOB: RefCell<Option<RouteJob>> = const { RefCell::new(None) };
     static STEP: RefCell<Option<Closure<dyn FnMut()>>> = const { RefCell::new(None) };
-    static SCHEDULED: Cell<bool> = const { Cell::new(false) };
+    /// The channel whose message runs the next slice at once (a zero timeout is clamped to
+    /// 4 ms once nested).
+    static NEXT: RefCell<Option<web_sys::MessageChannel>> = const { RefCell::new(None) };
+    /// A step is queued on the channel.
+    static QUEUED: Cell<bool> = const { Cell::new(false) };
+    /// The timed step's handle.
+    static TIMER: Cell<Option<i32>> = const { Cell::new(None) };
     /// When the last map request came [ms, `Date.now()`].
     static LAST_REQUEST: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
+    /// No sample before this time [ms, `Date.now()`] (a `pause`).
+    static PAUSED_UNTIL: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
 }
 
 /// Whether this wasm instance runs in a worker (no window).
@@ -84,6 +106,14 @@ pub fn serve() {
     scope().set_onmessage(Some(on_message.as_ref().unchecked_ref()));
     on_message.forget();
     STEP.with(|s| *s.borrow_mut() = Some(Closure::new(step)));
+    if let Ok(channel) = web_sys::MessageChannel::new() {
+        STEP.with(|s| {
+            if let Some(c) = s.borrow().as_ref() {
+                channel.port1().set_onmessage(Some(c.as_ref().unchecked_ref()));
+            }
+        });
+        NEXT.with(|n| *n.borrow_mut() = Some(channel));
+    }
     let ready = js_sys::Object::new();
     set(&ready, "ready", JsValue::TRUE);
     post(&ready);
@@ -99,6 +129,10 @@ fn receive(data: &JsValue) {
     };
     let text = get("scenario").as_string().unwrap_or_default();
     match get("kind").as_string().as_deref() {
+        Some("pause") => {
+            PAUSED_UNTIL.with(|p| p.set(js_sys::Date::now() + PAUSE_MS));
+            return;
+        }
         Some("stop") => {
             JOB.with(|j| *j.borrow_mut() = None);
             ROUTE_JOB.with(|j| *j.borrow_mut() = None);
@@ -121,7 +155,14 @@ fn receive(data: &JsValue) {
             });
             match job {
                 Ok(acc) => {
-                    ROUTE_JOB.with(|j| *j.borrow_mut() = Some(RouteJob { id, acc, spent_ms: 0.0 }));
+                    ROUTE_JOB.with(|j| {
+                        *j.borrow_mut() = Some(RouteJob {
+                            id,
+                            acc,
+                            spent_ms: 0.0,
+                            post_at: ROUTE_CHUNK,
+                        })
+                    });
                     schedule();
                 }
                 Err(e) => {
@@ -139,13 +180,15 @@ fn receive(data: &JsValue) {
     }
     let now = js_sys::Date::now();
     let dragging = now - LAST_REQUEST.with(|l| l.replace(now)) < DRAG_GAP_MS;
-    let start_after = if dragging { now + QUIET_MS } else { now };
+    let start_after = now + if dragging { QUIET_MS } else { START_MS };
+    PAUSED_UNTIL.with(|p| p.set(f64::NEG_INFINITY));
     let job = Scenario::from_json(&text)
         .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
         .map(|acc| Job {
             id,
             acc,
             spent_ms: 0.0,
+            post_at: FIRST_CHUNK,
             start_after,
         });
     match job {
@@ -163,25 +206,51 @@ fn receive(data: &JsValue) {
     }
 }
 
+/// The next step as the next task (unless one is queued already).
 fn schedule() {
-    schedule_in(0.0);
+    if QUEUED.with(|q| q.replace(true)) {
+        return;
+    }
+    let posted = NEXT.with(|n| {
+        n.borrow()
+            .as_ref()
+            .is_some_and(|c| c.port2().post_message(&JsValue::NULL).is_ok())
+    });
+    if !posted {
+        QUEUED.with(|q| q.set(false));
+        schedule_in(0.0);
+    }
 }
 
-/// The next step in `ms` (unless one is due already).
+/// The next step in `ms`, replacing any timed step before it (a request that ends a pause or
+/// a wait brings its step forward).
 fn schedule_in(ms: f64) {
-    if SCHEDULED.with(|s| s.replace(true)) {
-        return;
+    if let Some(h) = TIMER.with(|t| t.take()) {
+        scope().clear_timeout_with_handle(h);
     }
     STEP.with(|s| {
         if let Some(c) = s.borrow().as_ref() {
-            let _ = scope()
-                .set_timeout_with_callback_and_timeout_and_arguments_0(c.as_ref().unchecked_ref(), ms.ceil() as i32);
+            if let Ok(h) = scope()
+                .set_timeout_with_callback_and_timeout_and_arguments_0(c.as_ref().unchecked_ref(), ms.ceil() as i32)
+            {
+                TIMER.with(|t| t.set(Some(h)));
+            }
         }
     });
 }
 
+/// One slice of work, or a wait. A step may come twice (queued and timed): each looks at the
+/// jobs afresh, so the second only does what is due.
 fn step() {
-    SCHEDULED.with(|s| s.set(false));
+    QUEUED.with(|q| q.set(false));
+    if let Some(h) = TIMER.with(|t| t.take()) {
+        scope().clear_timeout_with_handle(h);
+    }
+    let paused = PAUSED_UNTIL.with(|p| p.get()) - js_sys::Date::now();
+    if paused > 0.0 {
+        schedule_in(paused);
+        return;
+    }
     // A map asked for during a drag waits until the drag rests (nothing else runs meanwhile).
     let wait = JOB.with(|j| {
         j.borrow()
@@ -212,9 +281,18 @@ fn route_step() -> bool {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
-        let taken = job.acc.taken();
-        let result = job.acc.run(taken + ROUTE_CHUNK);
+        let mut result = Ok(());
+        while result.is_ok() && job.acc.taken() < job.post_at && !job.acc.done() {
+            result = job.acc.run(job.acc.taken() + 1);
+            if js_sys::Date::now() - t0 >= SLICE_MS {
+                break;
+            }
+        }
         job.spent_ms += js_sys::Date::now() - t0;
+        if result.is_ok() && job.acc.taken() < job.post_at && !job.acc.done() {
+            return true;
+        }
+        job.post_at = job.acc.taken() + ROUTE_CHUNK;
         let o = js_sys::Object::new();
         set(&o, "kind", "route".into());
         set(&o, "id", job.id.into());
@@ -247,9 +325,17 @@ fn map_step() -> bool {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
-        let taken = job.acc.taken();
-        job.acc.run(taken + if taken == 0 { FIRST_CHUNK } else { CHUNK });
+        while job.acc.taken() < job.post_at && !job.acc.done() {
+            job.acc.run(job.acc.taken() + 1);
+            if js_sys::Date::now() - t0 >= SLICE_MS {
+                break;
+            }
+        }
         job.spent_ms += js_sys::Date::now() - t0;
+        if job.acc.taken() < job.post_at && !job.acc.done() {
+            return true;
+        }
+        job.post_at = job.acc.taken() + CHUNK;
         let o = js_sys::Object::new();
         let (kept, rejected, first) = job.acc.kept();
         set(&o, "id", job.id.into());

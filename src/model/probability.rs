@@ -176,6 +176,8 @@ pub struct Accumulator {
     first_rejection: Option<String>,
     next: usize,
     pending: Vec<usize>,
+    /// The batch being taken, by its index.
+    batch: Option<(usize, Vec<Sample>)>,
 }
 
 impl Accumulator {
@@ -201,6 +203,7 @@ impl Accumulator {
             first_rejection: None,
             next: 0,
             pending: Vec::new(),
+            batch: None,
         })
     }
 
@@ -219,13 +222,19 @@ impl Accumulator {
         let upto = upto.min(self.options.samples);
         while self.next < upto {
             let batch = self.next / BATCH;
-            let samples = batch_samples(&self.base, self.options.design, self.options.seed, batch);
+            // The batch's samples are drawn once however finely it is taken (the worker takes
+            // a sample at a time between its messages).
+            let samples = match self.batch.take() {
+                Some((b, samples)) if b == batch => samples,
+                _ => batch_samples(&self.base, self.options.design, self.options.seed, batch),
+            };
             let first = self.next - batch * BATCH;
             let last = (upto - batch * BATCH).min(BATCH);
             for sample in samples.get(first..last).unwrap_or_default() {
                 self.add(sample);
             }
             self.next = batch * BATCH + last;
+            self.batch = Some((batch, samples));
         }
     }
 

@@ -126,7 +126,11 @@ pub struct RouteAccumulator {
     kept: usize,
     rejected: usize,
     taken: usize,
+    /// The batch being taken, by its index: its samples and station quantiles.
+    batch: Option<Batch>,
 }
+
+type Batch = (usize, Vec<crate::model::probability::Sample>, Vec<Vec<f64>>);
 
 impl RouteAccumulator {
     /// Start on `route` with `base` and its spreads, no sample taken.
@@ -154,6 +158,7 @@ impl RouteAccumulator {
             kept: 0,
             rejected: 0,
             taken: 0,
+            batch: None,
         })
     }
 
@@ -194,17 +199,29 @@ impl RouteAccumulator {
         let upto = upto.min(self.o.samples);
         while self.taken < upto {
             let batch = self.taken / BATCH;
-            let samples = batch_samples(&self.base, self.o.design, self.o.seed, batch);
-            // The station quantile: one more dimension, its own Latin hypercube.
-            let quantiles = batch_points(self.o.design, self.o.seed ^ 0x5354_4154_494f_4e53, batch, 1);
+            // Drawn once per batch however finely it is taken.
+            let (samples, quantiles) = match self.batch.take() {
+                Some((b, samples, quantiles)) if b == batch => (samples, quantiles),
+                _ => (
+                    batch_samples(&self.base, self.o.design, self.o.seed, batch),
+                    // The station quantile: one more dimension, its own Latin hypercube.
+                    batch_points(self.o.design, self.o.seed ^ 0x5354_4154_494f_4e53, batch, 1),
+                ),
+            };
             let first = self.taken - batch * BATCH;
             let last = (upto - batch * BATCH).min(BATCH);
+            let mut result = Ok(());
             for k in first..last {
                 let (Some(sample), Some(u)) = (samples.get(k), quantiles.get(k)) else {
                     break;
                 };
-                self.add(sample, u[0])?;
+                result = self.add(sample, u[0]);
+                if result.is_err() {
+                    break;
+                }
             }
+            self.batch = Some((batch, samples, quantiles));
+            result?;
             self.taken = batch * BATCH + last;
         }
         Ok(())

@@ -163,20 +163,31 @@ try {
   }
   const on = [];
   const off = [];
-  for (let block = 0; block < 6; block += 1) {
+  const BLOCKS = 5;
+  for (let block = 0; block < 2 * BLOCKS; block += 1) {
     const running = block % 2 === 0;
     if (running) await page.click('#prob-run'); else await page.click('#prob-stop');
     await page.waitForTimeout(100);
-    for (let i = 0; i < 8; i += 1) (running ? on : off).push(await step(i));
+    for (let i = 0; i < 8; i += 1) (running ? on : off).push({ ...(await step(i)), first: i === 0 });
   }
   const stat = stats;
+  // The first step of a block comes 100 ms after the click, while the map it started runs;
+  // the later ones, 40–60 ms apart, are a drag, in which the worker waits for the drag to rest.
+  const busyOf = (xs) => ({
+    first: stat(xs.filter((x) => x.first), 'busy'),
+    firstAll: xs.filter((x) => x.first).map((x) => x.busy),
+    later: stat(xs.filter((x) => !x.first), 'busy'),
+  });
+  timing.blocks = BLOCKS;
+  timing.busySplitOn = busyOf(on);
+  timing.busySplitOff = busyOf(off);
   timing.busyOn = stat(on, 'busy');
   timing.busyOff = stat(off, 'busy');
   timing.cpuOn = stat(on, 'cpu');
   timing.cpuOff = stat(off, 'cpu');
   timing.totalOn = stat(on.filter((x) => x.total !== null), 'total');
   timing.totalOff = stat(off.filter((x) => x.total !== null), 'total');
-  check('every step was timed with the map running and hidden', on.length === 24 && off.length === 24);
+  check('every step was timed with the map running and hidden', on.length === 8 * BLOCKS && off.length === 8 * BLOCKS);
 
   // --- Hide the map ---
   await page.click('#prob-stop');
@@ -242,6 +253,7 @@ if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs
 console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; the worker ready ${ms(timing.workerStartMs)} after the box opened; first map after the request: ${ms(timing.readyFirstMs)} (the first), ${ms(timing.warmFirstMs)} (after a slider step)`);
 if (timing.busyOn) {
   console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
+  console.log(`main-thread busy, first step of a block: map running ${ms(timing.busySplitOn.first.median)}, hidden ${ms(timing.busySplitOff.first.median)}; later steps ${ms(timing.busySplitOn.later.median)} / ${ms(timing.busySplitOn.later.p95)} against ${ms(timing.busySplitOff.later.median)} / ${ms(timing.busySplitOff.later.p95)} (median / p95)`);
   console.log(`main-thread CPU time per slider step: map running ${ms(timing.cpuOn.median)} / ${ms(timing.cpuOn.p95)}, hidden ${ms(timing.cpuOff.median)} / ${ms(timing.cpuOff.p95)} (median / p95)`);
 }
 if (writeDocs && timing.busyOn) {
@@ -251,7 +263,8 @@ if (writeDocs && timing.busyOn) {
 Measured by \`node tests/e2e/probability.mjs dist --docs\` (run by \`bash scripts/performance.sh\`) on the
 release build in headless Chromium (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}: the clay
 base case with the usual spreads ("Map with the usual spreads"), 500 Latin-hypercube samples in the
-Web Worker (chunks of 16, then 32).
+Web Worker (counts sent back after 16 samples, then every 32; taken a sample at a time in
+slices of at most 4 ms, between which the worker reads a newer request and drops the old map).
 
 | Measure | Value |
 |---|---:|
@@ -261,17 +274,27 @@ Web Worker (chunks of 16, then 32).
 | First coarse map after a slider step (the worker running) | ${ms(timing.warmFirstMs)} |
 | Page's own time on the maps received (500 samples, summed) | ${ms(timing.pageMs)} |
 
-While a slider is dragged (requests less than 100 ms apart) the worker starts a map only after
-50 ms with no newer request, so the steps below, about 40–60 ms apart, leave it mostly idle.
+An input event tells the worker to pause (it takes no sample until that input's frame has sent
+its request, at most 100 ms); a request starts its map 20 ms later, once the page's frame is
+drawn, or, while a slider is dragged (requests less than 100 ms apart), only after 50 ms with no
+newer request, so the steps below, about 40–60 ms apart, leave it mostly idle.
 
 Slider steps of the current speed, 8 per block, blocks with the map running and hidden taken in
-turn (3 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
+turn (5 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
 commands, input to drawn the app's own record:
 
 | Map | Busy, median | Busy, p95 | Main-thread CPU, median | CPU, p95 | Input to drawn, median | Input to drawn, p95 |
 |---|---:|---:|---:|---:|---:|---:|
 | running | ${ms(timing.busyOn.median)} | ${ms(timing.busyOn.p95)} | ${ms(timing.cpuOn.median)} | ${ms(timing.cpuOn.p95)} | ${ms(timing.totalOn.median)} | ${ms(timing.totalOn.p95)} |
 | hidden | ${ms(timing.busyOff.median)} | ${ms(timing.busyOff.p95)} | ${ms(timing.cpuOff.median)} | ${ms(timing.cpuOff.p95)} | ${ms(timing.totalOff.median)} | ${ms(timing.totalOff.p95)} |
+
+The same busy times split: the first step of each block (${timing.blocks} a side), 100 ms after the click that
+started or hid the map, with the map running for it; the later steps (${7 * timing.blocks} a side), a drag:
+
+| Map | First steps, median | First steps, max | Later steps, median | Later steps, p95 |
+|---|---:|---:|---:|---:|
+| running | ${ms(timing.busySplitOn.first.median)} | ${ms(Math.max(...timing.busySplitOn.firstAll))} | ${ms(timing.busySplitOn.later.median)} | ${ms(timing.busySplitOn.later.p95)} |
+| hidden | ${ms(timing.busySplitOff.first.median)} | ${ms(Math.max(...timing.busySplitOff.firstAll))} | ${ms(timing.busySplitOff.later.median)} | ${ms(timing.busySplitOff.later.p95)} |
 
 Per map received the page spends ${ms(timing.perMap && timing.perMap.pageMs)} (building it from the counts ${ms(timing.perMap && timing.perMap.buildMs)},
 drawing it ${ms(timing.perMap && timing.perMap.drawMs)}), over ${timing.perMap ? timing.perMap.maps : '—'} maps of a 500-sample run (at most one every 150 ms besides the first and the last).
