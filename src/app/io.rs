@@ -50,6 +50,9 @@ pub struct Timing {
     pub views_ms: f64,
     /// From the input event's time stamp to the end of drawing [ms].
     pub input_to_drawn_ms: Option<f64>,
+    /// The envelope was the one kept for the other tool-force model (`other_model`), not
+    /// computed.
+    pub kept: bool,
 }
 
 /// Append one frame's timing to `window.__mobilityTimings` (read by the end-to-end test and
@@ -74,6 +77,7 @@ pub fn record_timing(t: Timing) {
     let _ = Reflect::set(&o, &"draw".into(), &t.draw_ms.into());
     let _ = Reflect::set(&o, &"staticDrawn".into(), &t.static_drawn.into());
     let _ = Reflect::set(&o, &"views".into(), &t.views_ms.into());
+    let _ = Reflect::set(&o, &"kept".into(), &t.kept.into());
     let _ = Reflect::set(
         &o,
         &"total".into(),

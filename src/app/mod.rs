@@ -11,6 +11,7 @@ mod io;
 mod machine;
 mod machine_note;
 mod observe;
+mod other_model;
 mod print;
 pub mod probability;
 pub mod route_view;

@@ -183,13 +183,22 @@ impl AppState {
                 static_drawn: false,
                 views_ms: 0.0,
                 input_to_drawn_ms: input.map(|i| t - i),
+                kept: false,
             });
             return;
         }
         let t0 = io::now_ms();
         let mut computed = false;
+        let mut kept = false;
         if RECOMPUTE.with(|c| c.replace(false)) {
-            match crate::envelope(&s) {
+            let env = match crate::app::other_model::take(&s) {
+                Some(env) => {
+                    kept = true;
+                    Ok(env)
+                }
+                None => crate::envelope(&s),
+            };
+            match env {
                 Ok(env) => {
                     self.envelope.set(Some(Arc::new(env)));
                     // Set only when there were problems: every field's mark subscribes to them.
@@ -199,6 +208,7 @@ impl AppState {
                     self.write_url_later();
                     computed = true;
                     crate::app::probability::follow(self, &s);
+                    crate::app::other_model::on_screen(&s, self.scenario);
                 }
                 Err(e) => self.problems.set(e.0),
             }
@@ -230,6 +240,7 @@ impl AppState {
                 static_drawn: chart.static_drawn,
                 views_ms: t3 - t2,
                 input_to_drawn_ms: input.map(|t| t3 - t),
+                kept,
             });
         }
     }

@@ -152,6 +152,31 @@ try {
     check('and draws the chart it drew at first', (await hash(page, 'envelope')) === h0);
   }
 
+  // --- Switching back takes the other model's envelope, kept once the inputs rest ---
+  {
+    const last = () => page.evaluate(() => window.__mobilityTimings[window.__mobilityTimings.length - 1]);
+    await pick(page, 'eq_4_1');
+    await page.waitForTimeout(400);
+    await pick(page, 'constant');
+    check('switching back after a rest takes the envelope kept for it', (await last()).kept === true);
+    check('and draws the chart the constant force drew', (await hash(page, 'envelope')) === h0);
+    await page.waitForTimeout(400);
+    await pick(page, 'eq_4_1');
+    check('so does switching to eq. 4.1 again', (await last()).kept === true);
+    const hKept = await hash(page, 'envelope');
+    const fKept = await text(page, '#figures');
+    // A slider step there and back computes the same inputs again (nothing kept is left).
+    await page.focus('#sl-current_speed_ms');
+    for (const key of ['ArrowRight', 'ArrowLeft']) {
+      const n = await frames(page);
+      await page.keyboard.press(key);
+      await settle(page, n);
+    }
+    check('the same inputs computed draw the kept chart', !(await last()).kept && (await hash(page, 'envelope')) === hKept && (await text(page, '#figures')) === fKept);
+    await pick(page, 'constant');
+    check('a switch right after a slider step computes', !(await last()).kept && (await hash(page, 'envelope')) === h0);
+  }
+
   // --- Speed: a model switch beside a slider step, in turn in one run ---
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
@@ -165,48 +190,63 @@ try {
     return x && x.total !== null ? { ...x, busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) } : null;
   }
   // In turn: a switch to eq. 4.1, a slider step with it, a switch back, a slider step with the
-  // constant force.
+  // constant force. Half the switches come 300 ms after the step before (an engineer looking
+  // at the chart, which then holds the other model's envelope, other_model.rs), half at once
+  // (the envelope computed).
   const switches = [];
+  const rested = [];
   const stepsEq = [];
   const steps = [];
   const models = ['eq_4_1', 'constant'];
   for (let i = 0; i < 40; i += 1) {
+    const atRest = i % 4 >= 2;
+    if (atRest) await page.waitForTimeout(300);
     const s = await timed(() => page.selectOption('#tool-force-model', models[i % 2]));
-    if (s) switches.push(s);
+    if (s) (atRest ? rested : switches).push(s);
     await page.focus('#sl-current_speed_ms');
     const k = await timed(() => page.keyboard.press(i % 4 < 2 ? 'ArrowRight' : 'ArrowLeft'));
     if (k) (i % 2 ? steps : stepsEq).push(k);
   }
-  check('every switch and step was timed', switches.length >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${steps.length}, ${stepsEq.length}`);
+  check('every switch and step was timed', switches.length + rested.length >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${rested.length}, ${steps.length}, ${stepsEq.length}`);
+  check('every switch at rest took the kept envelope', rested.every((x) => x.kept), `${rested.filter((x) => x.kept).length} of ${rested.length}`);
+  check('every switch at once computed', switches.every((x) => !x.kept), `${switches.filter((x) => x.kept).length} of ${switches.length} kept`);
   const stat = stats;
   const ms = (x) => `${x.toFixed(1)} ms`;
   const cpu = os.cpus();
   const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
-  const rows = [['Tool model switch (constant ↔ eq. 4.1)', switches], ['Slider step, constant force (current speed ± 0.05 m/s)', steps],
+  const rows = [['Tool model switch, 300 ms after a step (the envelope kept)', rested],
+    ['Tool model switch at once after a step (computed)', switches],
+    ['Slider step, constant force (current speed ± 0.05 m/s)', steps],
     ['Slider step, eq. 4.1', stepsEq]];
   const line = ([label, ts]) => `| ${label} | ${ts.length} | ${ms(stat(ts, 'total').median)} | ${ms(stat(ts, 'total').p95)} | ${ms(stat(ts, 'compute').median)} | ${ms(stat(ts, 'busy').median)} | ${ms(stat(ts, 'busy').p95)} |`;
-  const ratio = (k, p) => stat(switches, k)[p] / stat(steps, k)[p];
+  const ratio = (k, p, xs = switches) => stat(xs, k)[p] / stat(steps, k)[p];
   const section = `<!-- tool-force:start -->
 ## Browser: switching the tool-force model
 
 Measured by \`node tests/e2e/tool-force.mjs dist --docs\` (run by \`bash scripts/performance.sh\`)
 on the release build in headless Chromium ${browser.version()} (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}:
 a switch of the tool-force model between constant and eq. 4.1 on the cohesive base case and a
-step of the current-speed slider after each (20 with each model), in turn in one run. Input to drawn is the app's
+step of the current-speed slider after each (20 with each model), in turn in one run; half the
+switches 300 ms after the step before, half at once. Once the inputs have rested 150 ms after a
+first switch the app computes the envelope of the model switched from and keeps it
+(\`src/app/other_model.rs\`); a switch back takes it. Input to drawn is the app's
 own record (from the change or key event to the end of drawing), busy is Chrome's main-thread
-TaskDuration less the test's DevTools commands.
+TaskDuration less the test's DevTools commands (the kept envelope's computation falls outside
+the switch's own window).
 
 | Update | n | Input to drawn, median | 95th percentile | Compute, median | Busy, median | Busy, 95th percentile |
 |---|---:|---:|---:|---:|---:|---:|
 ${rows.map(line).join('\n')}
 
-Switch / step with the constant force: input to drawn ${ratio('total', 'median').toFixed(2)} at the median and ${ratio('total', 'p95').toFixed(2)} at the 95th
-percentile; compute ${ratio('compute', 'median').toFixed(2)} at the median (half the switches go to eq. 4.1, where each strength
-below the cap has its own loads; the other half back to the constant force). A slider step with
+Switch at rest / step with the constant force: input to drawn ${ratio('total', 'median', rested).toFixed(2)} at the median and
+${ratio('total', 'p95', rested).toFixed(2)} at the 95th percentile. Switch at once / step with the constant force: input to drawn
+${ratio('total', 'median').toFixed(2)} at the median and ${ratio('total', 'p95').toFixed(2)} at the 95th percentile; compute ${ratio('compute', 'median').toFixed(2)} at the median
+(half the switches go to eq. 4.1, where each strength below the cap has its own loads; the other
+half back to the constant force). A slider step with
 eq. 4.1 computes ${(stat(stepsEq, 'compute').median / stat(steps, 'compute').median).toFixed(2)}× as long as one with the constant force (median).
 <!-- tool-force:end -->
 `;
-  fs.writeFileSync(path.join(outDir, 'tool-force-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, switches, steps, stepsEq }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'tool-force-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, switches, rested, steps, stepsEq }, null, 1));
   fs.writeFileSync(path.join(outDir, 'tool-force-section.md'), section);
   if (writeDocs) {
     const perfFile = path.join(root, 'docs', 'performance.md');
@@ -219,7 +259,7 @@ eq. 4.1 computes ${(stat(stepsEq, 'compute').median / stat(steps, 'compute').med
   for (const [label, ts] of rows) {
     console.log(`${label}: input→drawn median ${ms(stat(ts, 'total').median)}, p95 ${ms(stat(ts, 'total').p95)}; busy median ${ms(stat(ts, 'busy').median)}`);
   }
-  console.log(`switch / step, input→drawn: ${ratio('total', 'median').toFixed(2)} (median), ${ratio('total', 'p95').toFixed(2)} (p95)`);
+  console.log(`switch / step, input→drawn: at rest ${ratio('total', 'median', rested).toFixed(2)} (median), ${ratio('total', 'p95', rested).toFixed(2)} (p95); at once ${ratio('total', 'median').toFixed(2)} (median), ${ratio('total', 'p95').toFixed(2)} (p95)`);
   check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
 } catch (e) {
   check('end-to-end run completed', false, String(e && e.stack || e));
