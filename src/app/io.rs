@@ -159,6 +159,7 @@ pub fn clear_canvas(canvas: &web_sys::HtmlCanvasElement) {
 
 /// Open the browser's print dialog (the page has a print layout: the report).
 pub fn print() {
+    flush_document_title();
     if let Some(w) = window() {
         let _ = w.print();
     }
@@ -198,6 +199,45 @@ pub async fn fetch_text(url: &str) -> Result<String, String> {
 pub fn set_document_title(title: &str) {
     if let Some(d) = web_sys::window().and_then(|w| w.document()) {
         d.set_title(title);
+    }
+}
+
+thread_local! {
+    /// The page title waiting for the inputs to rest.
+    static TITLE_LATER: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
+
+/// Set the page's title once the inputs have rested for 250 ms, as the URL is written: set at
+/// every slider step, `document.title` cost the page 0.6 ms a step (V8's profile, the most of
+/// any one call), for a tab nobody reads during a drag. [`print`] writes it at once.
+pub fn set_document_title_later(title: String) {
+    TITLE_LATER.with(|t| *t.borrow_mut() = Some(title));
+    leptos::prelude::set_timeout(flush_document_title_if_rested, std::time::Duration::from_millis(250));
+    TITLE_STAMP.with(|s| s.set(s.get() + 1));
+}
+
+thread_local! {
+    static TITLE_STAMP: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    static TITLE_SEEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// A timer's turn: the title is written when no newer one came in the 250 ms before (each
+/// title's timer fires in order; the last one writes).
+fn flush_document_title_if_rested() {
+    let seen = TITLE_SEEN.with(|s| {
+        let n = s.get() + 1;
+        s.set(n);
+        n
+    });
+    if seen >= TITLE_STAMP.with(|s| s.get()) {
+        flush_document_title();
+    }
+}
+
+/// Write the waiting page title now.
+fn flush_document_title() {
+    if let Some(title) = TITLE_LATER.with(|t| t.borrow_mut().take()) {
+        set_document_title(&title);
     }
 }
 

@@ -77,7 +77,7 @@ pub fn App() -> impl IntoView {
     state::connect(state);
     // What is on screen (issue 16 item 3): the preset or thesis case, and what was edited.
     let title = Memo::new(move |_| state.scenario.with(|s| crate::title::title(s).text()));
-    Effect::new(move |_| io::set_document_title(&format!("Trencher mobility — {}", title.get())));
+    Effect::new(move |_| io::set_document_title_later(format!("Trencher mobility — {}", title.get())));
     view! {
         <print::PrintHeader state=state/>
         <header class="top no-print">

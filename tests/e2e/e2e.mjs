@@ -410,7 +410,9 @@ try {
     const title = (await p.textContent('#case-title')) || '';
     check(`at ${width} px the heading says what was edited`, title === 'CBT2400 cohesive base case, edited: current speed 1.2 m/s', title);
     if (width === 1280) {
-      check('the page title follows the heading', (await p.title()).endsWith(title), await p.title());
+      // The tab's title is written once the inputs rest (250 ms), as the URL is.
+      await p.waitForFunction((h) => document.title.endsWith(h), title, { timeout: 3000 }).catch(() => {});
+      check('the page title follows the heading once the inputs rest', (await p.title()).endsWith(title), await p.title());
       await p.click('#soil-granular');
       await p.waitForFunction(() => (document.getElementById('case-title')?.textContent || '').includes('soil granular'));
       const t2 = (await p.textContent('#case-title')) || '';
