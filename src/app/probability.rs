@@ -309,6 +309,11 @@ fn receive(state: AppState, data: &JsValue) {
             if let Some(e) = element("prob-box") {
                 let _ = e.set_attribute("data-worker", "ready");
             }
+            // The map asked for while the worker loaded: its frame is long drawn, it starts at
+            // once (no START_MS).
+            if let Some(m) = &p.pending {
+                let _ = js_sys::Reflect::set(m, &"now".into(), &JsValue::TRUE);
+            }
             for pending in [p.pending.take(), p.route_pending.take()].into_iter().flatten() {
                 if let Some(w) = &p.worker {
                     let _ = w.post_message(&pending);

@@ -54,7 +54,8 @@ struct Job {
     /// The counts go back when this many samples are taken.
     post_at: usize,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
-    /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise.
+    /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise (at once for a request the
+    /// page kept while the worker loaded, `now: true`).
     start_after: f64,
 }
 
@@ -117,6 +118,28 @@ pub fn serve() {
     let ready = js_sys::Object::new();
     set(&ready, "ready", JsValue::TRUE);
     post(&ready);
+    // A first map with the model's code not yet run took 80-110 ms to its coarse answer, one
+    // after a slider step 50 (the engine compiles a wasm function at its first call and
+    // optimises it once it is hot): two throwaway samples of the base case warm it, unless a
+    // request comes first.
+    let warm = Closure::once_into_js(warm_up);
+    let _ = scope().set_timeout_with_callback_and_timeout_and_arguments_0(warm.unchecked_ref(), 0);
+}
+
+/// Two samples of the cohesive base case with the usual spreads, counted nowhere.
+fn warm_up() {
+    if JOB.with(|j| j.borrow().is_some()) || ROUTE_JOB.with(|j| j.borrow().is_some()) {
+        return;
+    }
+    let mut s = crate::presets::cohesive();
+    s.spreads = crate::scenario::spread::usual(&s);
+    let options = ProbabilityOptions {
+        samples: 2,
+        ..ProbabilityOptions::default()
+    };
+    if let Ok(mut acc) = Accumulator::new(&s, &options) {
+        acc.run(2);
+    }
 }
 
 fn receive(data: &JsValue) {
@@ -180,7 +203,14 @@ fn receive(data: &JsValue) {
     }
     let now = js_sys::Date::now();
     let dragging = now - LAST_REQUEST.with(|l| l.replace(now)) < DRAG_GAP_MS;
-    let start_after = now + if dragging { QUIET_MS } else { START_MS };
+    let start_after = if dragging {
+        now + QUIET_MS
+    } else if get("now").is_truthy() {
+        // Asked for while the worker loaded: the page's frame is long drawn.
+        now
+    } else {
+        now + START_MS
+    };
     PAUSED_UNTIL.with(|p| p.set(f64::NEG_INFINITY));
     let job = Scenario::from_json(&text)
         .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
