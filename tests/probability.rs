@@ -22,17 +22,21 @@ fn golden_map() -> ProbabilityMap {
     s.spreads.insert("sensitivity".into(), Spread::normal(1.0));
     s.spreads.insert("current_speed_ms".into(), Spread::uniform(0.0, 1.0));
     s.spreads.insert("strength".into(), Spread::normal(10.0));
-    let o = ProbabilityOptions {
-        samples: 128,
-        seed: 42,
+    probability_map(&s, &coarse(128, 42)).expect("a valid scenario")
+}
+
+/// `samples` samples with `seed` on a 5° × 5 kPa grid: a small map, quick on both sides.
+fn coarse(samples: usize, seed: u64) -> ProbabilityOptions {
+    ProbabilityOptions {
+        samples,
+        seed,
         envelope: EnvelopeOptions {
             pitch_step_deg: 5.0,
             strength_step: 5.0,
             ..EnvelopeOptions::default()
         },
         ..ProbabilityOptions::default()
-    };
-    probability_map(&s, &o).expect("a valid scenario")
+    }
 }
 
 const GOLDEN: &str = include_str!("golden/probability.csv");
@@ -111,16 +115,7 @@ mod native {
         let mut s = presets::cohesive();
         s.spreads.insert("sensitivity".into(), Spread::normal(1.0));
         s.spreads.insert("strength".into(), Spread::normal(10.0));
-        let o = ProbabilityOptions {
-            samples: 70,
-            seed: 11,
-            envelope: EnvelopeOptions {
-                pitch_step_deg: 5.0,
-                strength_step: 5.0,
-                ..EnvelopeOptions::default()
-            },
-            ..ProbabilityOptions::default()
-        };
+        let o = coarse(70, 11);
         let whole = probability_map(&s, &o).expect("valid");
         let mut acc = Accumulator::new(&s, &o).expect("valid");
         while !acc.done() {

@@ -202,36 +202,47 @@ pub fn set_document_title(title: &str) {
     }
 }
 
-thread_local! {
-    /// The page title waiting for the inputs to rest.
-    static TITLE_LATER: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+/// A new generation of `counter`: work scheduled by [`if_rested`] with an older one is dropped.
+pub fn next_generation(counter: &'static std::thread::LocalKey<std::cell::Cell<u64>>) -> u64 {
+    counter.with(|g| {
+        let n = g.get() + 1;
+        g.set(n);
+        n
+    })
 }
 
-/// Set the page's title once the inputs have rested for 250 ms, as the URL is written: set at
-/// every slider step, `document.title` cost the page 0.6 ms a step (V8's profile, the most of
-/// any one call), for a tab nobody reads during a drag. [`print`] writes it at once.
+/// Run `f` in `ms` if `counter` is still at `gen` then: nothing newer came in between (the
+/// inputs rested). The URL, the tab's title and the other tool-force model's envelope wait so.
+pub fn if_rested(
+    counter: &'static std::thread::LocalKey<std::cell::Cell<u64>>,
+    gen: u64,
+    ms: u64,
+    f: impl FnOnce() + 'static,
+) {
+    leptos::prelude::set_timeout(
+        move || {
+            if counter.with(|g| g.get()) == gen {
+                f();
+            }
+        },
+        std::time::Duration::from_millis(ms),
+    );
+}
+
+thread_local! {
+    /// The page title waiting for the inputs to rest, and its generation.
+    static TITLE_LATER: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+    static TITLE_GENERATION: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
+
+/// Set the page's title once the inputs have rested for 250 ms, as the URL is written
+/// (`AppState::write_url_later`): set at every slider step,
+/// `document.title` cost the page 0.6 ms a step (V8's profile, the most of any one call), for a
+/// tab nobody reads during a drag. [`print`] writes it at once.
 pub fn set_document_title_later(title: String) {
     TITLE_LATER.with(|t| *t.borrow_mut() = Some(title));
-    leptos::prelude::set_timeout(flush_document_title_if_rested, std::time::Duration::from_millis(250));
-    TITLE_STAMP.with(|s| s.set(s.get() + 1));
-}
-
-thread_local! {
-    static TITLE_STAMP: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
-    static TITLE_SEEN: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
-}
-
-/// A timer's turn: the title is written when no newer one came in the 250 ms before (each
-/// title's timer fires in order; the last one writes).
-fn flush_document_title_if_rested() {
-    let seen = TITLE_SEEN.with(|s| {
-        let n = s.get() + 1;
-        s.set(n);
-        n
-    });
-    if seen >= TITLE_STAMP.with(|s| s.get()) {
-        flush_document_title();
-    }
+    let gen = next_generation(&TITLE_GENERATION);
+    if_rested(&TITLE_GENERATION, gen, 250, flush_document_title);
 }
 
 /// Write the waiting page title now.

@@ -46,11 +46,7 @@ pub fn on_screen(s: &Scenario, scenario: RwSignal<Scenario>) {
             OTHER.with(|o| o.set(Some(last)));
         }
     }
-    let gen = GENERATION.with(|g| {
-        let n = g.get() + 1;
-        g.set(n);
-        n
-    });
+    let gen = crate::app::io::next_generation(&GENERATION);
     let Some(other) = OTHER.with(|o| o.get()).filter(|o| *o != model) else {
         return;
     };
@@ -62,23 +58,17 @@ pub fn on_screen(s: &Scenario, scenario: RwSignal<Scenario>) {
         return;
     }
     let s = s.clone();
-    set_timeout(
-        move || {
-            if GENERATION.with(|g| g.get()) != gen {
-                return;
-            }
-            // Still the inputs on screen (an invalid edit since leaves the envelope as it was).
-            if scenario.try_with_untracked(|now| *now == s) != Some(true) {
-                return;
-            }
-            let mut t = s.clone();
-            t.tool.force_model = other;
-            if let Ok(env) = crate::envelope(&t) {
-                KEPT.with(|k| *k.borrow_mut() = Some((t, env)));
-            }
-        },
-        std::time::Duration::from_millis(REST_MS),
-    );
+    crate::app::io::if_rested(&GENERATION, gen, REST_MS, move || {
+        // Still the inputs on screen (an invalid edit since leaves the envelope as it was).
+        if scenario.try_with_untracked(|now| *now == s) != Some(true) {
+            return;
+        }
+        let mut t = s;
+        t.tool.force_model = other;
+        if let Ok(env) = crate::envelope(&t) {
+            KEPT.with(|k| *k.borrow_mut() = Some((t, env)));
+        }
+    });
 }
 
 /// `a` and `b` differ at most in the tool-force model.

@@ -248,24 +248,15 @@ impl AppState {
     /// Write the scenario into the URL once the inputs have rested for 250 ms (the end of a
     /// drag), not on every slider step: it costs nothing during the drag.
     fn write_url_later(self) {
-        let gen = URL_GENERATION.with(|g| {
-            let n = g.get() + 1;
-            g.set(n);
-            n
-        });
-        set_timeout(
-            move || {
-                if URL_GENERATION.with(|g| g.get()) == gen {
-                    if let Some(s) = self.scenario.try_get_untracked() {
-                        if s.validate().is_ok() {
-                            io::set_location_hash(&share::to_fragment(&s));
-                            self.url_written.update(|n| *n += 1);
-                        }
-                    }
+        let gen = io::next_generation(&URL_GENERATION);
+        io::if_rested(&URL_GENERATION, gen, 250, move || {
+            if let Some(s) = self.scenario.try_get_untracked() {
+                if s.validate().is_ok() {
+                    io::set_location_hash(&share::to_fragment(&s));
+                    self.url_written.update(|n| *n += 1);
                 }
-            },
-            std::time::Duration::from_millis(250),
-        );
+            }
+        });
     }
 }
 

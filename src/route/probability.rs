@@ -251,6 +251,8 @@ impl RouteAccumulator {
             return Ok(());
         };
         self.kept += 1;
+        // `fails` and `assessed` have a slot per station and `modes` four (`new`), so with
+        // k < fails.len() every index below lies in its vector.
         for (k, st) in stations.iter().enumerate().take(self.fails.len()) {
             match st.verdict {
                 Verdict::NotAssessed => self.assessed[k] = 0,
@@ -311,6 +313,8 @@ impl RouteRisk {
             .zip(spans)
             .map(|(s, p)| s.p_fail.unwrap_or(0.0) * p.length())
             .sum();
+        // `stations` has one entry per span, and every k, a and b below is a span's index
+        // (0..n, the runs made of them): the indices cannot leave `spans` or `stations`.
         let at_risk = |k: usize| stations[k].p_fail.is_some_and(|p| p >= RISK_LEVEL);
         // Runs of stations at or above the level, then runs less than MERGE_GAP_M apart joined.
         let mut runs: Vec<(usize, usize)> = Vec::new();
