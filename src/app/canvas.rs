@@ -169,7 +169,11 @@ impl Canvas {
                 style.size(),
                 family.as_str(),
             ));
-            self.kept.font = Some((font_style(style.style()), style.size().to_bits(), family.as_str().to_string()));
+            self.kept.font = Some((
+                font_style(style.style()),
+                style.size().to_bits(),
+                family.as_str().to_string(),
+            ));
         }
     }
 }
@@ -251,8 +255,7 @@ impl DrawingBackend for Canvas {
             return Ok(());
         }
         self.set_fill(style);
-        self.context
-            .fill_rect(f64::from(point.0), f64::from(point.1), 1.0, 1.0);
+        self.context.fill_rect(f64::from(point.0), f64::from(point.1), 1.0, 1.0);
         Ok(())
     }
 

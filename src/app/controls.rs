@@ -53,9 +53,10 @@ pub fn NumberInput(state: AppState, key: &'static str, #[prop(optional)] compact
     });
     let id = format!("in-{key}");
     let err_id = format!("err-{key}");
-    // This field's value and messages as memos: a slider step changes one field, and only
-    // the boxes of that field are written again (the page has some 50 of them).
-    let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
+    // This field's value (its own signal, AppState::field_value) and messages: a slider step
+    // changes one field, and only the boxes of that field are written again (the page has
+    // some 50 of them).
+    let value = state.field_value(f);
     let shown = move || typed.get().unwrap_or_else(|| fmt_num(value.get()));
     let on_input = move |ev: web_sys::Event| {
         AppState::note_input(ev.time_stamp());
@@ -119,9 +120,9 @@ pub fn Slider(
 ) -> impl IntoView {
     let f = spec(key);
     let id = format!("sl-{key}");
-    let disabled = Memo::new(move |_| clay_only && state.scenario.with(|s| s.soil.kind == SoilKind::Granular));
+    let disabled = Memo::new(move |_| clay_only && state.soil_kind.get() == SoilKind::Granular);
     // Only this slider's own value: the other sliders are not touched by its steps.
-    let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
+    let value = state.field_value(f);
     let on_input = move |ev: web_sys::Event| {
         AppState::note_input(ev.time_stamp());
         // A range input only yields values in its own range, which lies inside the field's.
@@ -210,7 +211,7 @@ pub fn Switches(state: AppState) -> impl IntoView {
             state.replace(p.scenario());
         }
     };
-    let soil_is = move |k: SoilKind| state.scenario.with(|s| s.soil.kind == k);
+    let soil_is = move |k: SoilKind| state.soil_kind.get() == k;
     view! {
         <fieldset class="group switches">
             <legend>"Case"</legend>

@@ -54,8 +54,8 @@ pub fn InputsTable(state: AppState) -> impl IntoView {
                     {FIELDS
                         .iter()
                         .map(|f| {
-                            // A memo per input: a slider step formats only the row that changed.
-                            let value = Memo::new(move |_| state.scenario.with(|s| (f.get)(s)));
+                            // The input's own signal: a slider step formats only the row that changed.
+                            let value = state.field_value(f);
                             view! {
                                 <tr data-key=f.key>
                                     <th scope="row">{f.label}</th>

@@ -6,7 +6,8 @@ use crate::app::io;
 use crate::chart::ChartGeometry;
 use crate::model::envelope::Envelope;
 use crate::model::stability::PointReport;
-use crate::scenario::{FieldError, Scenario};
+use crate::scenario::fields::{FieldSpec, FIELDS};
+use crate::scenario::{FieldError, Scenario, SoilKind};
 use crate::{presets, share};
 use leptos::prelude::*;
 use std::cell::Cell;
@@ -54,6 +55,13 @@ pub struct AppState {
     pub element_canvas: NodeRef<leptos::html::Canvas>,
     pub side_canvas: NodeRef<leptos::html::Canvas>,
     pub front_canvas: NodeRef<leptos::html::Canvas>,
+    /// Each numeric field's value, in the order of [`FIELDS`]: one effect reads the scenario and
+    /// sets a field's signal only when its value changed, so a slider step wakes only the
+    /// views of its own field. (A memo per field, as before, re-ran each of some 150 memos of
+    /// the number boxes, sliders and printed inputs at every step, to find them unchanged.)
+    pub values: StoredValue<Vec<RwSignal<f64>>>,
+    /// The soil's kind, for the views that only follow that (the clay-only sliders).
+    pub soil_kind: Memo<SoilKind>,
 }
 
 /// The point explained when the app opens: level, at a middling strength.
@@ -88,8 +96,21 @@ impl AppState {
             },
             _ => (presets::cohesive(), None),
         };
+        let values: Vec<RwSignal<f64>> = FIELDS.iter().map(|f| RwSignal::new((f.get)(&scenario))).collect();
+        let scenario = RwSignal::new(scenario);
+        let kept = values.clone();
+        Effect::new(move |_| {
+            scenario.with(|s| {
+                for (f, v) in FIELDS.iter().zip(&kept) {
+                    let x = (f.get)(s);
+                    if v.get_untracked().to_bits() != x.to_bits() {
+                        v.set(x);
+                    }
+                }
+            })
+        });
         AppState {
-            scenario: RwSignal::new(scenario),
+            scenario,
             epoch: RwSignal::new(0),
             envelope: RwSignal::new(None),
             baseline: RwSignal::new(None),
@@ -108,7 +129,19 @@ impl AppState {
             element_canvas: NodeRef::new(),
             side_canvas: NodeRef::new(),
             front_canvas: NodeRef::new(),
+            values: StoredValue::new(values),
+            soil_kind: Memo::new(move |_| scenario.with(|s| s.soil.kind)),
         }
+    }
+
+    /// The value of field `f` (one of [`FIELDS`]) as its own signal: it changes only when that
+    /// field's value does.
+    pub fn field_value(&self, f: &'static FieldSpec) -> ReadSignal<f64> {
+        let i = FIELDS.iter().position(|g| std::ptr::eq(g, f)).unwrap_or(0);
+        self.values
+            .with_value(|v| v.get(i).copied())
+            .unwrap_or_else(|| RwSignal::new(f64::NAN))
+            .read_only()
     }
 
     /// Replace the whole scenario (preset, upload, link).
