@@ -116,25 +116,20 @@ impl Canvas {
     }
 
     fn set_fill(&mut self, c: BackendColor) {
-        let k = colour_key(c);
-        if self.kept.fill != Some(k) {
+        if changed(&mut self.kept.fill, colour_key(c)) {
             with_colour(c, |v| self.context.unchecked_ref::<Context2d>().set_fill_value(v));
-            self.kept.fill = Some(k);
         }
     }
 
     /// The stroke style and line width (plotters-canvas's `set_line_style`).
     fn set_line_style(&mut self, style: &impl BackendStyle) {
         let c = style.color();
-        let k = colour_key(c);
-        if self.kept.stroke != Some(k) {
+        if changed(&mut self.kept.stroke, colour_key(c)) {
             with_colour(c, |v| self.context.unchecked_ref::<Context2d>().set_stroke_value(v));
-            self.kept.stroke = Some(k);
         }
         let w = style.stroke_width();
-        if self.kept.line_width != Some(w) {
+        if changed(&mut self.kept.line_width, w) {
             self.context.set_line_width(f64::from(w));
-            self.kept.line_width = Some(w);
         }
     }
 
@@ -144,24 +139,25 @@ impl Canvas {
             VPos::Center => "middle",
             VPos::Bottom => "bottom",
         };
-        if self.kept.baseline != Some(baseline) {
+        if changed(&mut self.kept.baseline, baseline) {
             self.context.set_text_baseline(baseline);
-            self.kept.baseline = Some(baseline);
         }
         let align = match style.anchor().h_pos {
             HPos::Left => "start",
             HPos::Right => "end",
             HPos::Center => "center",
         };
-        if self.kept.align != Some(align) {
+        if changed(&mut self.kept.align, align) {
             self.context.set_text_align(align);
-            self.kept.align = Some(align);
         }
         self.set_fill(style.color());
         let family = style.family();
-        let same = self.kept.font.as_ref().is_some_and(|(st, size, fam)| {
-            *st == font_style(style.style()) && *size == style.size().to_bits() && fam == family.as_str()
-        });
+        let (st, size) = (font_style(style.style()), style.size().to_bits());
+        let same = self
+            .kept
+            .font
+            .as_ref()
+            .is_some_and(|(s, z, f)| (*s, *z) == (st, size) && f == family.as_str());
         if !same {
             self.context.set_font(&format!(
                 "{} {}px {}",
@@ -169,13 +165,19 @@ impl Canvas {
                 style.size(),
                 family.as_str(),
             ));
-            self.kept.font = Some((
-                font_style(style.style()),
-                style.size().to_bits(),
-                family.as_str().to_string(),
-            ));
+            self.kept.font = Some((st, size, family.as_str().to_string()));
         }
     }
+}
+
+/// Whether `value` differs from the one `kept` (then kept in its place): the context's state
+/// is set only when it changes.
+fn changed<T: PartialEq>(kept: &mut Option<T>, value: T) -> bool {
+    if kept.as_ref() == Some(&value) {
+        return false;
+    }
+    *kept = Some(value);
+    true
 }
 
 fn colour_key(c: BackendColor) -> Colour {
