@@ -35,6 +35,7 @@ use crate::scenario::{FieldError, Scenario, SoilKind, ValidationErrors};
 use contour::Contour;
 use sampling::{batch_points, quantile, Design, BATCH};
 use serde::Serialize;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// The contour levels drawn and written: 10 %, 50 % and 90 %.
@@ -158,6 +159,10 @@ pub fn failure_of_code(c: u8) -> Option<Failure> {
     MODES.get(usize::from(c).checked_sub(1)?).copied()
 }
 
+/// Where a failure is named about a cell's strength x: at x, then just below and just above
+/// it (x ∓ [`LIMIT_PROBE`]), the first that fails.
+const PROBES: [f64; 3] = [0.0, -LIMIT_PROBE, LIMIT_PROBE];
+
 /// Whether `x` lies in one of the closed intervals.
 fn inside(iv: &[[f64; 2]], x: f64) -> bool {
     iv.iter().any(|&[a, b]| a <= x && x <= b)
@@ -176,6 +181,9 @@ pub struct Accumulator {
     first_rejection: Option<String>,
     next: usize,
     pending: Vec<usize>,
+    /// The soil states the failure names are read at, per strength cell and probe ([`PROBES`]),
+    /// made once per sample: a cell's strength is the same at every pitch.
+    probe_soils: Vec<Option<SoilState>>,
     /// The batch being taken, by its index.
     batch: Option<(usize, Vec<Sample>)>,
 }
@@ -203,6 +211,7 @@ impl Accumulator {
             first_rejection: None,
             next: 0,
             pending: Vec::new(),
+            probe_soils: Vec::new(),
             batch: None,
         })
     }
@@ -261,6 +270,12 @@ impl Accumulator {
         // i·n … i·n + n lie in the counts for every pitch i of the slices.
         let x_at = |j: usize| (grid.strengths[j] * factor).min(max);
         let mut pending = std::mem::take(&mut self.pending);
+        let soils = RefCell::new(std::mem::take(&mut self.probe_soils));
+        {
+            let mut c = soils.borrow_mut();
+            c.clear();
+            c.resize(PROBES.len() * n, None);
+        }
         for (i, (slice, case)) in slices.slices.iter().zip(&slices.cases).enumerate() {
             let row = i * n;
             if case.tips_everywhere() {
@@ -282,20 +297,28 @@ impl Accumulator {
             }
             // The horizontal failures, run by run.
             let mode = |j: usize| -> Failure {
-                let at = |x: f64| {
+                let at = |k: usize, x: f64| {
                     if factor == 1.0 && x == grid.strengths[j] {
-                        case.margins(&grid.soils[j]).horizontal_failure
-                    } else {
-                        case.margins(&SoilState::new(s, x)).horizontal_failure
+                        return case.margins(&grid.soils[j]).horizontal_failure;
+                    }
+                    let mut c = soils.borrow_mut();
+                    match c.get_mut(PROBES.len() * j + k) {
+                        Some(slot) => {
+                            case.margins(slot.get_or_insert_with(|| SoilState::new(s, x)))
+                                .horizontal_failure
+                        }
+                        None => case.margins(&SoilState::new(s, x)).horizontal_failure,
                     }
                 };
                 let x = x_at(j);
                 // Within the tolerance of a traction edge the margin may hold: the name is
                 // then the one just either side.
-                [x, x - LIMIT_PROBE, x + LIMIT_PROBE]
-                    .into_iter()
-                    .filter(|x| (0.0..=max).contains(x))
-                    .map(at)
+                PROBES
+                    .iter()
+                    .map(|d| x + d)
+                    .enumerate()
+                    .filter(|(_, x)| (0.0..=max).contains(x))
+                    .map(|(k, x)| at(k, x))
                     .find(|f| *f != Failure::None)
                     .unwrap_or(Failure::DiggingIn)
             };
@@ -312,6 +335,7 @@ impl Accumulator {
             }
         }
         self.pending = pending;
+        self.probe_soils = soils.into_inner();
     }
 
     /// Per cell (pitch-major), the samples mobile there.
