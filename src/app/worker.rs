@@ -26,8 +26,9 @@ use std::cell::{Cell, RefCell};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-/// Samples in the first chunk: a coarse map within about 50 ms.
-pub const FIRST_CHUNK: usize = 16;
+/// Samples in the first chunk: a coarse map (P in eighths) within about 20 ms of the worker's
+/// time, 40 when its code is cold; 16 took 64 ms cold, measured.
+pub const FIRST_CHUNK: usize = 8;
 /// Samples in every later chunk.
 pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
@@ -81,6 +82,8 @@ thread_local! {
     static LAST_REQUEST: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
     /// No sample before this time [ms, `Date.now()`] (a `pause`).
     static PAUSED_UNTIL: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
+    /// The warm-up's samples while they last ([`warm_up`]).
+    static WARM: RefCell<Option<Accumulator>> = const { RefCell::new(None) };
 }
 
 /// Whether this wasm instance runs in a worker (no window).
@@ -120,25 +123,51 @@ pub fn serve() {
     post(&ready);
     // A first map with the model's code not yet run took 80-110 ms to its coarse answer, one
     // after a slider step 50 (the engine compiles a wasm function at its first call and
-    // optimises it once it is hot): two throwaway samples of the base case warm it, unless a
-    // request comes first.
+    // optimises it once it is hot): two throwaway samples of the base case warm it, each its
+    // own task, so a request that comes meanwhile waits for one sample at most, not for both.
+    let s = crate::presets::cohesive();
+    let options = ProbabilityOptions {
+        samples: WARM_SAMPLES,
+        ..ProbabilityOptions::default()
+    };
+    let warm = Accumulator::new(
+        &Scenario {
+            spreads: crate::scenario::spread::usual(&s),
+            ..s
+        },
+        &options,
+    );
+    WARM.with(|w| *w.borrow_mut() = warm.ok());
+    warm_later();
+}
+
+/// The throwaway samples that warm the worker's code.
+const WARM_SAMPLES: usize = 2;
+
+/// The next warm-up sample as a task of its own.
+fn warm_later() {
     let warm = Closure::once_into_js(warm_up);
     let _ = scope().set_timeout_with_callback_and_timeout_and_arguments_0(warm.unchecked_ref(), 0);
 }
 
-/// Two samples of the cohesive base case with the usual spreads, counted nowhere.
+/// One warm-up sample of the cohesive base case with the usual spreads, counted nowhere; none
+/// once a request has come (its map warms the code as well).
 fn warm_up() {
-    if JOB.with(|j| j.borrow().is_some()) || ROUTE_JOB.with(|j| j.borrow().is_some()) {
-        return;
-    }
-    let mut s = crate::presets::cohesive();
-    s.spreads = crate::scenario::spread::usual(&s);
-    let options = ProbabilityOptions {
-        samples: 2,
-        ..ProbabilityOptions::default()
-    };
-    if let Ok(mut acc) = Accumulator::new(&s, &options) {
-        acc.run(2);
+    let requested = JOB.with(|j| j.borrow().is_some()) || ROUTE_JOB.with(|j| j.borrow().is_some());
+    let more = WARM.with(|w| {
+        let mut w = w.borrow_mut();
+        let Some(acc) = w.as_mut().filter(|_| !requested) else {
+            *w = None;
+            return false;
+        };
+        acc.run(acc.taken() + 1);
+        if acc.done() {
+            *w = None;
+        }
+        w.is_some()
+    });
+    if more {
+        warm_later();
     }
 }
 

@@ -63,6 +63,7 @@ try {
   check('a first coarse map comes before the last sample', first.taken < 500 && first.taken > 0, JSON.stringify(first));
   check('the progress indicator counts the samples', prog.max === 500 && prog.value > 0 && /of 500 samples/.test(prog.text), JSON.stringify(prog));
   timing.readyFirstMs = first.firstMs;
+  timing.firstTaken = first.taken;
   const legend = await page.evaluate(() => ({ text: document.getElementById('prob-legend').innerText,
     visible: getComputedStyle(document.getElementById('prob-legend')).display !== 'none',
     contours: [...document.querySelectorAll('#prob-legend .prob-contour')].map((e) => e.dataset.level) }));
@@ -263,7 +264,7 @@ if (writeDocs && timing.busyOn) {
 Measured by \`node tests/e2e/probability.mjs dist --docs\` (run by \`bash scripts/performance.sh\`) on the
 release build in headless Chromium (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}: the clay
 base case with the usual spreads ("Map with the usual spreads"), 500 Latin-hypercube samples in the
-Web Worker (counts sent back after 16 samples, then every 32; taken a sample at a time in
+Web Worker (counts sent back after ${timing.firstTaken} samples, then every 32; taken a sample at a time in
 slices of at most 4 ms, between which the worker reads a newer request and drops the old map).
 
 | Measure | Value |
