@@ -8,8 +8,9 @@
 //! Speed: the route model reads most stations off a look-up ([`verdicts::RouteCache`]); the
 //! example route (917 stations) then takes about 5 ms natively and two to three times that in
 //! the browser, 10,000 stations about 25 ms natively. The assessment runs in slices of
-//! [`SLICE_BUDGET_MS`] per animation frame (so a route of 100,000 stations keeps the page
-//! alive), with the latest scenario: a change during a running assessment waits for it to end
+//! [`SLICE_BUDGET_MS`], the first in the task of the change (so the example route is drawn
+//! for the frame after the input) and each further one at the next animation frame (so a
+//! route of 100,000 stations keeps the page alive), with the latest scenario: a change during a running assessment waits for it to end
 //! and then starts one with the newest inputs, so states in between are dropped, never queued.
 //! The slices share one [`verdicts::RouteCache`] (windows and look-ups); the stations of the
 //! route are kept from step to step while the route, the track length and the direction stay.
@@ -38,7 +39,8 @@ pub const EXAMPLE_ROUTE_URL: &str = "example-route.csv";
 /// What a route file holds (static HTML: cheaper in the wasm than the same elements as views).
 const ROUTE_HELP_HTML: &str = "A CSV with <code>kp_km</code>, <code>depth_m</code> (water depth, positive down) or <code>elevation_m</code> (positive up, negative below sea level), <code>soil</code> (cohesive | granular) and <code>strength</code> (Su kPa or RD %), optionally <code>strength_low</code>, <code>strength_high</code>, <code>sensitivity</code>, <code>cross_slope_deg</code>, <code>current_speed_ms</code>, <code>current_angle_deg</code>, <code>note</code>. Drop it here or upload it. The machine, the tool and every other input come from the case on screen.";
 
-/// Time given to the route assessment per animation frame [ms].
+/// Time given to the route assessment per slice [ms]: one slice in the change's task, then one
+/// per animation frame.
 pub const SLICE_BUDGET_MS: f64 = 12.0;
 
 /// Stations evaluated per call of the route model within a slice.
@@ -249,7 +251,7 @@ fn want(rs: RouteState, state: AppState) {
     });
     let idle = JOB.with(|j| j.borrow().is_none());
     if idle {
-        start(rs, state);
+        start(rs, state, true);
     }
 }
 
@@ -271,8 +273,12 @@ pub fn lane_scenarios(base: Scenario, setups: &[SetupDraft]) -> Result<Vec<(Stri
 }
 
 /// Start an assessment with the current inputs (nothing without a route or with an invalid
-/// scenario: the last assessment stays, and the problems box says what is wrong).
-fn start(rs: RouteState, state: AppState) {
+/// scenario: the last assessment stays, and the problems box says what is wrong). `at_once`:
+/// its first slice now, in the task of the change (an input's), so that a route assessed
+/// within one slice is drawn for the frame that follows the input instead of the one after
+/// the next animation frame; otherwise (a restart at the end of a slice, which has had its
+/// frame's time) at the next animation frame.
+fn start(rs: RouteState, state: AppState, at_once: bool) {
     let idle = || {
         CHANGED_AT.with(|c| c.set(None));
         let _ = rs.busy.try_set(false);
@@ -345,7 +351,13 @@ fn start(rs: RouteState, state: AppState) {
     };
     JOB.with(|j| *j.borrow_mut() = Some(job));
     rs.busy.set(true);
-    request_animation_frame(move || slice(rs, state));
+    if at_once {
+        // Untracked: the effect that asked for the assessment must not follow what the
+        // slice and the drawing read.
+        untrack(move || slice(rs, state));
+    } else {
+        request_animation_frame(move || slice(rs, state));
+    }
 }
 
 /// One frame's share of the assessment.
@@ -400,7 +412,7 @@ fn slice(rs: RouteState, state: AppState) {
             CHANGED_AT.with(|c| c.set(None));
             rs.busy.set(false);
         } else {
-            start(rs, state);
+            start(rs, state, false);
         }
         return;
     }
@@ -478,7 +490,7 @@ fn slice(rs: RouteState, state: AppState) {
                 rs.busy.set(false);
             } else {
                 // Inputs changed meanwhile: once more with the latest.
-                start(rs, state);
+                start(rs, state, false);
             }
         }
     }
