@@ -27,7 +27,8 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 /// Samples in the first chunk: a coarse map (P in eighths) within about 20 ms of the worker's
-/// time, 40 when its code is cold; 16 took 64 ms cold, measured.
+/// time once its code is warm. The first samples after the worker loads run cold: 8 took
+/// 48 ms, 16 took 62 (medians of 8 pages, 2026-12-20).
 pub const FIRST_CHUNK: usize = 8;
 /// Samples in every later chunk.
 pub const CHUNK: usize = 32;
