@@ -152,10 +152,14 @@ try {
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
   const frames = () => page.evaluate(() => (window.__mobilityTimings || []).length);
+  // The slider has the focus before a step is timed: moving it there from the button just
+  // clicked (its focus ring restyled and repainted) is no part of a slider step, and inside
+  // the window it doubled the first step of each block, on both sides (measured 2026-12-20:
+  // 28–36 ms against 13–19 ms with the focus moved before the 100 ms wait).
   async function step(i) {
+    await page.focus('#sl-current_speed_ms');
     const n = await frames();
     const m0 = await taskMetrics(cdp);
-    await page.focus('#sl-current_speed_ms');
     await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
     await page.evaluate(drawnThenFrame, n);
     const m1 = await taskMetrics(cdp);
@@ -168,6 +172,7 @@ try {
   for (let block = 0; block < 2 * BLOCKS; block += 1) {
     const running = block % 2 === 0;
     if (running) await page.click('#prob-run'); else await page.click('#prob-stop');
+    await page.focus('#sl-current_speed_ms');
     await page.waitForTimeout(100);
     for (let i = 0; i < 8; i += 1) (running ? on : off).push({ ...(await step(i)), first: i === 0 });
   }
@@ -290,7 +295,7 @@ commands, input to drawn the app's own record:
 | hidden | ${ms(timing.busyOff.median)} | ${ms(timing.busyOff.p95)} | ${ms(timing.cpuOff.median)} | ${ms(timing.cpuOff.p95)} | ${ms(timing.totalOff.median)} | ${ms(timing.totalOff.p95)} |
 
 The same busy times split: the first step of each block (${timing.blocks} a side), 100 ms after the click that
-started or hid the map, with the map running for it; the later steps (${7 * timing.blocks} a side), a drag:
+started or hid the map (and the slider focused again), with the map running for it; the later steps (${7 * timing.blocks} a side), a drag:
 
 | Map | First steps, median | First steps, max | Later steps, median | Later steps, p95 |
 |---|---:|---:|---:|---:|
