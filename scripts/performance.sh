@@ -64,6 +64,12 @@ for group in sorted(rows):
     for name, m, lo, hi, _ in items:
         out.append(f"| {name or group} | {ms(m)} | {ms(lo)} – {ms(hi)} | {m / fastest:.2f}× |")
     out.append("")
+summary = "target/criterion/probability-summary.txt"
+if os.path.exists(summary):
+    out += ["The probability map's cost per sample against one envelope, and against the envelopes of its own",
+            "samples (the sampling overhead; issue 18 bounds it at 20 %), from the same run (`benches/probability.rs`,",
+            "`target/criterion/probability-summary.txt`). `probability/route` above: the route's P(fail), stations × samples.", "",
+            "```", *open(summary).read().rstrip().split("\n"), "```", ""]
 out.append("<!-- native:end -->")
 write_section(doc, "native", "\n".join(out) + "\n")
 PY

@@ -10,8 +10,9 @@
 //! the browser, 10,000 stations about 25 ms natively. The assessment runs in slices of
 //! [`SLICE_BUDGET_MS`], the first in the task of the change (so the example route is drawn
 //! for the frame after the input) and each further one at the next animation frame (so a
-//! route of 100,000 stations keeps the page alive), with the latest scenario: a change during a running assessment waits for it to end
-//! and then starts one with the newest inputs, so states in between are dropped, never queued.
+//! route of 100,000 stations keeps the page alive), with the latest scenario: a change during
+//! a running assessment waits for it to end and then starts one with the newest inputs, so
+//! states in between are dropped, never queued.
 //! The slices share one [`verdicts::RouteCache`] (windows and look-ups); the stations of the
 //! route are kept from step to step while the route, the track length and the direction stay.
 //! Each finished assessment's timing goes on `window.__mobilityRouteTimings`.
