@@ -154,8 +154,9 @@ try {
   const frames = () => page.evaluate(() => (window.__mobilityTimings || []).length);
   // The slider has the focus before a step is timed: moving it there from the button just
   // clicked (its focus ring restyled and repainted) is no part of a slider step, and inside
-  // the window it doubled the first step of each block, on both sides (measured 2026-12-20:
-  // 28–36 ms against 13–19 ms with the focus moved before the 100 ms wait).
+  // the window it doubled the first step of each block, on both sides (measured 2026-12-20,
+  // map running / hidden: 28–37 / 24–36 ms against 17–27 / 13–15 ms with the focus moved
+  // before the 100 ms wait).
   async function step(i) {
     await page.focus('#sl-current_speed_ms');
     const n = await frames();
