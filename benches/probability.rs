@@ -16,6 +16,15 @@
 //! After the run the per-sample cost (`map_1000` / 1,000) against one envelope, and the map
 //! against the envelopes of its own samples (the sampling overhead the issue bounds at 20 %),
 //! are written to `target/criterion/probability-summary.txt`.
+//!
+//! Criterion times one benchmark after the other, 10 s each, and this VM drifts by more than
+//! 20 % within minutes (the sand map read 1.28× and 0.92× its samples' envelopes in two runs of
+//! the same code), so the summary also times the two side by side: [`PAIRED_ROUNDS`] rounds,
+//! each the map of [`PAIRED_SAMPLES`] samples then the envelopes of the same samples, and gives
+//! the median of the rounds' ratios with their range. The same pairs take the base scenario
+//! with a small roll and a side current ([`asymmetric`]): the base presets are symmetric, so
+//! their envelope analyses one track, where every sample with a roll or a cross current
+//! analyses two.
 
 use criterion::{criterion_group, Criterion};
 
@@ -62,6 +71,96 @@ fn maps(c: &mut Criterion) {
     }
 }
 
+/// Rounds of the side-by-side timing in the summary.
+const PAIRED_ROUNDS: usize = 9;
+/// Samples per round.
+const PAIRED_SAMPLES: usize = 500;
+
+/// The base scenario with a roll and a cross current inside the usual spreads (roll SD 2°,
+/// current 0 … 0.5 m/s at ±30°): the envelope then analyses both tracks, as the samples do.
+fn asymmetric(base: &Scenario) -> Scenario {
+    let mut s = base.clone();
+    s.environment.roll_deg = 2.0;
+    s.environment.current_speed_ms = 0.25;
+    s.environment.current_angle_deg = 15.0;
+    s
+}
+
+/// The median and range of `v`.
+fn median_range(v: &mut [f64]) -> (f64, f64, f64) {
+    v.sort_by(f64::total_cmp);
+    (v[v.len() / 2], v[0], v[v.len() - 1])
+}
+
+/// The map against the envelopes of its own samples, and one sample against the asymmetric
+/// envelope, timed in turn round by round; a line per preset.
+fn paired() -> String {
+    use std::time::Instant;
+    let mut out = format!(
+        "\nSide by side ({PAIRED_ROUNDS} rounds in turn, each the map of {PAIRED_SAMPLES} samples, the envelopes of the same samples and {PAIRED_SAMPLES} asymmetric envelopes; median of the rounds' ratios, their range in brackets)\n\n\
+         preset             map / envelopes of its samples   per sample / one asymmetric envelope   per sample / one base envelope\n"
+    );
+    for p in presets::all() {
+        let base = p.scenario();
+        let mut spread = base.clone();
+        spread.spreads = usual(&base);
+        let asym = asymmetric(&base);
+        let o = ProbabilityOptions {
+            samples: PAIRED_SAMPLES,
+            ..ProbabilityOptions::default()
+        };
+        let samples: Vec<Scenario> = (0..PAIRED_SAMPLES.div_ceil(BATCH))
+            .flat_map(|b| batch_samples(&spread, o.design, o.seed, b))
+            .take(PAIRED_SAMPLES)
+            .map(|s| s.scenario)
+            .collect();
+        let time = |f: &mut dyn FnMut()| {
+            let t = Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        };
+        let (mut overhead, mut vs_asym, mut vs_base) = (Vec::new(), Vec::new(), Vec::new());
+        for _ in 0..PAIRED_ROUNDS {
+            let map = time(&mut || {
+                black_box(probability_map(black_box(&spread), &o).ok());
+            });
+            let envs = time(&mut || {
+                black_box(
+                    samples
+                        .iter()
+                        .filter_map(|s| trencher_mobility::envelope(black_box(s)).ok())
+                        .count(),
+                );
+            });
+            let a = time(&mut || {
+                for _ in 0..PAIRED_SAMPLES {
+                    black_box(trencher_mobility::envelope(black_box(&asym)).ok());
+                }
+            });
+            let b = time(&mut || {
+                for _ in 0..PAIRED_SAMPLES {
+                    black_box(trencher_mobility::envelope(black_box(&base)).ok());
+                }
+            });
+            overhead.push(map / envs);
+            vs_asym.push(map / a);
+            vs_base.push(map / b);
+        }
+        let cell = |v: &mut Vec<f64>| {
+            let (m, lo, hi) = median_range(v);
+            format!("{m:.2}× [{lo:.2}–{hi:.2}]")
+        };
+        out.push_str(&format!(
+            "{:<18} {:>32} {:>38} {:>32}\n",
+            p.id,
+            cell(&mut overhead),
+            cell(&mut vs_asym),
+            cell(&mut vs_base)
+        ));
+    }
+    out
+}
+
 fn write_summary() {
     let dir = criterion_dir();
     let mut out = String::from(
@@ -84,6 +183,7 @@ fn write_summary() {
             ));
         }
     }
+    out.push_str(&paired());
     let path = dir.join("probability-summary.txt");
     if std::fs::write(&path, &out).is_ok() {
         println!("\n{out}\n(written to {})", path.display());

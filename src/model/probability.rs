@@ -329,7 +329,8 @@ impl Accumulator {
                     e += 1;
                 }
                 let (lo, hi) = (pending[k], pending[e]);
-                let (mlo, mhi) = (mode(lo), mode(hi));
+                let mlo = mode(lo);
+                let mhi = if hi == lo { mlo } else { mode(hi) };
                 fill(&mut self.modes[row..row + n], lo, hi, mlo, mhi, &mode);
                 k = e + 1;
             }
@@ -399,19 +400,34 @@ pub struct Counts<'a> {
 
 /// Name the cells `lo..=hi` of a run of horizontal failures whose ends read `mlo` and `mhi`.
 fn fill(row: &mut [[u32; 4]], lo: usize, hi: usize, mlo: Failure, mhi: Failure, mode: &impl Fn(usize) -> Failure) {
+    row[lo][mode_index(mlo)] += 1;
+    if hi > lo {
+        fill_after(row, lo, hi, mlo, mhi, mode);
+    }
+}
+
+/// Name the cells `lo + 1 ..= hi` (`lo` is named by the caller) between ends that read `mlo`
+/// and `mhi`: all as the ends where they agree, else halved at the middle, whose name serves
+/// both halves (one evaluation a halving).
+fn fill_after(
+    row: &mut [[u32; 4]],
+    lo: usize,
+    hi: usize,
+    mlo: Failure,
+    mhi: Failure,
+    mode: &impl Fn(usize) -> Failure,
+) {
     if mlo == mhi {
-        for m in &mut row[lo..=hi] {
+        for m in &mut row[lo + 1..=hi] {
             m[mode_index(mlo)] += 1;
         }
     } else if hi - lo <= 1 {
-        row[lo][mode_index(mlo)] += 1;
         row[hi][mode_index(mhi)] += 1;
     } else {
         let mid = lo + (hi - lo) / 2;
         let mm = mode(mid);
-        fill(row, lo, mid, mlo, mm, mode);
-        // The middle is counted by the left half.
-        fill(row, mid + 1, hi, mode(mid + 1), mhi, mode);
+        fill_after(row, lo, mid, mlo, mm, mode);
+        fill_after(row, mid, hi, mm, mhi, mode);
     }
 }
 
