@@ -91,9 +91,22 @@ fn element(id: &str) -> Option<web_sys::Element> {
     web_sys::window()?.document()?.get_element_by_id(id)
 }
 
+/// Write an element's text where it differs (a write of the same text still replaces the
+/// text node and lays the box out again, at every slider step while the map is shown).
 fn set_text(id: &str, text: &str) {
     if let Some(e) = element(id) {
-        e.set_text_content(Some(text));
+        if e.text_content().as_deref() != Some(text) {
+            e.set_text_content(Some(text));
+        }
+    }
+}
+
+/// Set the box's `data-state` (off, running, done) where it differs.
+fn set_state(state: &str) {
+    if let Some(e) = element("prob-box") {
+        if e.get_attribute("data-state").as_deref() != Some(state) {
+            let _ = e.set_attribute("data-state", state);
+        }
     }
 }
 
@@ -288,9 +301,7 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
         Ok(same) => {
             if !same {
                 set_text("prob-count", "Sampling…");
-                if let Some(e) = element("prob-box") {
-                    let _ = e.set_attribute("data-state", "running");
-                }
+                set_state("running");
             }
         }
         Err(e) => show_errors(&[FieldError {
@@ -477,9 +488,7 @@ fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64
             worker_ms
         ),
     );
-    if let Some(e) = element("prob-box") {
-        let _ = e.set_attribute("data-state", if done { "done" } else { "running" });
-    }
+    set_state(if done { "done" } else { "running" });
 }
 
 fn show_figures(map: &ProbabilityMap) {
@@ -1021,8 +1030,8 @@ fn stop(state: AppState) {
     });
     if let Some(e) = element("prob-box") {
         let _ = e.set_attribute("data-on", "false");
-        let _ = e.set_attribute("data-state", "off");
     }
+    set_state("off");
     set_text("prob-count", "");
     if let Some(e) = element("prob-figures") {
         e.set_inner_html("");

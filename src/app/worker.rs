@@ -38,11 +38,15 @@ pub const ROUTE_CHUNK: usize = 8;
 /// ends after the sample that passes it (a sample of the base case takes about 2 ms).
 pub const SLICE_MS: f64 = 4.0;
 /// A request less than this after the one before is part of a drag [ms] …
-pub const DRAG_GAP_MS: f64 = 100.0;
+pub const DRAG_GAP_MS: f64 = 200.0;
 /// … and waits this long for the next before it starts [ms]: while a slider is dragged the
 /// worker leaves the machine's cores to the page (on a 2-core machine a computing worker makes
 /// the page's tasks wait for the other core), and the map follows once the drag rests.
-pub const QUIET_MS: f64 = 50.0;
+/// With 50 ms (and drags up to 100 ms a step) the probability e2e's steps, 40–60 ms apart,
+/// often let the worker start between two steps: the drag's steps read 1.02–1.22× busier with
+/// the map running than hidden (median of 8 runs 1.16×; p95 1.16–1.29×); with 150 ms (and
+/// 200 ms) 0.97–1.11× (median of 9 runs 1.05×; p95 0.95–1.31×), 2026-12-20, 2 × AMD EPYC.
+pub const QUIET_MS: f64 = 150.0;
 /// A request that is no part of a drag starts after this [ms], when its page's frame is drawn.
 pub const START_MS: f64 = 20.0;
 /// A `pause` (the page has an input's frame to compute and draw) holds every sample for at
