@@ -44,8 +44,9 @@ pub const DRAG_GAP_MS: f64 = 200.0;
 /// the page's tasks wait for the other core), and the map follows once the drag rests.
 /// With 50 ms (and drags up to 100 ms a step) the probability e2e's steps, 40–60 ms apart,
 /// often let the worker start between two steps: the drag's steps read 1.02–1.22× busier with
-/// the map running than hidden (median of 8 runs 1.16×; p95 1.16–1.29×); with 150 ms (and
-/// 200 ms) 0.97–1.11× (median of 9 runs 1.05×; p95 0.95–1.31×), 2026-12-20, 2 × AMD EPYC.
+/// the map running than hidden (median of 9 runs 1.16×; p95 1.16–1.74×); with 150 ms (and
+/// 200 ms) 0.97–1.11× (median of 9 runs 1.05×; p95 0.95–1.31×), 2026-12-20, 2 × AMD EPYC
+/// (docs/performance.md).
 pub const QUIET_MS: f64 = 150.0;
 /// A request that is no part of a drag starts after this [ms], when its page's frame is drawn.
 pub const START_MS: f64 = 20.0;
