@@ -39,6 +39,16 @@ use trencher_mobility::presets;
 use trencher_mobility::scenario::spread::usual;
 use trencher_mobility::Scenario;
 
+/// The scenarios of the map's `o.samples` samples of `spread`, in the map's order: the map less
+/// its sampling, as deterministic envelopes.
+fn sampled(spread: &Scenario, o: &ProbabilityOptions) -> Vec<Scenario> {
+    (0..o.samples.div_ceil(BATCH))
+        .flat_map(|b| batch_samples(spread, o.design, o.seed, b))
+        .take(o.samples)
+        .map(|s| s.scenario)
+        .collect()
+}
+
 fn maps(c: &mut Criterion) {
     for p in presets::all() {
         let base = p.scenario();
@@ -54,11 +64,7 @@ fn maps(c: &mut Criterion) {
         g.bench_function("map_1000", |b| b.iter(|| probability_map(black_box(&spread), &o)));
         // The same 1,000 sampled scenarios, each as a deterministic envelope: what the map costs
         // beyond the envelopes it is made of.
-        let samples: Vec<Scenario> = (0..1000usize.div_ceil(BATCH))
-            .flat_map(|b| batch_samples(&spread, o.design, o.seed, b))
-            .take(1000)
-            .map(|s| s.scenario)
-            .collect();
+        let samples = sampled(&spread, &o);
         g.bench_function("envelopes_of_the_1000_samples", |b| {
             b.iter(|| {
                 samples
@@ -109,11 +115,7 @@ fn paired() -> String {
             samples: PAIRED_SAMPLES,
             ..ProbabilityOptions::default()
         };
-        let samples: Vec<Scenario> = (0..PAIRED_SAMPLES.div_ceil(BATCH))
-            .flat_map(|b| batch_samples(&spread, o.design, o.seed, b))
-            .take(PAIRED_SAMPLES)
-            .map(|s| s.scenario)
-            .collect();
+        let samples = sampled(&spread, &o);
         let time = |f: &mut dyn FnMut()| {
             let t = Instant::now();
             f();
@@ -132,16 +134,14 @@ fn paired() -> String {
                         .count(),
                 );
             });
-            let a = time(&mut || {
-                for _ in 0..PAIRED_SAMPLES {
-                    black_box(trencher_mobility::envelope(black_box(&asym)).ok());
-                }
-            });
-            let b = time(&mut || {
-                for _ in 0..PAIRED_SAMPLES {
-                    black_box(trencher_mobility::envelope(black_box(&base)).ok());
-                }
-            });
+            let repeated = |s: &Scenario| {
+                time(&mut || {
+                    for _ in 0..PAIRED_SAMPLES {
+                        black_box(trencher_mobility::envelope(black_box(s)).ok());
+                    }
+                })
+            };
+            let (a, b) = (repeated(&asym), repeated(&base));
             overhead.push(map / envs);
             vs_asym.push(map / a);
             vs_base.push(map / b);

@@ -399,6 +399,8 @@ pub struct Counts<'a> {
 }
 
 /// Name the cells `lo..=hi` of a run of horizontal failures whose ends read `mlo` and `mhi`.
+/// The run is pending cells of the row (`lo ≤ hi < row.len()`, [`Accumulator::add`]), so the
+/// indices here and in [`fill_after`] stay inside it.
 fn fill(row: &mut [[u32; 4]], lo: usize, hi: usize, mlo: Failure, mhi: Failure, mode: &impl Fn(usize) -> Failure) {
     row[lo][mode_index(mlo)] += 1;
     if hi > lo {

@@ -14,7 +14,7 @@
 //
 // Usage: node tests/e2e/first-step.mjs [dist-dir] [--blocks=N]   (16 blocks unless N)
 
-import { serve, launch, openApp, drawnThenFrame, taskMetrics, e2eSetup } from './harness.mjs';
+import { serve, launch, openApp, timedKey, e2eSetup } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -33,16 +33,11 @@ try {
   await page.waitForFunction(() => (window.__mobilityProbability || {}).done === true, null, { timeout: 60000 });
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
-  const frames = () => page.evaluate(() => (window.__mobilityTimings || []).length);
   const step = async (key) => {
     await page.focus('#sl-current_speed_ms');
     const before = await page.evaluate(() => ({ ...(window.__mobilityProbability || {}) }));
-    const n = await frames();
-    const m0 = await taskMetrics(cdp);
-    await page.keyboard.press(key);
-    await page.evaluate(drawnThenFrame, n);
-    const m1 = await taskMetrics(cdp);
-    return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), taken: before.taken, firstMs: before.firstMs };
+    const { busy } = await timedKey(page, cdp, key);
+    return { busy, taken: before.taken, firstMs: before.firstMs };
   };
   const block = async (button) => {
     await page.click(button);

@@ -78,6 +78,19 @@ export const drawnThenFrame = (k) => new Promise((resolve, reject) => {
   poll();
 });
 
+/// One key press on the focused control, timed as the e2e times a slider step: Chrome's
+/// TaskDuration less the DevTools commands (`busy`) and the main thread's CPU time (`cpu`),
+/// across the press, the drawing it causes and the next animation frame; `n` is the index of
+/// the app's timing record for it in `window.__mobilityTimings`.
+export async function timedKey(page, cdp, key) {
+  const n = await page.evaluate(() => (window.__mobilityTimings || []).length);
+  const m0 = await taskMetrics(cdp);
+  await page.keyboard.press(key);
+  await page.evaluate(drawnThenFrame, n);
+  const m1 = await taskMetrics(cdp);
+  return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), cpu: m1.thread - m0.thread, n };
+}
+
 // The e2e's 10,000-station route (route.mjs, route-compare.mjs; the same one as
 // tests/support/routes.rs): a seabed of two sines, clay and sand in blocks of 2,500 stations,
 // strengths with a ±20 % range.

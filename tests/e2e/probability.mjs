@@ -19,7 +19,7 @@
 //
 // Usage: node tests/e2e/probability.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium)
 
-import { tally, serve, launch, e2eSetup, openApp, finish, taskMetrics, drawnThenFrame, stats } from './harness.mjs';
+import { tally, serve, launch, e2eSetup, openApp, finish, timedKey, stats } from './harness.mjs';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
@@ -151,7 +151,6 @@ try {
   await page.fill('#spreads-text', spreads);
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
-  const frames = () => page.evaluate(() => (window.__mobilityTimings || []).length);
   // The slider has the focus before a step is timed: moving it there from the button just
   // clicked (its focus ring restyled and repainted) is no part of a slider step, and inside
   // the window it doubled the first step of each block, on both sides (measured 2026-12-20,
@@ -159,13 +158,9 @@ try {
   // before the 100 ms wait).
   async function step(i) {
     await page.focus('#sl-current_speed_ms');
-    const n = await frames();
-    const m0 = await taskMetrics(cdp);
-    await page.keyboard.press(i % 2 ? 'ArrowLeft' : 'ArrowRight');
-    await page.evaluate(drawnThenFrame, n);
-    const m1 = await taskMetrics(cdp);
+    const { busy, cpu, n } = await timedKey(page, cdp, i % 2 ? 'ArrowLeft' : 'ArrowRight');
     const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
-    return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), cpu: m1.thread - m0.thread, total: x ? x.total : null };
+    return { busy, cpu, total: x ? x.total : null };
   }
   const on = [];
   const off = [];
