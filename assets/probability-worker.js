@@ -1,8 +1,8 @@
-// The probability map's worker (issue 18): a module worker that loads the app's own
-// WebAssembly, the same two files the page loaded (from the browser's cache or the service
-// worker, so nothing more is downloaded), and computes the map there while the page's main
-// thread stays free for the sliders. The first message names the two files; the app's `main`
-// sees that it runs in a worker, takes over `onmessage` and answers `{ready: true}`
+// The probability map's worker (issue 18): a module worker that loads the worker's own
+// WebAssembly (src/map_worker.rs: the model without the page, built for speed; the service
+// worker keeps it offline) and computes the map there while the page's main thread stays free
+// for the sliders. The first message names its two files (the page reads them from its
+// `map-worker` meta); the worker's `main` takes over `onmessage` and answers `{ready: true}`
 // (src/app/worker.rs).
 self.onmessage = async (ev) => {
   const { js, wasm } = ev.data || {};
@@ -11,6 +11,6 @@ self.onmessage = async (ev) => {
     const glue = await import(js);
     await glue.default({ module_or_path: wasm });
   } catch (e) {
-    self.postMessage({ error: `the map's worker could not load the app: ${e}` });
+    self.postMessage({ error: `the map's worker could not load its wasm: ${e}` });
   }
 };

@@ -4,6 +4,11 @@
 // browser accepts it. Trunk's own wasm-opt step is off (`data-wasm-opt="0"`): it would download
 // a binary.
 //
+// The probability map's worker (src/map_worker.rs, trunk's `map-worker_bg.wasm`) is optimised
+// for speed instead (-O3), and its two files are renamed by their contents (trunk leaves a
+// worker's names unhashed), the names written into index.html's `map-worker` meta, where the
+// page reads them: a new release's worker is never taken from an old cache.
+//
 // Usage: node scripts/wasm-opt.mjs DIST [LEVEL]   (LEVEL: -Oz by default, repeated to convergence)
 import { execFileSync } from 'node:child_process';
 import crypto from 'node:crypto';
@@ -16,31 +21,58 @@ const here = path.dirname(url.fileURLToPath(import.meta.url));
 const dist = process.argv[2] || 'dist';
 const level = process.argv[3] || '-Oz';
 const bin = path.join(here, 'binaryen', 'node_modules', '.bin', 'wasm-opt');
-const wasm = fs.readdirSync(dist).find((f) => f.endsWith('_bg.wasm'));
+const WORKER = 'map-worker';
+const indexPath = path.join(dist, 'index.html');
+let index = fs.readFileSync(indexPath, 'utf8');
+const wasms = fs.readdirSync(dist).filter((f) => f.endsWith('_bg.wasm'));
+const wasm = wasms.find((f) => !f.startsWith(WORKER));
 if (!wasm) {
-  console.error(`wasm-opt.mjs: no *_bg.wasm in ${dist}`);
+  console.error(`wasm-opt.mjs: no *_bg.wasm of the page in ${dist}`);
   process.exit(2);
 }
-const file = path.join(dist, wasm);
-const before = fs.readFileSync(file);
 // The features rustc 1.95 and wasm-bindgen 0.2.130 emit for wasm32-unknown-unknown.
 const features = ['--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext',
   '--enable-reference-types', '--enable-multivalue', '--enable-mutable-globals'];
-const tmp = `${file}.opt`;
-// --converge repeats the passes until the file stops shrinking: 3 kB less gzip than one round
-// (431,094 → 428,121 bytes on 2026-12-16), for about a minute and a half more of build time.
-execFileSync(bin, [level, '--converge', ...features, file, '-o', tmp], { stdio: 'inherit' });
-fs.renameSync(tmp, file);
-const after = fs.readFileSync(file);
+const gz = (b) => zlib.gzipSync(b, { level: 9 }).length;
+const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
+const optimise = (file, args) => {
+  const before = fs.readFileSync(file);
+  const tmp = `${file}.opt`;
+  execFileSync(bin, [...args, ...features, file, '-o', tmp], { stdio: 'inherit' });
+  fs.renameSync(tmp, file);
+  const after = fs.readFileSync(file);
+  console.log(`wasm-opt ${args.join(' ')}: ${path.basename(file)} ${kib(before.length)} → ${kib(after.length)} raw, ${kib(gz(before))} → ${kib(gz(after))} gzip`);
+  return [before, after];
+};
+
+// The page's wasm. --converge repeats the passes until the file stops shrinking: 3 kB less gzip
+// than one round (431,094 → 428,121 bytes on 2026-12-16), for about a minute and a half more
+// of build time.
+const [before, after] = optimise(path.join(dist, wasm), [level, '--converge']);
 const sri = (b) => `sha384-${crypto.createHash('sha384').update(b).digest('base64')}`;
-const indexPath = path.join(dist, 'index.html');
-const index = fs.readFileSync(indexPath, 'utf8');
 const old = sri(before);
 if (!index.includes(old)) {
   console.error(`wasm-opt.mjs: index.html has no integrity ${old} for ${wasm}`);
   process.exit(2);
 }
-fs.writeFileSync(indexPath, index.split(old).join(sri(after)));
-const gz = (b) => zlib.gzipSync(b, { level: 9 }).length;
-const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
-console.log(`wasm-opt ${level}: ${wasm} ${kib(before.length)} → ${kib(after.length)} raw, ${kib(gz(before))} → ${kib(gz(after))} gzip`);
+index = index.split(old).join(sri(after));
+
+// The worker's wasm, if the build has it (index.html's `map-worker` link).
+const workerWasm = `${WORKER}_bg.wasm`;
+const workerJs = `${WORKER}.js`;
+if (wasms.includes(workerWasm)) {
+  const meta = /<meta name="map-worker" content="[^"]*">/;
+  if (!meta.test(index)) {
+    console.error(`wasm-opt.mjs: ${indexPath} has no <meta name="map-worker" content="">`);
+    process.exit(2);
+  }
+  optimise(path.join(dist, workerWasm), ['-O3']);
+  const hash = crypto.createHash('sha256');
+  for (const f of [workerJs, workerWasm]) hash.update(fs.readFileSync(path.join(dist, f)));
+  const h = hash.digest('hex').slice(0, 16);
+  const names = [`${WORKER}-${h}.js`, `${WORKER}-${h}_bg.wasm`];
+  fs.renameSync(path.join(dist, workerJs), path.join(dist, names[0]));
+  fs.renameSync(path.join(dist, workerWasm), path.join(dist, names[1]));
+  index = index.replace(meta, `<meta name="map-worker" content="${names.join(' ')}">`);
+}
+fs.writeFileSync(indexPath, index);

@@ -1,14 +1,9 @@
 //! The browser app's entry point. Built for wasm32 by trunk (`index.html`); natively it only
-//! says where to look.
+//! says where to look. The probability map's worker is its own wasm (`src/map_worker.rs`).
 
 #[cfg(target_arch = "wasm32")]
 fn main() {
-    // The same wasm runs the probability map's worker (src/app/worker.rs).
-    if trencher_mobility::app::worker::in_worker() {
-        trencher_mobility::app::worker::serve();
-    } else {
-        trencher_mobility::app::start();
-    }
+    trencher_mobility::app::start();
 }
 
 #[cfg(not(target_arch = "wasm32"))]

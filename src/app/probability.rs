@@ -2,7 +2,8 @@
 //! map drawn on its own canvas between the chart's static layer and its curves, the legend,
 //! the progress, the P ≥ 90 % figures and the hover's P.
 //!
-//! The map is computed in a Web Worker ([`crate::app::worker`]) running the app's own wasm:
+//! The map is computed in a Web Worker ([`crate::app::worker`]) running a wasm of its own
+//! (`src/map_worker.rs`, the model built for speed):
 //! the page sends the scenario (with its spreads) and gets the counts back chunk by chunk, a
 //! coarse map first. Every change of the inputs while the map is shown sends a new request,
 //! which the worker takes instead of the old one; counts for an older request are dropped. The
@@ -196,24 +197,29 @@ fn options() -> Result<ProbabilityOptions, Vec<FieldError>> {
     }
 }
 
-/// The URLs of the app's JS glue and wasm, from the preload links trunk writes.
-fn app_files() -> Option<(String, String)> {
+/// The URLs of the worker's JS glue and wasm (`src/map_worker.rs`): the names
+/// `scripts/wasm-opt.mjs` gives them by their contents, in the page's `map-worker` meta, or
+/// trunk's own unhashed names in a build without that step.
+fn worker_files() -> Option<(String, String)> {
     let doc = web_sys::window()?.document()?;
-    let href = |sel: &str| -> Option<String> {
-        doc.query_selector(sel)
-            .ok()??
-            .dyn_into::<web_sys::HtmlLinkElement>()
-            .ok()
-            .map(|l| l.href())
+    let named = doc
+        .query_selector("meta[name=map-worker]")
+        .ok()
+        .flatten()
+        .and_then(|m| m.get_attribute("content"))
+        .unwrap_or_default();
+    let mut names = named.split_whitespace();
+    let (js, wasm) = match (names.next(), names.next()) {
+        (Some(js), Some(wasm)) => (js.to_string(), wasm.to_string()),
+        _ => ("map-worker.js".to_string(), "map-worker_bg.wasm".to_string()),
     };
-    Some((
-        href("link[rel=modulepreload][href$='.js']")?,
-        href("link[rel=preload][href$='.wasm']")?,
-    ))
+    let base = doc.base_uri().ok()??;
+    let url = |f: &str| web_sys::Url::new_with_base(f, &base).ok().map(|u| u.href());
+    Some((url(&js)?, url(&wasm)?))
 }
 
 fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
-    let (js, wasm) = app_files().ok_or("the page does not name the app's files (a release build does)")?;
+    let (js, wasm) = worker_files().ok_or("the page has no address to load the map's worker from")?;
     let opts = web_sys::WorkerOptions::new();
     opts.set_type(web_sys::WorkerType::Module);
     let w = web_sys::Worker::new_with_options("probability-worker.js", &opts)

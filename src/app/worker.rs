@@ -1,6 +1,6 @@
-//! The probability map's worker (issue 18), the side that runs in the Web Worker: the app's own
-//! wasm, loaded there by `assets/probability-worker.js`, with `main` finding no window and
-//! calling [`serve`] instead of mounting the page.
+//! The probability map's worker (issue 18), the side that runs in the Web Worker: a wasm of its
+//! own (`src/map_worker.rs`, built for speed), loaded there by `assets/probability-worker.js`,
+//! whose `main` calls [`serve`].
 //!
 //! A request `{id, scenario (JSON), samples, seed}` starts a map ([`Accumulator`]) and drops
 //! any map before it. The samples are taken in chunks, a first small one for a coarse map at
@@ -90,11 +90,6 @@ thread_local! {
     static PAUSED_UNTIL: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
     /// The warm-up's samples while they last ([`warm_up`]).
     static WARM: RefCell<Option<Accumulator>> = const { RefCell::new(None) };
-}
-
-/// Whether this wasm instance runs in a worker (no window).
-pub fn in_worker() -> bool {
-    web_sys::window().is_none()
 }
 
 fn scope() -> web_sys::DedicatedWorkerGlobalScope {

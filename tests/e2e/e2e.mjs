@@ -35,8 +35,11 @@ const args = process.argv.slice(2);
 // (the e2e prints the size; the note of that change says where the bytes went). Issue 18's
 // probability of mobility (the spreads box, the map's drawing, the worker's side of the same
 // wasm, the route's P(fail) in the Route view) took it to 489,191 B (477.7 KiB, 2026-12-18;
-// docs/performance.md, "With the probability of mobility"): the budget is that plus 5 %.
-const WASM_GZIP_BUDGET = 513 * 1000;
+// docs/performance.md, "With the probability of mobility"). The map's worker then became a wasm
+// of its own (src/map_worker.rs, 2026-12-21), which took the worker's code out of the page's:
+// 475,903 B (464.7 KiB); the budget is that plus 5 %. The worker's wasm (183,568 B) is
+// reported beside it.
+const WASM_GZIP_BUDGET = 500 * 1000;
 const writeDocs = args.includes('--docs');
 const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
 const outDir = path.join(root, 'target', 'e2e');
@@ -490,9 +493,15 @@ try {
   // --- The browser figures: target/e2e/, and docs/performance.md with --docs ---
   const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
   const stat = (ts, k) => ({ median: q(ts.map((t) => t[k]), 0.5), p95: q(ts.map((t) => t[k]), 0.95) });
-  const wasm = fs.readdirSync(dist).find((f) => f.endsWith('.wasm'));
+  // The page's wasm; the probability map's worker has its own (map-worker-*_bg.wasm, built for
+  // speed and loaded only when the map's box opens), reported beside it.
+  const wasms = fs.readdirSync(dist).filter((f) => f.endsWith('.wasm'));
+  const wasm = wasms.find((f) => !f.startsWith('map-worker'));
+  const workerWasm = wasms.find((f) => f.startsWith('map-worker'));
   const raw = fs.statSync(path.join(dist, wasm)).size;
   const gz = zlib.gzipSync(fs.readFileSync(path.join(dist, wasm)), { level: 9 }).length;
+  const workerRaw = workerWasm ? fs.statSync(path.join(dist, workerWasm)).size : 0;
+  const workerGz = workerWasm ? zlib.gzipSync(fs.readFileSync(path.join(dist, workerWasm)), { level: 9 }).length : 0;
   const version = browser.version();
   const kb = (b) => `${(b / 1024).toFixed(0)} KiB`;
   const ms = (x) => `${x.toFixed(1)} ms`;
@@ -540,6 +549,7 @@ ${cases.map(rowsFor).join('\n')}
 |---|---:|---|
 | Raw | ${kb(raw)} (${raw} bytes) | |
 | gzip -9 | ${kb(gz)} (${gz} bytes) | < ${WASM_GZIP_BUDGET / 1000} KB: ${gz < WASM_GZIP_BUDGET ? 'met' : '**not met**'} |
+| The map's worker (its own wasm, loaded when the map's box opens), gzip -9 | ${kb(workerGz)} (${workerGz} bytes; raw ${kb(workerRaw)}) | |
 
 The floor under these figures: a key press on the slider that changes nothing (Shift), timed
 the same way, keeps the main thread busy ${ms(stat(floorTimings, 'busy').median)} (median), ${ms(stat(floorTimings, 'busy').p95)} (95th percentile):
@@ -548,7 +558,7 @@ the key events, the frames waited for and the test's own messages.
 First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${firstChart < 1500 ? 'met' : '**not met**'}).
 <!-- browser:end -->
 `;
-  fs.writeFileSync(path.join(outDir, 'timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: version, machine, base: baseTimings, asymmetric: asymTimings, floor: floorTimings, wasm: { raw, gzip: gz }, firstChart }, null, 1));
+  fs.writeFileSync(path.join(outDir, 'timings.json'), JSON.stringify({ date: new Date().toISOString(), chromium: version, machine, base: baseTimings, asymmetric: asymTimings, floor: floorTimings, wasm: { raw, gzip: gz, worker: { raw: workerRaw, gzip: workerGz } }, firstChart }, null, 1));
   fs.writeFileSync(path.join(outDir, 'browser-section.md'), section);
   if (writeDocs) {
     const perfFile = path.join(root, 'docs', 'performance.md');
@@ -563,7 +573,7 @@ First chart drawn ${ms(firstChart)} after navigation (goal within 1.5 s: ${first
     const b = stat(ts, 'busy'); const t = stat(ts, 'total'); const v = stat(ts, 'views'); const raw = stat(ts, 'taskDuration');
     console.log(`${title}: busy median ${ms(b.median)}, p95 ${ms(b.p95)} (raw TaskDuration ${ms(raw.median)}, ${ms(raw.p95)}); input→drawn median ${ms(t.median)}, p95 ${ms(t.p95)}; views p95 ${ms(v.p95)}`);
   }
-  console.log(`wasm ${kb(raw)} raw, ${kb(gz)} gzip; first chart ${ms(firstChart)}; written to ${path.relative(root, outDir)}/${writeDocs ? ' and docs/' : ''}`);
+  console.log(`wasm ${kb(raw)} raw, ${kb(gz)} gzip (the map's worker ${kb(workerGz)} gzip); first chart ${ms(firstChart)}; written to ${path.relative(root, outDir)}/${writeDocs ? ' and docs/' : ''}`);
   // Speed is measured and written down, never asserted (a loaded machine must not fail the
   // suite); the size is deterministic and is checked.
   check(`gzip wasm under ${WASM_GZIP_BUDGET / 1000} KB`, gz < WASM_GZIP_BUDGET, kb(gz));

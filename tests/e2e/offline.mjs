@@ -148,6 +148,13 @@ try {
     await page.click('.trust-all > summary');
     await page.waitForFunction(() => (document.getElementById('trust-more')?.innerText || '').includes('Every case, figure by figure'), null, { timeout: 5000 }).catch(() => {});
     check('offline, the whole validation document opens', (await text('#trust-more')).includes('Every case, figure by figure'));
+    // The probability map's worker is a wasm of its own (map-worker-*), loaded at the first
+    // opening of the map's box: offline it comes from the cache too.
+    await page.click('#prob-quick');
+    const mapped = await page.waitForFunction(() => (window.__mobilityProbability || {}).taken > 0, null, { timeout: 30000 })
+      .then(() => true, () => false);
+    const worker = await page.evaluate(() => document.getElementById('prob-box')?.dataset.worker);
+    check('offline, one click shows the probability map (its worker\'s wasm from the cache)', mapped && worker === 'ready', String(worker));
     check('offline, nothing reached the server', served === 0, `${served} requests`);
     fs.rmSync(site, { recursive: true });
     fs.renameSync(stash, site);
