@@ -7,7 +7,7 @@
 // The clay base case with the usual spreads, mapped to the end once; then per block: "Show the
 // map", 100 ms, a timed step and a step back; "Hide the map", 100 ms, the same. A step is timed
 // as the e2e times it (Chrome's TaskDuration less the DevTools commands, across the step and
-// the next animation frame). The first block asks for the map just completed: its worker
+// the next animation frame), and its main thread's CPU time beside it. The first block asks for the map just completed: its worker
 // computes nothing for it.
 //
 // Writes target/e2e/first-step.json. Measures, never asserts.
@@ -36,8 +36,8 @@ try {
   const step = async (key) => {
     await page.focus('#sl-current_speed_ms');
     const before = await page.evaluate(() => ({ ...(window.__mobilityProbability || {}) }));
-    const { busy } = await timedKey(page, cdp, key);
-    return { busy, taken: before.taken, firstMs: before.firstMs };
+    const { busy, cpu } = await timedKey(page, cdp, key);
+    return { busy, cpu, taken: before.taken, firstMs: before.firstMs };
   };
   const block = async (button) => {
     await page.click(button);
@@ -50,7 +50,7 @@ try {
   for (let b = 0; b < blocks; b += 1) {
     const on = await block('#prob-run');
     const off = await block('#prob-stop');
-    rows.push({ running: on.busy, hidden: off.busy, takenAtStep: on.taken, firstMapMs: on.firstMs });
+    rows.push({ running: on.busy, hidden: off.busy, runningCpu: on.cpu, hiddenCpu: off.cpu, takenAtStep: on.taken, firstMapMs: on.firstMs });
   }
 } finally {
   await browser.close();
@@ -58,9 +58,14 @@ try {
 }
 const ms = (x) => (typeof x === 'number' && Number.isFinite(x) ? `${x.toFixed(1)} ms` : '—');
 for (const r of rows) {
-  console.log(`running ${ms(r.running)}, hidden ${ms(r.hidden)}, difference ${ms(r.running - r.hidden)}; samples taken at the step ${r.takenAtStep}, first coarse map ${ms(r.firstMapMs)} after the click`);
+  console.log(`running ${ms(r.running)}, hidden ${ms(r.hidden)}, difference ${ms(r.running - r.hidden)} (main-thread CPU ${ms(r.runningCpu)} against ${ms(r.hiddenCpu)}); samples taken at the step ${r.takenAtStep}, first coarse map ${ms(r.firstMapMs)} after the click`);
 }
+const median = (d) => d[Math.floor((d.length - 1) / 2)] / 2 + d[Math.ceil((d.length - 1) / 2)] / 2;
 const d = rows.map((r) => r.running - r.hidden).sort((a, b) => a - b);
-if (d.length) console.log(`difference, median ${ms(d[Math.floor((d.length - 1) / 2)] / 2 + d[Math.ceil((d.length - 1) / 2)] / 2)}, range ${ms(d[0])} … ${ms(d[d.length - 1])} over ${d.length} blocks`);
+const c = rows.map((r) => r.runningCpu - r.hiddenCpu).sort((a, b) => a - b);
+if (d.length) {
+  console.log(`difference, median ${ms(median(d))}, range ${ms(d[0])} … ${ms(d[d.length - 1])} over ${d.length} blocks`);
+  console.log(`main-thread CPU difference, median ${ms(median(c))}, range ${ms(c[0])} … ${ms(c[c.length - 1])}`);
+}
 if (errors.length) console.log(`console errors: ${errors.join('; ')}`);
 fs.writeFileSync(path.join(outDir, 'first-step.json'), JSON.stringify({ date: new Date().toISOString(), rows }, null, 1));
