@@ -1,19 +1,23 @@
 // The app's service worker (written into the build as sw.js by scripts/sw-manifest.mjs from
 // assets/sw.template.js; scope: the folder it is served from). On the first visit it caches
-// every file of the build; a new build has a new version (a hash of its files), so a new cache,
+// every file of the build (without downloading again what the page has just downloaded); a new build has a new version (a hash of its files), so a new cache,
 // and the old one is deleted when the new worker takes over. Pages open from the network when
 // the server answers (the newest release) and from the cache when it does not; the other files
 // come from the cache. It sends nothing anywhere: it only fetches the build's own files from
 // the server the page came from.
 const VERSION = '__SW_VERSION__';
 const FILES = __SW_FILES__;
+// The files named by their contents: on the first visit the page has just downloaded them, and
+// a name means one content, so they come from the browser's HTTP cache when it has them
+// ('force-cache'); the others (the page, the manifest, the icons, the documents) from the server.
+const NAMED = __SW_NAMED__;
 const PREFIX = 'trencher-mobility-';
 const CACHE = PREFIX + VERSION;
 
 self.addEventListener('install', (event) => {
   event.waitUntil(
     caches.open(CACHE)
-      .then((cache) => cache.addAll(FILES.map((f) => new Request(f, { cache: 'reload' }))))
+      .then((cache) => cache.addAll(FILES.map((f) => new Request(f, { cache: NAMED.includes(f) ? 'force-cache' : 'reload' }))))
       .then(() => self.skipWaiting()),
   );
 });

@@ -44,11 +44,16 @@ for (const f of files) {
 const template = fs.readFileSync(path.join(here, '..', 'assets', 'sw.template.js'), 'utf8');
 hash.update(template);
 const version = hash.digest('hex').slice(0, 16);
+// The files named by their contents (trunk's hashed names, and scripts/wasm-opt.mjs's for the
+// wasm files): a name means one content, so the service worker may take them from the
+// browser's HTTP cache, where the first visit's page has just put them.
+const contentNamed = (f) => /-[0-9a-f]{8,16}(_bg)?\.(js|wasm|css|png)$/.test(f);
 // './' is the page itself (what the browser asks for); index.html the same file by name.
 const list = ['./', ...files];
 const sw = template
   .replace("'__SW_VERSION__'", JSON.stringify(version))
-  .replace('__SW_FILES__', JSON.stringify(list, null, 2));
+  .replace('__SW_FILES__', JSON.stringify(list, null, 2))
+  .replace('__SW_NAMED__', JSON.stringify(files.filter(contentNamed), null, 2));
 fs.writeFileSync(path.join(dist, 'sw.js'), sw);
 const bytes = files.reduce((n, f) => n + fs.statSync(path.join(dist, f)).size, 0);
 console.log(`sw-manifest: ${dist}/sw.js, version ${version}, ${files.length} files (${(bytes / 1024).toFixed(0)} KiB)`);

@@ -1,7 +1,7 @@
 // Shrinks the release wasm of a trunk build with binaryen's wasm-opt (the npm package, pinned in
 // scripts/binaryen/package.json; Debian's binaryen 108 builds an app that crashes) and writes
 // the new file's sha384 into the integrity attribute of index.html's preload link, so the
-// browser accepts it. Trunk's own wasm-opt step is off (`data-wasm-opt="0"`): it would download
+// browser accepts it, and the file's name from its new contents. Trunk's own wasm-opt step is off (`data-wasm-opt="0"`): it would download
 // a binary.
 //
 // The probability map's worker (src/map_worker.rs, trunk's `map-worker_bg.wasm`) is optimised
@@ -56,6 +56,18 @@ if (!index.includes(old)) {
   process.exit(2);
 }
 index = index.split(old).join(sri(after));
+// Trunk named the wasm by its contents before wasm-opt; it is renamed by its contents after, so
+// that a name always means one content (the service worker takes content-named files from the
+// browser's HTTP cache instead of downloading them again: assets/sw.template.js).
+const named = `${wasm.replace(/-[0-9a-f]+_bg\.wasm$/, '')}-${crypto.createHash('sha256').update(after).digest('hex').slice(0, 16)}_bg.wasm`;
+if (named !== wasm) {
+  if (!index.includes(wasm)) {
+    console.error(`wasm-opt.mjs: index.html does not name ${wasm}`);
+    process.exit(2);
+  }
+  fs.renameSync(path.join(dist, wasm), path.join(dist, named));
+  index = index.split(wasm).join(named);
+}
 
 // The worker's wasm, if the build has it (index.html's `map-worker` link).
 const workerWasm = `${WORKER}_bg.wasm`;

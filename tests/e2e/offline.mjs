@@ -34,7 +34,8 @@ const stash = path.join(tmp, 'stash');
 
 const { server, base } = await serve(site);
 let served = 0;
-server.on('request', () => { served += 1; });
+const servedByPath = {};
+server.on('request', (req) => { served += 1; servedByPath[req.url] = (servedByPath[req.url] || 0) + 1; });
 const browser = await launch(browserPath);
 
 const consoleErrors = [];
@@ -81,6 +82,15 @@ try {
   const cached = await page.evaluate((k) => caches.open(k).then((c) => c.keys()).then((rs) => rs.map((r) => r.url)), keys1[0]);
   check('every file of the build is in the cache', files.every((f) => cached.includes(base + f)) && cached.includes(base), `${cached.length} cached`);
   check('no "updated" note on the first visit', !(await noteShown()).shown);
+  // The page's wasm, JS and CSS are named by their contents: the service worker takes them from
+  // the HTTP cache the page filled, so the first visit downloads each once, not twice.
+  const named = JSON.parse((fs.readFileSync(path.join(site, 'sw.js'), 'utf8').match(/const NAMED = (\[[^\]]*\]);/) || [])[1] || '[]');
+  const pageWasm = files.find((f) => f.endsWith('_bg.wasm') && !f.startsWith('map-worker'));
+  // (Not the tab's icon, which Chrome itself fetches again at a same-document navigation.)
+  const twice = named.filter((f) => !f.endsWith('.png') && (servedByPath[`/${f}`] || 0) > 1);
+  check('the first visit downloads each content-named file once (the page\'s wasm among them)',
+    named.includes(pageWasm) && named.length >= 5 && twice.length === 0 && servedByPath[`/${pageWasm}`] === 1,
+    `${named.length} named; more than once: ${twice.map((f) => `${f} ×${servedByPath[`/${f}`]}`).join(', ')}`);
 
   // --- Installable: the manifest ---
   {
