@@ -47,9 +47,10 @@ struct Prob {
     requested: Option<(Scenario, ProbabilityOptions)>,
     /// The latest map of the current request.
     map: Option<ProbabilityMap>,
-    /// When the current request was sent [ms], and its first map's arrival.
+    /// When the current request was sent [ms], its first map's arrival, and that map's samples.
     sent_at: f64,
     first_ms: Option<f64>,
+    first_taken: usize,
     worker_ms: f64,
     /// The page's own time on the maps received [ms], summed.
     page_ms: f64,
@@ -368,6 +369,7 @@ fn receive(state: AppState, data: &JsValue) {
         let is_first = p.first_ms.is_none();
         if is_first {
             p.first_ms = Some(t0 - p.sent_at);
+            p.first_taken = taken;
         }
         p.worker_ms = num("workerMs");
         // The map is rebuilt and drawn for the first chunk, the last, and at most every
@@ -448,13 +450,14 @@ fn show_progress(taken: usize, asked: usize, done: bool) {
 }
 
 /// The timings on `window.__mobilityProbability` for the e2e: per map received, the samples
-/// taken, the first map's time after the request, the worker's time so far and the page's.
+/// taken, the first map's time after the request and its samples, the worker's time so far and
+/// the page's.
 fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: bool) {
     let Some(w) = web_sys::window() else { return };
     let o = js_sys::Object::new();
-    let (page_ms, build_ms, draw_ms, maps) = PROB.with(|p| {
+    let (page_ms, build_ms, draw_ms, maps, first_taken) = PROB.with(|p| {
         let p = p.borrow();
-        (p.page_ms, p.build_ms, p.draw_ms, p.maps)
+        (p.page_ms, p.build_ms, p.draw_ms, p.maps, p.first_taken)
     });
     for (k, v) in [
         ("buildMs", build_ms),
@@ -463,6 +466,7 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
         ("taken", taken as f64),
         ("asked", asked as f64),
         ("firstMs", first.unwrap_or(f64::NAN)),
+        ("firstTaken", first_taken as f64),
         ("workerMs", worker_ms),
         ("pageMs", page_ms),
     ] {

@@ -37,7 +37,7 @@ const args = process.argv.slice(2);
 // wasm, the route's P(fail) in the Route view) took it to 489,191 B (477.7 KiB, 2026-12-18;
 // docs/performance.md, "With the probability of mobility"). The map's worker then became a wasm
 // of its own (src/map_worker.rs, 2026-12-21), which took the worker's code out of the page's:
-// 475,903 B (464.7 KiB); the budget is that plus 5 %. The worker's wasm (183,568 B) is
+// 475,954 B (464.8 KiB); the budget is that plus 5 %. The worker's wasm (183,568 B) is
 // reported beside it.
 const WASM_GZIP_BUDGET = 500 * 1000;
 const writeDocs = args.includes('--docs');

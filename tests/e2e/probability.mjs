@@ -63,7 +63,8 @@ try {
   check('a first coarse map comes before the last sample', first.taken < 500 && first.taken > 0, JSON.stringify(first));
   check('the progress indicator counts the samples', prog.max === 500 && prog.value > 0 && /of 500 samples/.test(prog.text), JSON.stringify(prog));
   timing.readyFirstMs = first.firstMs;
-  timing.firstTaken = first.taken;
+  // The first map's own samples (the page's record), not the map this poll happened to see.
+  timing.firstTaken = first.firstTaken;
   const legend = await page.evaluate(() => ({ text: document.getElementById('prob-legend').innerText,
     visible: getComputedStyle(document.getElementById('prob-legend')).display !== 'none',
     contours: [...document.querySelectorAll('#prob-legend .prob-contour')].map((e) => e.dataset.level) }));

@@ -1,0 +1,57 @@
+// The probability map's worker time for 500 samples, builds side by side (issue 18): for each
+// build in turn, a page maps the base case with the usual spreads, then six more maps, a slider
+// step between them (so each is a new map of the same cost); the page's record of the worker's
+// time (`workerMs` in window.__mobilityProbability) is kept for those six. Three rounds, so
+// every build is read at three moments of a drifting machine.
+//
+// Writes target/e2e/worker-time.json. Measures, never asserts.
+//
+// Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N]   (3 rounds unless N)
+
+import { serve, launch, openApp, e2eSetup } from './harness.mjs';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const { args, outDir, browserPath } = e2eSetup(import.meta.url);
+const dists = args.filter((a) => !a.startsWith('--')).map((d) => path.resolve(d));
+if (!dists.length) {
+  console.error('usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N]');
+  process.exit(2);
+}
+const roundsArg = args.find((a) => a.startsWith('--rounds='));
+const rounds = roundsArg ? Math.max(1, Number(roundsArg.slice('--rounds='.length)) || 3) : 3;
+const MAPS = 6;
+const times = Object.fromEntries(dists.map((d) => [d, []]));
+for (let r = 0; r < rounds; r += 1) {
+  for (const dist of dists) {
+    const { server, base } = await serve(dist);
+    const browser = await launch(browserPath);
+    try {
+      const page = await openApp(browser, base, []);
+      await page.evaluate(() => document.getElementById('prob-summary').click());
+      await page.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
+      await page.click('#prob-usual');
+      for (let k = 0; k <= MAPS; k += 1) {
+        await page.waitForFunction(() => (window.__mobilityProbability || {}).done === true, null, { timeout: 60000 });
+        const p = await page.evaluate(() => window.__mobilityProbability);
+        // The first map is left out: its first samples run while the worker's code is cold.
+        if (k > 0) times[dist].push({ round: r, ms: p.workerMs });
+        if (k === MAPS) break;
+        await page.focus('#sl-current_speed_ms');
+        await page.keyboard.press(k % 2 ? 'ArrowLeft' : 'ArrowRight');
+        await page.waitForFunction(() => (window.__mobilityProbability || {}).done === false, null, { timeout: 5000 }).catch(() => {});
+      }
+    } finally {
+      await browser.close();
+      server.close();
+    }
+  }
+}
+const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return (s[Math.floor((s.length - 1) / 2)] + s[Math.ceil((s.length - 1) / 2)]) / 2; };
+const ref = median(times[dists[0]].map((t) => t.ms));
+for (const d of dists) {
+  const ms = times[d].map((t) => t.ms);
+  const perRound = [...Array(rounds).keys()].map((r) => median(times[d].filter((t) => t.round === r).map((t) => t.ms)));
+  console.log(`${d}: 500 samples ${Math.min(...ms)}–${Math.max(...ms)} ms, median ${median(ms)} (÷ the first build's ${(median(ms) / ref).toFixed(2)}); per round ${perRound.join(', ')}; over 1 s ${ms.filter((x) => x > 1000).length} of ${ms.length}`);
+}
+fs.writeFileSync(path.join(outDir, 'worker-time.json'), JSON.stringify({ date: new Date().toISOString(), times }, null, 1));
