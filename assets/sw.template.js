@@ -1,7 +1,8 @@
 // The app's service worker (written into the build as sw.js by scripts/sw-manifest.mjs from
 // assets/sw.template.js; scope: the folder it is served from). On the first visit it caches
-// every file of the build (without downloading again what the page has just downloaded); a new build has a new version (a hash of its files), so a new cache,
-// and the old one is deleted when the new worker takes over. Pages open from the network when
+// every file of the build (without downloading again what the page has just downloaded); a new
+// build has a new version (a hash of its files), so a new cache, and the old one is deleted
+// when the new worker takes over. Pages open from the network when
 // the server answers (the newest release) and from the cache when it does not; the other files
 // come from the cache. It sends nothing anywhere: it only fetches the build's own files from
 // the server the page came from.

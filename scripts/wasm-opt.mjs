@@ -1,8 +1,8 @@
 // Shrinks the release wasm of a trunk build with binaryen's wasm-opt (the npm package, pinned in
 // scripts/binaryen/package.json; Debian's binaryen 108 builds an app that crashes) and writes
 // the new file's sha384 into the integrity attribute of index.html's preload link, so the
-// browser accepts it, and the file's name from its new contents. Trunk's own wasm-opt step is off (`data-wasm-opt="0"`): it would download
-// a binary.
+// browser accepts it, and the file's name from its new contents. Trunk's own wasm-opt step is
+// off (`data-wasm-opt="0"`): it would download a binary.
 //
 // The probability map's worker (src/map_worker.rs, trunk's `map-worker_bg.wasm`) is optimised
 // for speed instead (-O3), and its two files are renamed by their contents (trunk leaves a
