@@ -13,7 +13,7 @@
 //
 // Usage: node tests/e2e/e2e.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
+import { tally, serve, launch, timedAct, timedKey } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
@@ -337,18 +337,12 @@ try {
     const out = [];
     await page.focus(`#sl-${key}`);
     for (const arrow of steps) {
-      const n = await frames(page);
-      const m0 = await taskMetrics(cdp);
-      await page.keyboard.press(arrow);
-      await page.evaluate(drawnThenFrame, n);
-      const m1 = await taskMetrics(cdp);
-      const t = await page.evaluate((k) => window.__mobilityTimings[k], n);
       // "busy" leaves out the DevTools commands: they are this test reading the page, not the
       // update (a user's browser runs none). The key press itself is an input event, not a
       // command, and stays in. `taskDuration` keeps the raw difference.
-      const taskDuration = m1.task - m0.task;
-      const devtools = m1.devtools - m0.devtools;
-      if (t && t.total !== null) out.push({ ...t, busy: taskDuration - devtools, taskDuration, devtools });
+      const { busy, taskDuration, devtools, n } = await timedKey(page, cdp, arrow);
+      const t = await page.evaluate((k) => window.__mobilityTimings[k], n);
+      if (t && t.total !== null) out.push({ ...t, busy, taskDuration, devtools });
     }
     return out;
   }
@@ -370,12 +364,8 @@ try {
   const floorTimings = [];
   const framesBeforeFloor = await frames(page);
   for (let i = 0; i < 40; i += 1) {
-    const n = await frames(page);
-    const m0 = await taskMetrics(cdp);
-    await page.keyboard.press('Shift');
-    await page.evaluate(drawnThenFrame, n - 1);
-    const m1 = await taskMetrics(cdp);
-    floorTimings.push({ busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) });
+    const { busy } = await timedAct(page, cdp, () => page.keyboard.press('Shift'), false);
+    floorTimings.push({ busy });
   }
   check('a key press that changes nothing computes nothing', (await frames(page)) === framesBeforeFloor, `${framesBeforeFloor} → ${await frames(page)}`);
   await page.context().close();

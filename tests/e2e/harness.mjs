@@ -78,17 +78,26 @@ export const drawnThenFrame = (k) => new Promise((resolve, reject) => {
   poll();
 });
 
-/// One key press on the focused control, timed as the e2e times a slider step: Chrome's
-/// TaskDuration less the DevTools commands (`busy`) and the main thread's CPU time (`cpu`),
-/// across the press, the drawing it causes and the next animation frame; `n` is the index of
-/// the app's timing record for it in `window.__mobilityTimings`.
-export async function timedKey(page, cdp, key) {
+/// An action on the page (`act`, awaited), timed as the e2e times a slider step: Chrome's
+/// TaskDuration less the DevTools commands (`busy`; `taskDuration` and `devtools` as counted)
+/// and the main thread's CPU time (`cpu`), across the action, the drawing it causes and the
+/// next animation frame. `n` is the index of the app's timing record for it in
+/// `window.__mobilityTimings`; with `wait` false (an action that draws nothing) only the next
+/// animation frame is waited for.
+export async function timedAct(page, cdp, act, wait = true) {
   const n = await page.evaluate(() => (window.__mobilityTimings || []).length);
   const m0 = await taskMetrics(cdp);
-  await page.keyboard.press(key);
-  await page.evaluate(drawnThenFrame, n);
+  await act();
+  await page.evaluate(drawnThenFrame, wait ? n : n - 1);
   const m1 = await taskMetrics(cdp);
-  return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), cpu: m1.thread - m0.thread, n };
+  const taskDuration = m1.task - m0.task;
+  const devtools = m1.devtools - m0.devtools;
+  return { busy: taskDuration - devtools, taskDuration, devtools, cpu: m1.thread - m0.thread, n };
+}
+
+/// One key press on the focused control, timed by [`timedAct`].
+export function timedKey(page, cdp, key) {
+  return timedAct(page, cdp, () => page.keyboard.press(key));
 }
 
 // The e2e's 10,000-station route (route.mjs, route-compare.mjs; the same one as

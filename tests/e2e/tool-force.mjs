@@ -11,7 +11,7 @@
 //
 // Usage: node tests/e2e/tool-force.mjs [dist-dir] [--docs]   (CHROMIUM=/usr/bin/chromium by default)
 
-import { tally, serve, launch, taskMetrics, drawnThenFrame, e2eSetup, openApp, finish, stats } from './harness.mjs';
+import { tally, serve, launch, timedAct, e2eSetup, openApp, finish, stats } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import crypto from 'node:crypto';
@@ -181,13 +181,9 @@ try {
   const cdp = await page.context().newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'timeTicks' });
   async function timed(act) {
-    const n = await frames(page);
-    const m0 = await taskMetrics(cdp);
-    await act();
-    await page.evaluate(drawnThenFrame, n);
-    const m1 = await taskMetrics(cdp);
+    const { busy, n } = await timedAct(page, cdp, act);
     const x = await page.evaluate((k) => window.__mobilityTimings[k], n);
-    return x && x.total !== null ? { ...x, busy: (m1.task - m0.task) - (m1.devtools - m0.devtools) } : null;
+    return x && x.total !== null ? { ...x, busy } : null;
   }
   // In turn: a switch to eq. 4.1, a slider step with it, a switch back, a slider step with the
   // constant force. Half the switches come 300 ms after the step before (an engineer looking
