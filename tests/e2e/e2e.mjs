@@ -484,7 +484,7 @@ try {
   const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
   const stat = (ts, k) => ({ median: q(ts.map((t) => t[k]), 0.5), p95: q(ts.map((t) => t[k]), 0.95) });
   // The page's wasm; the probability map's worker has its own (map-worker-*_bg.wasm, built for
-  // speed and loaded only when the map's box opens), reported beside it.
+  // speed, started when the map's box opens; the service worker keeps it), reported beside it.
   const wasms = fs.readdirSync(dist).filter((f) => f.endsWith('.wasm'));
   const wasm = wasms.find((f) => !f.startsWith('map-worker'));
   const workerWasm = wasms.find((f) => f.startsWith('map-worker'));
@@ -539,7 +539,7 @@ ${cases.map(rowsFor).join('\n')}
 |---|---:|---|
 | Raw | ${kb(raw)} (${raw} bytes) | |
 | gzip -9 | ${kb(gz)} (${gz} bytes) | < ${WASM_GZIP_BUDGET / 1000} KB: ${gz < WASM_GZIP_BUDGET ? 'met' : '**not met**'} |
-| The map's worker (its own wasm, loaded when the map's box opens), gzip -9 | ${kb(workerGz)} (${workerGz} bytes; raw ${kb(workerRaw)}) | |
+| The map's worker (its own wasm, started when the map's box opens), gzip -9 | ${kb(workerGz)} (${workerGz} bytes; raw ${kb(workerRaw)}) | |
 
 The floor under these figures: a key press on the slider that changes nothing (Shift), timed
 the same way, keeps the main thread busy ${ms(stat(floorTimings, 'busy').median)} (median), ${ms(stat(floorTimings, 'busy').p95)} (95th percentile):
