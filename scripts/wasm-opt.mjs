@@ -34,6 +34,12 @@ if (!wasm) {
 const features = ['--enable-bulk-memory', '--enable-nontrapping-float-to-int', '--enable-sign-ext',
   '--enable-reference-types', '--enable-multivalue', '--enable-mutable-globals'];
 const gz = (b) => zlib.gzipSync(b, { level: 9 }).length;
+// A name's part from contents: the first 16 hex digits of their sha256.
+const contentHash = (...bufs) => {
+  const h = crypto.createHash('sha256');
+  for (const b of bufs) h.update(b);
+  return h.digest('hex').slice(0, 16);
+};
 const kib = (n) => `${(n / 1024).toFixed(0)} KiB`;
 const optimise = (file, args) => {
   const before = fs.readFileSync(file);
@@ -59,7 +65,7 @@ index = index.split(old).join(sri(after));
 // Trunk named the wasm by its contents before wasm-opt; it is renamed by its contents after, so
 // that a name always means one content (the service worker takes content-named files from the
 // browser's HTTP cache instead of downloading them again: assets/sw.template.js).
-const named = `${wasm.replace(/-[0-9a-f]+_bg\.wasm$/, '')}-${crypto.createHash('sha256').update(after).digest('hex').slice(0, 16)}_bg.wasm`;
+const named = `${wasm.replace(/-[0-9a-f]+_bg\.wasm$/, '')}-${contentHash(after)}_bg.wasm`;
 if (named !== wasm) {
   if (!index.includes(wasm)) {
     console.error(`wasm-opt.mjs: index.html does not name ${wasm}`);
@@ -79,9 +85,7 @@ if (wasms.includes(workerWasm)) {
     process.exit(2);
   }
   optimise(path.join(dist, workerWasm), ['-O3']);
-  const hash = crypto.createHash('sha256');
-  for (const f of [workerJs, workerWasm]) hash.update(fs.readFileSync(path.join(dist, f)));
-  const h = hash.digest('hex').slice(0, 16);
+  const h = contentHash(...[workerJs, workerWasm].map((f) => fs.readFileSync(path.join(dist, f))));
   const names = [`${WORKER}-${h}.js`, `${WORKER}-${h}_bg.wasm`];
   fs.renameSync(path.join(dist, workerJs), path.join(dist, names[0]));
   fs.renameSync(path.join(dist, workerWasm), path.join(dist, names[1]));

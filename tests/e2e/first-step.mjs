@@ -7,14 +7,14 @@
 // The clay base case with the usual spreads, mapped to the end once; then per block: "Show the
 // map", 100 ms, a timed step and a step back; "Hide the map", 100 ms, the same. A step is timed
 // as the e2e times it (Chrome's TaskDuration less the DevTools commands, across the step and
-// the next animation frame), and its main thread's CPU time beside it. The first block asks for the map just completed: its worker
-// computes nothing for it.
+// the next animation frame), and its main thread's CPU time beside it. The first block asks for
+// the map just completed: its worker computes nothing for it.
 //
 // Writes target/e2e/first-step.json. Measures, never asserts.
 //
 // Usage: node tests/e2e/first-step.mjs [dist-dir] [--blocks=N]   (16 blocks unless N)
 
-import { serve, launch, openApp, timedKey, e2eSetup } from './harness.mjs';
+import { serve, launch, openApp, timedKey, e2eSetup, median } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -60,7 +60,6 @@ const ms = (x) => (typeof x === 'number' && Number.isFinite(x) ? `${x.toFixed(1)
 for (const r of rows) {
   console.log(`running ${ms(r.running)}, hidden ${ms(r.hidden)}, difference ${ms(r.running - r.hidden)} (main-thread CPU ${ms(r.runningCpu)} against ${ms(r.hiddenCpu)}); samples taken at the step ${r.takenAtStep}, first coarse map ${ms(r.firstMapMs)} after the click`);
 }
-const median = (d) => d[Math.floor((d.length - 1) / 2)] / 2 + d[Math.ceil((d.length - 1) / 2)] / 2;
 const d = rows.map((r) => r.running - r.hidden).sort((a, b) => a - b);
 const c = rows.map((r) => r.runningCpu - r.hiddenCpu).sort((a, b) => a - b);
 if (d.length) {

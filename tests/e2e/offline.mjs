@@ -58,6 +58,8 @@ const controlled = () => page.evaluate(() => navigator.serviceWorker.ready
     setTimeout(() => resolve(!!navigator.serviceWorker.controller), 20000);
   })));
 const caches = () => page.evaluate(() => caches.keys());
+// A list that sw.js holds (`FILES`, `NAMED`), as written by scripts/sw-manifest.mjs.
+const swList = (name) => JSON.parse((fs.readFileSync(path.join(site, 'sw.js'), 'utf8').match(new RegExp(`const ${name} = (\\[[^\\]]*\\]);`)) || [])[1] || '[]');
 const swVersion = (dir) => (fs.readFileSync(path.join(dir, 'sw.js'), 'utf8').match(/const VERSION = "([0-9a-f]+)"/) || [])[1];
 const noteShown = () => page.evaluate(() => {
   const n = document.getElementById('sw-note');
@@ -68,7 +70,7 @@ try {
   // --- The build ---
   const v1 = swVersion(site);
   check('the build has a versioned sw.js', /^[0-9a-f]{16}$/.test(v1 || ''), String(v1));
-  const list = JSON.parse((fs.readFileSync(path.join(site, 'sw.js'), 'utf8').match(/const FILES = (\[[^\]]*\]);/) || [])[1] || '[]');
+  const list = swList('FILES');
   const files = fs.readdirSync(site).filter((f) => f !== 'sw.js');
   check('sw.js lists every file of the build', files.every((f) => list.includes(f)) && list.includes('./'),
     files.filter((f) => !list.includes(f)).join(', '));
@@ -84,7 +86,7 @@ try {
   check('no "updated" note on the first visit', !(await noteShown()).shown);
   // The page's wasm, JS and CSS are named by their contents: the service worker takes them from
   // the HTTP cache the page filled, so the first visit downloads each once, not twice.
-  const named = JSON.parse((fs.readFileSync(path.join(site, 'sw.js'), 'utf8').match(/const NAMED = (\[[^\]]*\]);/) || [])[1] || '[]');
+  const named = swList('NAMED');
   const pageWasm = files.find((f) => f.endsWith('_bg.wasm') && !f.startsWith('map-worker'));
   // (Not the tab's icon, which Chrome itself fetches again at a same-document navigation.)
   const twice = named.filter((f) => !f.endsWith('.png') && (servedByPath[`/${f}`] || 0) > 1);

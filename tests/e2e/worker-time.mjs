@@ -8,7 +8,7 @@
 //
 // Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N]   (3 rounds unless N)
 
-import { serve, launch, openApp, e2eSetup } from './harness.mjs';
+import { serve, launch, openApp, e2eSetup, median } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 
@@ -47,7 +47,6 @@ for (let r = 0; r < rounds; r += 1) {
     }
   }
 }
-const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return (s[Math.floor((s.length - 1) / 2)] + s[Math.ceil((s.length - 1) / 2)]) / 2; };
 const ref = median(times[dists[0]].map((t) => t.ms));
 for (const d of dists) {
   const ms = times[d].map((t) => t.ms);
