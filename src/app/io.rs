@@ -53,6 +53,12 @@ pub struct Timing {
     /// The envelope was the one kept for the other tool-force model (`other_model`), not
     /// computed.
     pub kept: bool,
+    /// When the frame's work began, on the page's clock (`performance.now()`) [ms]. The
+    /// other model's envelope is kept no sooner than `other_model::REST_MS` after it, which the
+    /// tool-force e2e uses to tell a switch at once from one after a rest.
+    pub started_at_ms: f64,
+    /// The input event's time stamp, on the same clock [ms].
+    pub input_at_ms: Option<f64>,
 }
 
 /// Append one frame's timing to `window.__mobilityTimings` (read by the end-to-end test and
@@ -82,6 +88,12 @@ pub fn record_timing(t: Timing) {
         &o,
         &"total".into(),
         &t.input_to_drawn_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
+    );
+    let _ = Reflect::set(&o, &"startedAt".into(), &t.started_at_ms.into());
+    let _ = Reflect::set(
+        &o,
+        &"inputAt".into(),
+        &t.input_at_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
     );
     list.push(&o);
 }

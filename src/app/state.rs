@@ -217,6 +217,8 @@ impl AppState {
                 views_ms: 0.0,
                 input_to_drawn_ms: input.map(|i| t - i),
                 kept: false,
+                started_at_ms: t,
+                input_at_ms: input,
             });
             return;
         }
@@ -274,6 +276,8 @@ impl AppState {
                 views_ms: t3 - t2,
                 input_to_drawn_ms: input.map(|t| t3 - t),
                 kept,
+                started_at_ms: t0,
+                input_at_ms: input,
             });
         }
     }

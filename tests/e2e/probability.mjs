@@ -194,9 +194,10 @@ try {
 
   // --- Hide the map ---
   await page.click('#prob-stop');
-  await page.waitForTimeout(100);
-  check('hiding the map clears its canvas', await page.evaluate(() => document.getElementById('prob-box').dataset.on === 'false'
-    && !document.getElementById('prob-map').hasAttribute('data-plot')));
+  const cleared = () => document.getElementById('prob-box').dataset.on === 'false'
+    && !document.getElementById('prob-map').hasAttribute('data-plot');
+  await page.waitForFunction(cleared, null, { timeout: 5000 }).catch(() => {});
+  check('hiding the map clears its canvas', await page.evaluate(cleared));
   await page.locator('#envelope').scrollIntoViewIfNeeded();
   const box = await page.locator('#envelope').boundingBox();
   await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);

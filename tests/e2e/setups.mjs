@@ -132,7 +132,7 @@ try {
     const [left, top, right, bottom, k0, k1] = (await page.evaluate(() => document.getElementById('route-chart').dataset.plot)).split(',').map(Number);
     const x = left + ((kp - k0) / (k1 - k0)) * (right - left);
     await page.mouse.move(box.x + x, box.y + (top + bottom) / 2);
-    await page.waitForTimeout(100);
+    await page.waitForFunction(() => (document.getElementById('route-hover')?.innerText ?? '').includes('as on screen'), null, { timeout: 5000 }).catch(() => {});
     const h = await text('#route-hover');
     const label = { mobile: 'mobile', sinking: 'sinking', digging_in: 'digging in', slipping_on_surface: 'slipping on the surface', tipping: 'tipping' };
     check('the hover reads every set-up at the station', h.includes(`as on screen ${label[asIs[at][8]]}`) && h.includes(`flat tracks ${label[flat[at][8]]}`), h);

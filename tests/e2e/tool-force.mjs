@@ -29,6 +29,21 @@ const consoleErrors = [];
 
 const open = (url) => openApp(browser, url, consoleErrors);
 const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).length);
+// How long the inputs rest before the other model's envelope is kept (src/app/other_model.rs).
+// A switch whose change event comes sooner after the start of the step's frame (the records'
+// inputAt and startedAt, on the page's clock) cannot find it kept; one that comes later finds
+// it kept unless the page was too busy to run the timer. The checks go by that gap, so a slow
+// machine does not turn a switch meant to come at once into one after a rest.
+const REST_MS = Number(/pub const REST_MS: u64 = (\d+);/.exec(fs.readFileSync(path.join(root, 'src/app/other_model.rs'), 'utf8'))[1]);
+const gapAfter = (step, sw) => sw.inputAt - step.startedAt;
+// Switch the tool-force model with one change event from the page itself, once record `n`
+// (the step before) is drawn: no round trip to the test between the two.
+const switchWhenDrawn = (page, model, n) => page.evaluate(async ([m, k]) => {
+  while ((window.__mobilityTimings || []).length <= k) await new Promise((r) => requestAnimationFrame(r));
+  const e = document.getElementById('tool-force-model');
+  e.value = m;
+  e.dispatchEvent(new Event('change', { bubbles: true }));
+}, [model, n]);
 async function settle(page, before) {
   await page.waitForFunction((n) => (window.__mobilityTimings || []).length > n, before, { timeout: 10000 }).catch(() => {});
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
@@ -173,8 +188,31 @@ try {
       await settle(page, n);
     }
     check('the same inputs computed draw the kept chart', !(await last()).kept && (await hash(page, 'envelope')) === hKept && (await text(page, '#figures')) === fKept);
-    await pick(page, 'constant');
-    check('a switch right after a slider step computes', !(await last()).kept && (await hash(page, 'envelope')) === h0);
+    // A step to inputs never kept, and a switch to the constant force as soon as it is drawn:
+    // computed, and the chart the constant force draws for those inputs.
+    let n = await frames(page);
+    await page.keyboard.press('ArrowRight');
+    await settle(page, n);
+    n = await frames(page);
+    await page.keyboard.press('ArrowRight');
+    await switchWhenDrawn(page, 'constant', n);
+    await settle(page, n + 1);
+    const [step, sw] = await page.evaluate((k) => window.__mobilityTimings.slice(k, k + 2), n);
+    const hSwitch = await hash(page, 'envelope');
+    check('a switch right after a slider step comes within the rest', sw && gapAfter(step, sw) < REST_MS, sw ? `${gapAfter(step, sw).toFixed(1)} ms after the step, ${REST_MS} ms rest` : 'no record');
+    check('and computes', sw && !sw.kept);
+    for (const key of ['ArrowRight', 'ArrowLeft']) {
+      const m = await frames(page);
+      await page.keyboard.press(key);
+      await settle(page, m);
+    }
+    check('and draws the constant force\'s chart of those inputs', (await hash(page, 'envelope')) === hSwitch);
+    for (const key of ['ArrowLeft', 'ArrowLeft']) {
+      const m = await frames(page);
+      await page.keyboard.press(key);
+      await settle(page, m);
+    }
+    check('two steps back draw the first chart again', (await hash(page, 'envelope')) === h0);
   }
 
   // --- Speed: a model switch beside a slider step, in turn in one run ---
@@ -189,21 +227,39 @@ try {
   // constant force. Half the switches come 300 ms after the step before (an engineer looking
   // at the chart, which then holds the other model's envelope, other_model.rs), half at once
   // (the envelope computed).
+  // A switch meant to come at once that came REST_MS or more after the start of its step's
+  // frame (a slow moment of the machine) may or may not find the envelope kept (the timer
+  // starts once the step is computed): it is counted and left out of both.
   const switches = [];
   const rested = [];
   const stepsEq = [];
   const steps = [];
   const models = ['eq_4_1', 'constant'];
+  let late = 0;
+  let stepBefore = null;
+  await page.focus('#sl-current_speed_ms');
   for (let i = 0; i < 40; i += 1) {
     const atRest = i % 4 >= 2;
     if (atRest) await page.waitForTimeout(300);
-    const s = await timed(() => page.selectOption('#tool-force-model', models[i % 2]));
-    if (s) (atRest ? rested : switches).push(s);
-    await page.focus('#sl-current_speed_ms');
+    const s = await timed(() => page.evaluate((m) => {
+      const e = document.getElementById('tool-force-model');
+      e.value = m;
+      e.dispatchEvent(new Event('change', { bubbles: true }));
+    }, models[i % 2]));
+    if (s && stepBefore) {
+      const gap = gapAfter(stepBefore, s);
+      if (atRest && gap < REST_MS) check(`switch ${i} waited its rest`, false, `${gap.toFixed(1)} ms`);
+      else if (atRest) rested.push(s);
+      else if (gap >= REST_MS) late += 1;
+      else switches.push(s);
+    }
     const k = await timed(() => page.keyboard.press(i % 4 < 2 ? 'ArrowRight' : 'ArrowLeft'));
     if (k) (i % 2 ? steps : stepsEq).push(k);
+    stepBefore = k;
   }
-  check('every switch and step was timed', switches.length + rested.length >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${rested.length}, ${steps.length}, ${stepsEq.length}`);
+  console.log(`switches at once that came ${REST_MS} ms or more after their step (left out): ${late} of 20`);
+  check('every switch and step was timed', switches.length + rested.length + late >= 36 && steps.length + stepsEq.length >= 36, `${switches.length}, ${rested.length}, ${steps.length}, ${stepsEq.length}`);
+  check('enough switches came at once to time them', switches.length >= 5, `${switches.length} within ${REST_MS} ms of their step`);
   check('every switch at rest took the kept envelope', rested.every((x) => x.kept), `${rested.filter((x) => x.kept).length} of ${rested.length}`);
   check('every switch at once computed', switches.every((x) => !x.kept), `${switches.filter((x) => x.kept).length} of ${switches.length} kept`);
   const stat = stats;
@@ -223,7 +279,9 @@ Measured by \`node tests/e2e/tool-force.mjs dist --docs\` (run by \`bash scripts
 on the release build in headless Chromium ${browser.version()} (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}:
 a switch of the tool-force model between constant and eq. 4.1 on the cohesive base case and a
 step of the current-speed slider after each (20 with each model), in turn in one run; half the
-switches 300 ms after the step before, half at once. Once the inputs have rested 150 ms after a
+switches 300 ms after the step before, half at once (sent from the page as soon as the step is
+drawn; ${late} of them came ${REST_MS} ms or more after the start of the step's frame and are left out,
+the rest are the ${switches.length} below). Once the inputs have rested ${REST_MS} ms after a
 first switch the app computes the envelope of the model switched from and keeps it
 (\`src/app/other_model.rs\`); a switch back takes it. Input to drawn is the app's
 own record (from the change or key event to the end of drawing), busy is Chrome's main-thread
