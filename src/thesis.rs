@@ -2,8 +2,11 @@
 //! every case of the slider families (roll, currents, drag, sensitivity, grousers) with the
 //! inputs that make it (`--set` keys on a preset) and the figures the thesis reports.
 //!
-//! The data is `assets/thesis-cases.json`, a copy of the project's `shared/thesis/cases.json`,
-//! built in at compile time so the command line and the browser read the same cases.
+//! The data is `assets/thesis-cases.json`, a copy of the project's `shared/thesis/cases.json`:
+//! built in natively (the command line, the tests); in the browser app trunk writes the same file
+//! into index.html (`<template id="thesis-cases">`) and the page hands it over ([`provide`])
+//! before it mounts, so the wasm does not carry 13 kB of JSON (issue 19's size). The command
+//! line and the browser read the same cases.
 //! [`compare`] puts a case's figures beside the model's, [`response`] a case's change from its
 //! base case beside the thesis's change.
 
@@ -14,7 +17,27 @@ use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
+/// The catalog's JSON, built in (not in the browser's wasm, but for its tests: see [`provide`]).
+#[cfg(any(not(target_arch = "wasm32"), test))]
 const CASES_JSON: &str = include_str!("../assets/thesis-cases.json");
+
+/// The catalog's JSON as handed over by [`provide`].
+static PROVIDED: OnceLock<String> = OnceLock::new();
+
+/// Hand over the catalog's JSON (the browser app, from its page, before anything reads the
+/// catalog; natively the built-in copy is used and this one only where none is built in).
+/// The first call counts.
+pub fn provide(json: String) {
+    let _ = PROVIDED.set(json);
+}
+
+/// The catalog's JSON: built in, else as provided.
+fn cases_json() -> Option<&'static str> {
+    #[cfg(not(target_arch = "wasm32"))]
+    return Some(CASES_JSON);
+    #[cfg(target_arch = "wasm32")]
+    PROVIDED.get().map(String::as_str)
+}
 
 /// The aim of the comparison: pitch ±2°, area ratios ±3 points, needed strength ±3 kPa / %.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
@@ -121,12 +144,16 @@ impl ThesisCase {
     }
 }
 
-/// The catalog, parsed once. The JSON is built in and checked by a test, so the error path is
-/// for a broken build only; it is returned, never panicked on.
+/// The catalog, parsed once. The JSON is built in (or written into the page by the build) and
+/// checked by a test, so the error path is for a broken build only; it is returned, never
+/// panicked on.
 pub fn catalog() -> Result<&'static Catalog, String> {
     static CATALOG: OnceLock<Result<Catalog, String>> = OnceLock::new();
     CATALOG
-        .get_or_init(|| serde_json::from_str(CASES_JSON).map_err(|e| format!("assets/thesis-cases.json: {e}")))
+        .get_or_init(|| match cases_json() {
+            Some(json) => serde_json::from_str(json).map_err(|e| format!("assets/thesis-cases.json: {e}")),
+            None => Err("the thesis cases were not handed to the app (index.html's thesis-cases template)".into()),
+        })
         .as_ref()
         .map_err(Clone::clone)
 }
@@ -376,6 +403,16 @@ mod tests {
         assert_eq!(matching(&s).unwrap().id(), "cohesive-roll-5");
         s.set("roll_deg", "6").unwrap();
         assert!(matching(&s).is_none());
+    }
+
+    #[test]
+    fn the_json_can_stand_as_html_text() {
+        // index.html holds it in a <template> as text, which the browser parses as HTML: a '<'
+        // would open a tag and a '&' a character reference.
+        assert!(
+            !CASES_JSON.contains(['<', '&']),
+            "assets/thesis-cases.json holds '<' or '&'"
+        );
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! Every call tolerates a missing window or a refusing browser: it does nothing rather than
 //! panic.
 
-use js_sys::{Array, Object, Reflect};
+use js_sys::{Array, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
 fn window() -> Option<web_sys::Window> {
@@ -61,41 +61,44 @@ pub struct Timing {
     pub input_at_ms: Option<f64>,
 }
 
+// One call with numbers, not an object built field by field from wasm: that took a dozen calls
+// across the boundary and as many key strings decoded (`Reflect::set` alone was 0.31 ms a
+// slider step in V8's sampling profile at 50 µs, which overstates short calls; 2026-12-21).
+// `null` where there is no value, as the e2e expects.
+#[wasm_bindgen::prelude::wasm_bindgen(
+    inline_js = "export function push_timing(compute, draw, staticDrawn, views, kept, total, startedAt, inputAt) {
+  const list = window.__mobilityTimings || (window.__mobilityTimings = []);
+  if (list.length > 5000) list.shift();
+  list.push({ compute, draw, staticDrawn, views, kept, total: total ?? null, startedAt, inputAt: inputAt ?? null });
+}"
+)]
+extern "C" {
+    #[wasm_bindgen(catch)]
+    fn push_timing(
+        compute: f64,
+        draw: f64,
+        static_drawn: bool,
+        views: f64,
+        kept: bool,
+        total: Option<f64>,
+        started_at: f64,
+        input_at: Option<f64>,
+    ) -> Result<(), JsValue>;
+}
+
 /// Append one frame's timing to `window.__mobilityTimings` (read by the end-to-end test and
-/// by anyone curious in the console).
+/// by anyone curious in the console), the last 5,000 kept.
 pub fn record_timing(t: Timing) {
-    let Some(w) = window() else { return };
-    let key = JsValue::from_str("__mobilityTimings");
-    let list = match Reflect::get(&w, &key).ok().and_then(|v| v.dyn_into::<Array>().ok()) {
-        Some(a) => a,
-        None => {
-            let a = Array::new();
-            let _ = Reflect::set(&w, &key, &a);
-            a
-        }
-    };
-    // Keep the record bounded.
-    if list.length() > 5000 {
-        list.shift();
-    }
-    let o = Object::new();
-    let _ = Reflect::set(&o, &"compute".into(), &t.compute_ms.into());
-    let _ = Reflect::set(&o, &"draw".into(), &t.draw_ms.into());
-    let _ = Reflect::set(&o, &"staticDrawn".into(), &t.static_drawn.into());
-    let _ = Reflect::set(&o, &"views".into(), &t.views_ms.into());
-    let _ = Reflect::set(&o, &"kept".into(), &t.kept.into());
-    let _ = Reflect::set(
-        &o,
-        &"total".into(),
-        &t.input_to_drawn_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
+    let _ = push_timing(
+        t.compute_ms,
+        t.draw_ms,
+        t.static_drawn,
+        t.views_ms,
+        t.kept,
+        t.input_to_drawn_ms,
+        t.started_at_ms,
+        t.input_at_ms,
     );
-    let _ = Reflect::set(&o, &"startedAt".into(), &t.started_at_ms.into());
-    let _ = Reflect::set(
-        &o,
-        &"inputAt".into(),
-        &t.input_at_ms.map(JsValue::from).unwrap_or(JsValue::NULL),
-    );
-    list.push(&o);
 }
 
 /// Note the first drawn chart's time on `window.__mobilityFirstChart` [ms since navigation].

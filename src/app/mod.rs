@@ -29,10 +29,23 @@ pub use state::AppState;
 
 use leptos::prelude::*;
 
-/// Mount the app on the page.
+/// Mount the app on the page, once the thesis's cases are taken from it.
 pub fn start() {
     install_panic_message();
+    if let Some(json) = page_template_text("thesis-cases") {
+        crate::thesis::provide(json);
+    }
     leptos::mount::mount_to_body(App);
+}
+
+/// The text of index.html's `<template id=…>`, where the build writes static text that the
+/// wasm then need not carry (the thesis cases' JSON, "How this works").
+pub(crate) fn page_template_text(id: &str) -> Option<String> {
+    let t = web_sys::window()?.document()?.get_element_by_id(id)?;
+    wasm_bindgen::JsCast::dyn_into::<web_sys::HtmlTemplateElement>(t)
+        .ok()?
+        .content()
+        .text_content()
 }
 
 /// A panic, should one happen, shows a visible message (the `#fatal` box of index.html) instead

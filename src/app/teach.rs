@@ -3,11 +3,19 @@
 
 use leptos::prelude::*;
 
-/// The text, static HTML (`teach.html`): one string costs the wasm far less than the same
-/// elements built as views (issue 19 item 4).
-const TEACH_HTML: &str = include_str!("teach.html");
+/// The text, static HTML (`teach.html`), which trunk writes into index.html's
+/// `<template id="teach-text">`: it costs the wasm nothing (built in as a string it cost 1.6 kB
+/// gzip, issue 19 item 4; as views, far more). Empty where the page has no such template (the
+/// component tests' page).
+fn text() -> String {
+    web_sys::window()
+        .and_then(|w| w.document())
+        .and_then(|d| d.get_element_by_id("teach-text"))
+        .map(|t| t.inner_html())
+        .unwrap_or_default()
+}
 
 #[component]
 pub fn Teach() -> impl IntoView {
-    view! { <details class="teach" id="teach" inner_html=TEACH_HTML></details> }
+    view! { <details class="teach" id="teach" inner_html=text()></details> }
 }

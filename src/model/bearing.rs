@@ -48,6 +48,9 @@ pub struct ShapeFactors {
 /// Table 2.4 with B'/L' ≤ 1: Sc = 1 + 0.2·K_p·B'/L'; Sq = Sγ = 1 at φ = 0 and
 /// 1 + 0.1·K_p·B'/L' from φ = 10°. The table is silent between 0 and 10°; there Sq and Sγ go
 /// linearly from 1 to their φ = 10° form (Meyerhof 1963 does the same).
+// Inlined always: a few operations, called at every strength of an envelope, and the app's wasm
+// is built for size (at opt-level "z" LLVM inlines only what it must).
+#[inline(always)]
 pub fn shape_factors(phi: f64, kp: f64, b_over_l: f64) -> ShapeFactors {
     let sc = 1.0 + 0.2 * kp * b_over_l;
     let full = 1.0 + 0.1 * kp * b_over_l;

@@ -250,16 +250,12 @@ impl<'a> PitchCase<'a> {
                 })
                 .collect();
             let summed = traction == Traction::Summed && s.soil.kind == SoilKind::Cohesive && !geometry.is_flat();
-            let class = |residual: bool| {
-                let of_class = elements
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| (*j >= residual_from) == residual)
-                    .map(|(_, e)| (e.normal_kn, e.contact));
-                PressureSums::new(&geometry, of_class)
-            };
+            // The elements at peak strength (ahead of the residual ones) and the residual ones.
             let pressure_sums = if summed {
-                class(false).zip(class(true)).map(|(peak, residual)| [peak, residual])
+                let (peak, residual) = elements.split_at(residual_from.min(elements.len()));
+                let sums =
+                    |part: &[ElementLoad]| PressureSums::new(&geometry, part.iter().map(|e| (e.normal_kn, e.contact)));
+                sums(peak).zip(sums(residual)).map(|(peak, residual)| [peak, residual])
             } else {
                 None
             };

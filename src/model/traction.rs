@@ -200,9 +200,13 @@ impl PressureSums {
     }
 
     /// Σ contact, Σ contact·p, Σ contact·p² over the sorted elements a..b.
+    // Inlined always: the app's wasm is built for size, and at opt-level "z" this call and its
+    // look-ups were a fifth of an envelope's instructions (callgrind, docs/performance.md).
+    #[inline(always)]
     fn between(&self, a: usize, b: usize) -> (f64, f64, f64) {
-        let at = |i: usize| self.prefix.get(i).copied().unwrap_or([0.0; 3]);
-        let (lo, hi) = (at(a), at(b));
+        const ZERO: [f64; 3] = [0.0; 3];
+        let lo = self.prefix.get(a).unwrap_or(&ZERO);
+        let hi = self.prefix.get(b).unwrap_or(&ZERO);
         (hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2])
     }
 }

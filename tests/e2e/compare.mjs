@@ -59,7 +59,7 @@ async function step(p, arrow) {
   await p.page.evaluate(drawnThenFrame, n);
   const m1 = await taskMetrics(p.cdp);
   const t = await p.page.evaluate((k) => window.__mobilityTimings[k], n);
-  return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), taskDuration: m1.task - m0.task, thread: m1.thread - m0.thread, total: t ? t.total : null };
+  return { busy: (m1.task - m0.task) - (m1.devtools - m0.devtools), taskDuration: m1.task - m0.task, thread: m1.thread - m0.thread, total: t ? t.total : null, compute: t ? t.compute : null, draw: t ? t.draw : null, views: t ? t.views : null };
 }
 
 const upDown = (k) => [...Array(k).fill('ArrowRight'), ...Array(k).fill('ArrowLeft')];
@@ -97,6 +97,9 @@ try {
     const dd = { median: q(diffs, 0.5), p95: q(diffs, 0.95) };
     result.cases[`${name}_paired`] = { busy_difference_ms: dd, a_input_to_drawn_ms: ta0(out[0]) };
     console.log(`${name}: A − B busy per step, paired: median ${dd.median.toFixed(1)} ms, p95 ${dd.p95.toFixed(1)} ms; A input→drawn median ${ta0(out[0]).median.toFixed(1)} ms, p95 ${ta0(out[0]).p95.toFixed(1)} ms`);
+    // The app's own record of each step: the envelope's computation, the chart, the other views.
+    const part = (xs, k) => q(xs.map((x) => x[k]).filter((v) => v != null), 0.5);
+    console.log(`${name}: compute / chart / views, median — ${out.map((xs, i) => `${'AB'[i]} ${['compute', 'draw', 'views'].map((k) => part(xs, k).toFixed(2)).join(' / ')} ms`).join('; ')}`);
     console.log(`${name} (${out[0].length} steps each): busy median / p95 — A ${a.median.toFixed(1)} / ${a.p95.toFixed(1)} ms, B ${b.median.toFixed(1)} / ${b.p95.toFixed(1)} ms, B/A ${(b.median / a.median).toFixed(2)} / ${(b.p95 / a.p95).toFixed(2)}; main-thread CPU (ThreadTime) median A ${ca.median.toFixed(1)}, B ${cb.median.toFixed(1)} ms, B/A ${(cb.median / ca.median).toFixed(2)}; input→drawn median A ${ta.median.toFixed(1)}, B ${tb.median.toFixed(1)} ms`);
   }
   console.log(`A = ${dists[0]}\nB = ${dists[1]}\nload average ${fs.readFileSync('/proc/loadavg', 'utf8').split(' ').slice(0, 3).join(' ')}`);

@@ -37,9 +37,14 @@ const args = process.argv.slice(2);
 // wasm, the route's P(fail) in the Route view) took it to 489,191 B (477.7 KiB, 2026-12-18;
 // docs/performance.md, "With the probability of mobility"). The map's worker then became a wasm
 // of its own (src/map_worker.rs, 2026-12-21), which took the worker's code out of the page's:
-// 475,954 B (464.8 KiB); the budget is that plus 5 %. The worker's wasm (183,568 B) is
-// reported beside it.
-const WASM_GZIP_BUDGET = 500 * 1000;
+// 475,954 B (464.8 KiB). Built at opt-level "z" (Cargo.toml, the worker being no longer in it),
+// with the thesis cases' JSON and "How this works" written into index.html instead of the wasm,
+// it is 429,395 B (419.3 KiB, 2026-12-21): within issue 19's 420 KiB, which the docs' size table
+// says in its own row; the budget is that plus 5 %. The worker's wasm (183,568 B) is reported
+// beside it.
+const WASM_GZIP_BUDGET = 451 * 1000;
+// Issue 19's target for the page's wasm (gzip -9).
+const WASM_GZIP_TARGET = 420 * 1024;
 const writeDocs = args.includes('--docs');
 const dist = path.resolve(args.find((a) => !a.startsWith('--')) || path.join(root, 'dist'));
 const outDir = path.join(root, 'target', 'e2e');
@@ -538,7 +543,7 @@ ${cases.map(rowsFor).join('\n')}
 | Release wasm | Size | Goal |
 |---|---:|---|
 | Raw | ${kb(raw)} (${raw} bytes) | |
-| gzip -9 | ${kb(gz)} (${gz} bytes) | < ${WASM_GZIP_BUDGET / 1000} KB: ${gz < WASM_GZIP_BUDGET ? 'met' : '**not met**'} |
+| gzip -9 | ${kb(gz)} (${gz} bytes) | < ${WASM_GZIP_BUDGET / 1000} KB: ${gz < WASM_GZIP_BUDGET ? 'met' : '**not met**'}; issue 19's ≤ 420 KiB: ${gz <= WASM_GZIP_TARGET ? 'met' : '**not met**'} |
 | The map's worker (its own wasm, started when the map's box opens), gzip -9 | ${kb(workerGz)} (${workerGz} bytes; raw ${kb(workerRaw)}) | |
 
 The floor under these figures: a key press on the slider that changes nothing (Shift), timed

@@ -71,7 +71,10 @@ try {
   const v1 = swVersion(site);
   check('the build has a versioned sw.js', /^[0-9a-f]{16}$/.test(v1 || ''), String(v1));
   const list = swList('FILES');
-  const files = fs.readdirSync(site).filter((f) => f !== 'sw.js');
+  // Every file, those in folders too (wasm-bindgen's snippets/), by its path from the root.
+  const files = fs.readdirSync(site, { recursive: true })
+    .filter((f) => f !== 'sw.js' && fs.statSync(path.join(site, f)).isFile())
+    .map((f) => f.split(path.sep).join('/'));
   check('sw.js lists every file of the build', files.every((f) => list.includes(f)) && list.includes('./'),
     files.filter((f) => !list.includes(f)).join(', '));
 

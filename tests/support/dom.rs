@@ -31,6 +31,8 @@ pub fn mount() -> (Element, leptos::mount::UnmountHandle<impl Mountable>) {
         .expect("url");
     // The example route is fetched from beside the app, which this runner does not serve.
     trencher_mobility::app::route_view::provide_example_route(include_str!("../../assets/example-route.csv"));
+    // So are the thesis's cases taken from index.html, which this runner's page is not.
+    trencher_mobility::thesis::provide(include_str!("../../assets/thesis-cases.json").to_string());
     let host = document().create_element("div").expect("div");
     document().body().expect("body").append_child(&host).expect("append");
     let handle = leptos::mount::mount_to(host.clone().unchecked_into(), App);

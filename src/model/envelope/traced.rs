@@ -139,6 +139,24 @@ impl Work<'_> {
         self.values.get(k).copied().flatten()
     }
 
+    /// The margin at grid point `k` (NaN off the grid), evaluated once: the cached value, else
+    /// `margin(k)`, kept. Inlined always: the app's wasm is built at opt-level "z", where this
+    /// call was a twentieth of an envelope's instructions (callgrind, docs/performance.md).
+    #[inline(always)]
+    fn eval(&mut self, k: usize, len: usize, margin: &mut impl FnMut(usize) -> f64) -> f64 {
+        match self.values.get_mut(k) {
+            _ if k >= len => f64::NAN,
+            Some(Some(m)) => *m,
+            Some(v @ None) => {
+                let m = margin(k);
+                *v = Some(m);
+                self.evaluated.push(k);
+                m
+            }
+            None => f64::NAN,
+        }
+    }
+
     /// The sparse flags, leaving the scratch all `None` again.
     fn finish(self, len: usize) -> LazyFlags {
         let mut evaluated = self.evaluated;
@@ -192,22 +210,9 @@ pub fn lazy_flags_in(
     // Every index passed to `eval` below is < len ≤ values.len(): knots are, and the probe,
     // hint, fill and bisection indices lie between two of them. (The check keeps it safe
     // anyway: the scratch may be longer than this grid.)
-    let mut eval = |k: usize, lf: &mut Work| -> f64 {
-        match lf.values.get_mut(k) {
-            _ if k >= len => f64::NAN,
-            Some(Some(m)) => *m,
-            Some(v @ None) => {
-                let m = margin(k);
-                *v = Some(m);
-                lf.evaluated.push(k);
-                m
-            }
-            None => f64::NAN,
-        }
-    };
     if len < 2 {
         for k in 0..len {
-            eval(k, &mut lf);
+            lf.eval(k, len, &mut margin);
         }
         return lf.finish(len);
     }
@@ -215,12 +220,12 @@ pub fn lazy_flags_in(
     let cells = (len - 1).div_ceil(COARSE);
     let knot = |c: usize| (c * COARSE).min(len - 1);
     for c in 0..=cells {
-        eval(knot(c), &mut lf);
+        lf.eval(knot(c), len, &mut margin);
     }
     for &k in probes {
         if (1..len).contains(&k) {
-            eval(k - 1, &mut lf);
-            eval(k, &mut lf);
+            lf.eval(k - 1, len, &mut margin);
+            lf.eval(k, len, &mut margin);
         }
     }
     let mut filled = vec![false; cells];
@@ -230,16 +235,16 @@ pub fn lazy_flags_in(
         if !(1..len).contains(&k) {
             continue;
         }
-        let (m0, m1) = (eval(k - 1, &mut lf), eval(k, &mut lf));
+        let (m0, m1) = (lf.eval(k - 1, len, &mut margin), lf.eval(k, len, &mut margin));
         let c = cell_of(k).min(cells - 1);
         // c < cells = filled.len().
         if differ(m0, m1) || filled[c] {
             continue;
         }
         let (a, b) = (knot(c), knot(c + 1));
-        if !differ(eval(a, &mut lf), eval(b, &mut lf)) {
+        if !differ(lf.eval(a, len, &mut margin), lf.eval(b, len, &mut margin)) {
             for j in a + 1..b {
-                eval(j, &mut lf);
+                lf.eval(j, len, &mut margin);
             }
             filled[c] = true;
         }
@@ -250,7 +255,7 @@ pub fn lazy_flags_in(
         let finite = |k: usize| lf.value(k).is_some_and(f64::is_finite);
         if !(*done || finite(a) && finite(b)) {
             for j in a + 1..b {
-                eval(j, &mut lf);
+                lf.eval(j, len, &mut margin);
             }
         }
     }
@@ -262,11 +267,11 @@ pub fn lazy_flags_in(
         // The new points lie between evaluated[i − 1] and evaluated[i] and are pushed after
         // the entries this loop walks (its range was fixed before), which stay in place.
         let (mut lo, mut hi) = (lf.evaluated[i - 1], lf.evaluated[i]);
-        let f_lo = flag(eval(lo, &mut lf));
-        if f_lo != flag(eval(hi, &mut lf)) {
+        let f_lo = flag(lf.eval(lo, len, &mut margin));
+        if f_lo != flag(lf.eval(hi, len, &mut margin)) {
             while hi > lo + 1 {
                 let mid = (lo + hi) / 2;
-                if flag(eval(mid, &mut lf)) != f_lo {
+                if flag(lf.eval(mid, len, &mut margin)) != f_lo {
                     hi = mid;
                 } else {
                     lo = mid;
