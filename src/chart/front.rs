@@ -269,8 +269,8 @@ pub fn picture(sc: &FrontScene, w: f64, h: f64, scale: f64) -> Picture {
         ));
     }
     // The normal forces first, then the widths; no two labels overlap (Placer).
-    labels.sort_by_key(|(_, l)| l.v != Align::End);
-    for (name, l) in labels {
+    let (normal, widths): (Vec<_>, Vec<_>) = labels.into_iter().partition(|(_, l)| l.v == Align::End);
+    for (name, l) in normal.into_iter().chain(widths) {
         let l = placer.place(l);
         pic.push("label", name, Kind::Text(l));
     }

@@ -429,7 +429,8 @@ thread_local! {
     // (ties in the order of rows, then columns).
     static NEAR: Vec<(i32, i32)> = {
         let mut v: Vec<(i32, i32)> = (-14i32..=14).flat_map(|i| (-14i32..=14).map(move |j| (j, i))).collect();
-        v.sort_by_key(|&(j, i)| j * j + i * i);
+        // The keys are distinct, so an unstable sort gives the stable order (and less code).
+        v.sort_unstable_by_key(|&(j, i)| (j * j + i * i, i, j));
         v
     };
 }
@@ -504,7 +505,14 @@ impl Placer {
                     far.push((f64::from(j) * step, f64::from(i) * step));
                 }
             }
-            far.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)));
+            // Ties in the order of rows, then columns, as pushed: the stable order, from an
+            // unstable sort (less code).
+            far.sort_unstable_by(|a, b| {
+                a.0.hypot(a.1)
+                    .total_cmp(&b.0.hypot(b.1))
+                    .then(a.1.total_cmp(&b.1))
+                    .then(a.0.total_cmp(&b.0))
+            });
             if let Some(c) = self.first_free(&l, &far) {
                 return c;
             }

@@ -120,7 +120,7 @@ impl<'a> AtPitch<'a> {
         let mut knots = self.fixed.traction_knots_with(unit);
         if self.follows {
             knots.extend(self.with_case(0.0, |pc| pc.traction_knots_with(unit)));
-            knots.sort_by(f64::total_cmp);
+            knots.sort_unstable_by(f64::total_cmp);
             knots.dedup();
         }
         knots

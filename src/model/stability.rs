@@ -346,7 +346,7 @@ impl<'a> PitchCase<'a> {
             }
         }
         knots.retain(|x| x.is_finite() && *x > 0.0);
-        knots.sort_by(f64::total_cmp);
+        knots.sort_unstable_by(f64::total_cmp);
         knots.dedup();
         knots
     }

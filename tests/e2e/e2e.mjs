@@ -39,10 +39,10 @@ const args = process.argv.slice(2);
 // of its own (src/map_worker.rs, 2026-12-21), which took the worker's code out of the page's:
 // 475,954 B (464.8 KiB). Built at opt-level "z" (Cargo.toml, the worker being no longer in it),
 // with the thesis cases' JSON and "How this works" written into index.html instead of the wasm,
-// it is 429,395 B (419.3 KiB, 2026-12-21): within issue 19's 420 KiB, which the docs' size table
-// says in its own row; the budget is that plus 5 %. The worker's wasm (183,568 B) is reported
-// beside it.
-const WASM_GZIP_BUDGET = 451 * 1000;
+// and four sorts with less code, it is 426,668 B (416.7 KiB, 2026-12-21): within issue 19's
+// 420 KiB, which the docs' size table says in its own row; the budget is that plus 5 %. The
+// worker's wasm (183,568 B) is reported beside it.
+const WASM_GZIP_BUDGET = 448 * 1000;
 // Issue 19's target for the page's wasm (gzip -9).
 const WASM_GZIP_TARGET = 420 * 1024;
 const writeDocs = args.includes('--docs');
