@@ -134,6 +134,21 @@ async fn pinning_a_baseline_adds_the_comparison() {
 }
 
 #[wasm_bindgen_test]
+async fn an_app_mounted_right_after_another_is_drawn() {
+    // The first app computes at once and asks for a frame; it is gone before the frame comes,
+    // and the second app's first work waits for that frame: it must be the second app's.
+    let (first, handle) = mount();
+    pause(0).await;
+    drop(handle);
+    first.remove();
+    let (host, _h) = mount();
+    pause(300).await;
+    let fig = q(&host, "#figures").text_content().unwrap_or_default();
+    assert!(fig.contains("needed"), "{fig}");
+    host.remove();
+}
+
+#[wasm_bindgen_test]
 async fn the_soil_switch_changes_the_axis() {
     let (host, _h) = mount();
     pause(200).await;

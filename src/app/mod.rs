@@ -38,8 +38,9 @@ pub fn start() {
     leptos::mount::mount_to_body(App);
 }
 
-/// The text of index.html's `<template id=…>`, where the build writes static text that the
-/// wasm then need not carry (the thesis cases' JSON, "How this works").
+/// The text of index.html's `<template id=…>`, where the build writes static data that the
+/// wasm then need not carry (the thesis cases' JSON; "How this works" is read as HTML by
+/// `teach.rs`).
 pub(crate) fn page_template_text(id: &str) -> Option<String> {
     let t = web_sys::window()?.document()?.get_element_by_id(id)?;
     wasm_bindgen::JsCast::dyn_into::<web_sys::HtmlTemplateElement>(t)

@@ -71,8 +71,11 @@ thread_local! {
     static FRAME_REQUESTED: Cell<bool> = const { Cell::new(false) };
     /// Work was done since the last animation frame: further work waits for the next one.
     static WORKED: Cell<bool> = const { Cell::new(false) };
-    /// Work is waiting for the next frame.
-    static PENDING: Cell<bool> = const { Cell::new(false) };
+    /// Work is waiting for the next frame, for this app. The app is kept with it, not taken
+    /// from the frame's callback: a frame asked for by an app since unmounted (the component
+    /// tests mount one app after another) would otherwise swallow the next app's work, which
+    /// then never ran (the soil-switch test on CI, 2026-12-21: the figures stayed empty).
+    static PENDING: Cell<Option<AppState>> = const { Cell::new(None) };
     static RECOMPUTE: Cell<bool> = const { Cell::new(false) };
     /// Time stamp of the oldest input event not yet drawn [ms since navigation].
     static INPUT_AT: Cell<Option<f64>> = const { Cell::new(None) };
@@ -172,7 +175,7 @@ impl AppState {
             RECOMPUTE.with(|c| c.set(true));
         }
         if WORKED.with(|c| c.replace(true)) {
-            PENDING.with(|c| c.set(true));
+            PENDING.with(|c| c.set(Some(self)));
         } else {
             self.work();
         }
@@ -188,10 +191,10 @@ impl AppState {
     fn on_frame(self) {
         FRAME_REQUESTED.with(|c| c.set(false));
         WORKED.with(|c| c.set(false));
-        if PENDING.with(|c| c.replace(false)) {
+        if let Some(app) = PENDING.with(Cell::take) {
             WORKED.with(|c| c.set(true));
-            self.work();
-            self.request_frame();
+            app.work();
+            app.request_frame();
         }
     }
 
