@@ -38,15 +38,16 @@ pub fn start() {
     leptos::mount::mount_to_body(App);
 }
 
-/// The text of index.html's `<template id=…>`, where the build writes static data that the
-/// wasm then need not carry (the thesis cases' JSON; "How this works" is read as HTML by
-/// `teach.rs`).
-pub(crate) fn page_template_text(id: &str) -> Option<String> {
+/// index.html's `<template id=…>`, where the build writes static text that the wasm then need
+/// not carry (the thesis cases' JSON; "How this works", `teach.rs`).
+pub(crate) fn page_template(id: &str) -> Option<web_sys::HtmlTemplateElement> {
     let t = web_sys::window()?.document()?.get_element_by_id(id)?;
-    wasm_bindgen::JsCast::dyn_into::<web_sys::HtmlTemplateElement>(t)
-        .ok()?
-        .content()
-        .text_content()
+    wasm_bindgen::JsCast::dyn_into(t).ok()
+}
+
+/// The text of such a template.
+fn page_template_text(id: &str) -> Option<String> {
+    page_template(id)?.content().text_content()
 }
 
 /// A panic, should one happen, shows a visible message (the `#fatal` box of index.html) instead

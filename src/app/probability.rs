@@ -47,10 +47,10 @@ struct Prob {
     requested: Option<(Scenario, ProbabilityOptions)>,
     /// The latest map of the current request.
     map: Option<ProbabilityMap>,
-    /// When the current request was sent [ms], its first map's arrival, and that map's samples.
+    /// When the current request was sent [ms], and its first map's arrival [ms] with that map's
+    /// samples.
     sent_at: f64,
-    first_ms: Option<f64>,
-    first_taken: usize,
+    first: Option<(f64, usize)>,
     worker_ms: f64,
     /// The page's own time on the maps received [ms], summed.
     page_ms: f64,
@@ -294,7 +294,7 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
         let _ = js_sys::Reflect::set(&msg, &"seed".into(), &(o.seed as f64).into());
         p.requested = Some((s.clone(), o));
         p.sent_at = io::now_ms();
-        p.first_ms = None;
+        p.first = None;
         if p.ready {
             if let Some(w) = &p.worker {
                 let _ = w.post_message(&msg);
@@ -366,10 +366,9 @@ fn receive(state: AppState, data: &JsValue) {
     let done = taken >= o.samples;
     let (first, worker_ms, full) = PROB.with(|p| {
         let mut p = p.borrow_mut();
-        let is_first = p.first_ms.is_none();
+        let is_first = p.first.is_none();
         if is_first {
-            p.first_ms = Some(t0 - p.sent_at);
-            p.first_taken = taken;
+            p.first = Some((t0 - p.sent_at, taken));
         }
         p.worker_ms = num("workerMs");
         // The map is rebuilt and drawn for the first chunk, the last, and at most every
@@ -378,7 +377,7 @@ fn receive(state: AppState, data: &JsValue) {
         if full {
             p.last_full = t0;
         }
-        (p.first_ms, p.worker_ms, full)
+        (p.first.map(|(ms, _)| ms), p.worker_ms, full)
     });
     if !full {
         show_progress(taken, o.samples, done);
@@ -457,7 +456,7 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
     let o = js_sys::Object::new();
     let (page_ms, build_ms, draw_ms, maps, first_taken) = PROB.with(|p| {
         let p = p.borrow();
-        (p.page_ms, p.build_ms, p.draw_ms, p.maps, p.first_taken)
+        (p.page_ms, p.build_ms, p.draw_ms, p.maps, p.first.map_or(0, |(_, n)| n))
     });
     for (k, v) in [
         ("buildMs", build_ms),

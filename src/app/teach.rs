@@ -8,9 +8,7 @@ use leptos::prelude::*;
 /// gzip, issue 19 item 4; as views, far more). Empty where the page has no such template (the
 /// component tests' page).
 fn text() -> String {
-    web_sys::window()
-        .and_then(|w| w.document())
-        .and_then(|d| d.get_element_by_id("teach-text"))
+    crate::app::page_template("teach-text")
         .map(|t| t.inner_html())
         .unwrap_or_default()
 }

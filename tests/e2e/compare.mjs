@@ -15,7 +15,7 @@
 // Usage: node tests/e2e/compare.mjs <dist-A> <dist-B> [--rounds N] [--throttle R]
 //        (N drags of each case, 1; R the CPU slowdown, 1)
 
-import { serve, launch, taskMetrics, drawnThenFrame } from './harness.mjs';
+import { serve, launch, taskMetrics, drawnThenFrame, quantile as q } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -71,7 +71,6 @@ const cases = [
   }, 'roll_deg', Array.from({ length: 6 }, () => upDown(10)).flat()],
 ];
 const ta0 = (xs) => ({ median: q(xs.map((x) => x.total).filter((v) => v != null), 0.5), p95: q(xs.map((x) => x.total).filter((v) => v != null), 0.95) });
-const q = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
 const result = { date: new Date().toISOString(), builds: dists, cases: {} };
 try {
   for (const [name, setup, key, steps] of cases) {

@@ -115,10 +115,10 @@ export function tenThousandRoute() {
   return csv;
 }
 
-/// The p-quantile of `xs` (the nearest rank: the smallest value with at least p of them at or
-/// below it), and the median and 95th percentile of field `k` over a list of timings.
 /// The median, the mean of the two middle values of an even count (the probes' figure).
 export const median = (xs) => { const s = [...xs].sort((a, b) => a - b); return (s[Math.floor((s.length - 1) / 2)] + s[Math.ceil((s.length - 1) / 2)]) / 2; };
+/// The p-quantile of `xs` (the nearest rank: the smallest value with at least p of them at or
+/// below it), and the median and 95th percentile of field `k` over a list of timings.
 export const quantile = (xs, p) => { const s = [...xs].sort((a, b) => a - b); return s[Math.min(s.length - 1, Math.max(0, Math.ceil(p * s.length) - 1))]; };
 export const stats = (ts, k) => ({ median: quantile(ts.map((x) => x[k]), 0.5), p95: quantile(ts.map((x) => x[k]), 0.95) });
 

@@ -37,8 +37,8 @@ const frames = (page) => page.evaluate(() => (window.__mobilityTimings || []).le
 const REST_MS = Number(/pub const REST_MS: u64 = (\d+);/.exec(fs.readFileSync(path.join(root, 'src/app/other_model.rs'), 'utf8'))[1]);
 const gapAfter = (step, sw) => sw.inputAt - step.startedAt;
 // Switch the tool-force model with one change event from the page itself, once record `n`
-// (the step before) is drawn: no round trip to the test between the two.
-const switchWhenDrawn = (page, model, n) => page.evaluate(async ([m, k]) => {
+// (the step before) is drawn (at once with no `n`): no round trip to the test between the two.
+const switchWhenDrawn = (page, model, n = -1) => page.evaluate(async ([m, k]) => {
   while ((window.__mobilityTimings || []).length <= k) await new Promise((r) => requestAnimationFrame(r));
   const e = document.getElementById('tool-force-model');
   e.value = m;
@@ -241,11 +241,7 @@ try {
   for (let i = 0; i < 40; i += 1) {
     const atRest = i % 4 >= 2;
     if (atRest) await page.waitForTimeout(300);
-    const s = await timed(() => page.evaluate((m) => {
-      const e = document.getElementById('tool-force-model');
-      e.value = m;
-      e.dispatchEvent(new Event('change', { bubbles: true }));
-    }, models[i % 2]));
+    const s = await timed(() => switchWhenDrawn(page, models[i % 2]));
     if (s && stepBefore) {
       const gap = gapAfter(stepBefore, s);
       if (atRest && gap < REST_MS) check(`switch ${i} waited its rest`, false, `${gap.toFixed(1)} ms`);
