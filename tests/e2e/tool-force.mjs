@@ -51,6 +51,14 @@ async function settle(page, before) {
 const hash = (page, id) => page.evaluate((i) => document.getElementById(i).toDataURL(), id)
   .then((d) => crypto.createHash('sha256').update(d).digest('hex'));
 const text = (page, sel) => page.evaluate((q) => document.querySelector(q)?.innerText ?? '', sel);
+/// Each key pressed on the focused control in turn, each waited for until drawn and a frame more.
+async function press(page, ...keys) {
+  for (const key of keys) {
+    const n = await frames(page);
+    await page.keyboard.press(key);
+    await settle(page, n);
+  }
+}
 async function pick(page, model) {
   const n = await frames(page);
   await page.selectOption('#tool-force-model', model);
@@ -182,18 +190,12 @@ try {
     const fKept = await text(page, '#figures');
     // A slider step there and back computes the same inputs again (nothing kept is left).
     await page.focus('#sl-current_speed_ms');
-    for (const key of ['ArrowRight', 'ArrowLeft']) {
-      const n = await frames(page);
-      await page.keyboard.press(key);
-      await settle(page, n);
-    }
+    await press(page, 'ArrowRight', 'ArrowLeft');
     check('the same inputs computed draw the kept chart', !(await last()).kept && (await hash(page, 'envelope')) === hKept && (await text(page, '#figures')) === fKept);
     // A step to inputs never kept, and a switch to the constant force as soon as it is drawn:
     // computed, and the chart the constant force draws for those inputs.
-    let n = await frames(page);
-    await page.keyboard.press('ArrowRight');
-    await settle(page, n);
-    n = await frames(page);
+    await press(page, 'ArrowRight');
+    const n = await frames(page);
     await page.keyboard.press('ArrowRight');
     await switchWhenDrawn(page, 'constant', n);
     await settle(page, n + 1);
@@ -201,17 +203,9 @@ try {
     const hSwitch = await hash(page, 'envelope');
     check('a switch right after a slider step comes within the rest', sw && gapAfter(step, sw) < REST_MS, sw ? `${gapAfter(step, sw).toFixed(1)} ms after the step, ${REST_MS} ms rest` : 'no record');
     check('and computes', sw && !sw.kept);
-    for (const key of ['ArrowRight', 'ArrowLeft']) {
-      const m = await frames(page);
-      await page.keyboard.press(key);
-      await settle(page, m);
-    }
+    await press(page, 'ArrowRight', 'ArrowLeft');
     check('and draws the constant force\'s chart of those inputs', (await hash(page, 'envelope')) === hSwitch);
-    for (const key of ['ArrowLeft', 'ArrowLeft']) {
-      const m = await frames(page);
-      await page.keyboard.press(key);
-      await settle(page, m);
-    }
+    await press(page, 'ArrowLeft', 'ArrowLeft');
     check('two steps back draw the first chart again', (await hash(page, 'envelope')) === h0);
   }
 
