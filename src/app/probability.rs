@@ -42,6 +42,10 @@ struct Prob {
     ready: bool,
     /// A request waiting for the worker to be ready.
     pending: Option<js_sys::Object>,
+    /// A request made in an input's frame, waiting for that frame and the next to be drawn
+    /// ([`post_after_frames`]); `after_frames_asked` while the frames are asked for.
+    after_frames: Option<js_sys::Object>,
+    after_frames_asked: bool,
     id: u32,
     /// What the current request is for.
     requested: Option<(Scenario, ProbabilityOptions)>,
@@ -273,7 +277,7 @@ pub fn pause() {
 }
 
 /// Ask for the map of `s` if it is not the one asked for already.
-fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
+fn request(state: AppState, s: &Scenario, o: ProbabilityOptions, after_input: bool) {
     let started = PROB.with(|p| {
         let mut p = p.borrow_mut();
         if p.requested.as_ref().is_some_and(|(rs, ro)| rs == s && *ro == o) {
@@ -295,12 +299,19 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions) {
         p.requested = Some((s.clone(), o));
         p.sent_at = io::now_ms();
         p.first = None;
-        if p.ready {
-            if let Some(w) = &p.worker {
-                let _ = w.post_message(&msg);
-            }
-        } else {
+        // A request kept for after an input's frames is older than this one: dropped.
+        p.after_frames = None;
+        if !p.ready {
             p.pending = Some(msg);
+        } else if after_input {
+            // A newer request in the same frames replaces the one kept.
+            p.after_frames = Some(msg);
+            if !p.after_frames_asked {
+                p.after_frames_asked = true;
+                request_animation_frame(|| request_animation_frame(post_after_frames));
+            }
+        } else if let Some(w) = &p.worker {
+            let _ = w.post_message(&msg);
         }
         Ok(false)
     });
@@ -721,7 +732,11 @@ pub fn shown() -> bool {
 }
 
 /// Follow an input change while the map is shown: a new request with the scenario on screen.
-pub fn follow(state: AppState, s: &Scenario) {
+///
+/// `after_input`: the frame answers an input (a slider step, a number typed): the request then
+/// goes to the worker once this frame and the next are drawn ([`post_after_frames`]), so a map
+/// that restarts after a lone step does not take a core while the page draws and presents it.
+pub fn follow(state: AppState, s: &Scenario, after_input: bool) {
     let (on, o) = PROB.with(|p| {
         let p = p.borrow();
         (p.on, p.requested.as_ref().map(|r| r.1))
@@ -730,9 +745,26 @@ pub fn follow(state: AppState, s: &Scenario) {
         let mut t = s.clone();
         t.spreads = PROB.with(|p| p.borrow().spreads.clone());
         if t.validate().is_ok() {
-            request(state, &t, o);
+            request(state, &t, o, after_input);
         }
     }
+}
+
+/// Post the request kept by [`request`] for after its input's frames, unless the map was
+/// hidden meanwhile. It starts in the worker at once (no `START_MS`: the page's frames are
+/// drawn), or, within a drag, once the drag rests.
+fn post_after_frames() {
+    PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.after_frames_asked = false;
+        let Some(msg) = p.after_frames.take() else {
+            return;
+        };
+        if let (true, Some(w)) = (p.on, &p.worker) {
+            let _ = js_sys::Reflect::set(&msg, &"now".into(), &JsValue::TRUE);
+            let _ = w.post_message(&msg);
+        }
+    });
 }
 
 /// The Route view's signals (set when it is built).
@@ -1012,7 +1044,7 @@ fn run(state: AppState) {
     let mut t = s.clone();
     t.spreads = spreads;
     if t.validate().is_ok() {
-        request(state, &t, o);
+        request(state, &t, o, false);
     }
     follow_route(state);
 }
@@ -1030,6 +1062,7 @@ fn stop(state: AppState) {
         // Tell the worker to drop its map: a request it refuses.
         p.id += 1;
         p.pending = None;
+        p.after_frames = None;
         let msg = js_sys::Object::new();
         let _ = js_sys::Reflect::set(&msg, &"id".into(), &f64::from(p.id).into());
         let _ = js_sys::Reflect::set(&msg, &"kind".into(), &"stop".into());

@@ -245,7 +245,7 @@ impl AppState {
                     }
                     self.write_url_later();
                     computed = true;
-                    crate::app::probability::follow(self, &s);
+                    crate::app::probability::follow(self, &s, INPUT_AT.with(Cell::get).is_some());
                     crate::app::other_model::on_screen(&s, self.scenario);
                 }
                 Err(e) => self.problems.set(e.0),

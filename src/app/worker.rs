@@ -49,6 +49,8 @@ pub const DRAG_GAP_MS: f64 = 200.0;
 /// (docs/performance.md).
 pub const QUIET_MS: f64 = 150.0;
 /// A request that is no part of a drag starts after this [ms], when its page's frame is drawn.
+/// (A request that answers an input comes with `now`: the page sends it once that input's frame
+/// and the next are drawn, `probability::follow`.)
 pub const START_MS: f64 = 20.0;
 /// A `pause` (the page has an input's frame to compute and draw) holds every sample for at
 /// most this long [ms], or until the frame's request comes.
@@ -62,7 +64,7 @@ struct Job {
     post_at: usize,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
     /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise (at once for a request the
-    /// page kept while the worker loaded, `now: true`).
+    /// page kept while the worker loaded or until its input's frames were drawn, `now: true`).
     start_after: f64,
 }
 

@@ -278,10 +278,12 @@ slices of at most 4 ms, between which the worker reads a newer request and drops
 | First coarse map after a slider step (the worker running) | ${ms(timing.warmFirstMs)} |
 | Page's own time on the maps received (500 samples, summed) | ${ms(timing.pageMs)} |
 
-An input event tells the worker to pause (it takes no sample until that input's frame has sent
-its request, at most 100 ms); a request starts its map 20 ms later, once the page's frame is
-drawn, or, while a slider is dragged (requests less than 200 ms apart), only after 150 ms with no
-newer request, so the steps below, about 40–60 ms apart, leave it idle until their block's last step.
+An input event tells the worker to pause (it takes no sample until that input's request comes,
+at most 100 ms); the page sends an input's request once that input's frame and the next are
+drawn, and the map starts then, or, while a slider is dragged (requests less than 200 ms apart),
+only after 150 ms with no newer request, so the steps below, about 40–60 ms apart, leave it idle
+until their block's last step. A request that answers no input (a button of the box) starts its
+map 20 ms after it is sent, once the page's frame is drawn.
 
 Slider steps of the current speed, 8 per block, blocks with the map running and hidden taken in
 turn (5 each) in one run; busy is Chrome's main-thread TaskDuration less the test's DevTools
