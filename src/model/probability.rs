@@ -529,10 +529,7 @@ impl ProbabilityMap {
                     .collect()
             })
             .collect();
-        let contours = LEVELS
-            .iter()
-            .map(|&l| contour::contour(&pitch, &strength, |i, j| p_mobile[i][j], l))
-            .collect();
+        let contours = contour::contours(&pitch, &strength, |i, j| p_mobile[i][j], &LEVELS);
         let figures = figures(&pitch, &strength, &p_mobile);
         ProbabilityMap {
             soil: base.soil.kind,
