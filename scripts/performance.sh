@@ -8,7 +8,8 @@
 # build --features floor`, nothing computed or drawn) and writes the app's share over it, paired
 # step by step (tests/e2e/compare.mjs).
 #
-# Usage: bash scripts/performance.sh [--native-only | --browser-only]
+# Usage: bash scripts/performance.sh [--native-only | --browser-only | --floor-only]
+#        (--floor-only: the release app, built afresh, against the floor: that section alone)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/tools.sh
@@ -16,7 +17,7 @@ source scripts/tools.sh
 what="${1:-all}"
 doc=docs/performance.md
 
-if [ "$what" != "--browser-only" ]; then
+if [ "$what" != "--browser-only" ] && [ "$what" != "--floor-only" ]; then
     log "criterion benches (cargo bench --bench envelope, --bench route, --bench probability)"
     cargo bench --locked --bench envelope
     cargo bench --locked --bench route
@@ -75,7 +76,7 @@ write_section(doc, "native", "\n".join(out) + "\n")
 PY
 fi
 
-if [ "$what" != "--native-only" ]; then
+if [ "$what" != "--native-only" ] && [ "$what" != "--floor-only" ]; then
     ensure_wasm_toolchain
     ensure_browser
     build_app
@@ -109,14 +110,27 @@ out = ["<!-- route:start -->", "## Route view: slider step to drawn route (issue
        "|---|---:|---:|---:|---:|---:|---:|---|", *rows, "", "<!-- route:end -->"]
 write_section(doc, "route", "\n".join(out) + "\n", before="## The route look-up against the build before it")
 PY
+fi
+if [ "$what" != "--native-only" ]; then
+    if [ "$what" = "--floor-only" ]; then
+        ensure_wasm_toolchain
+        ensure_browser
+        (cd tests/e2e && npm ci --no-audit --no-fund --silent)
+        build_app
+    fi
     log "the floor build (trunk --features floor: computes and draws nothing) and the app against it, step by step"
     trunk build --release --offline --features floor --dist target/floor-dist
     node scripts/wasm-opt.mjs target/floor-dist
     node tests/e2e/compare.mjs dist target/floor-dist | tee target/e2e/floor-compare.txt
+    cp target/e2e/compare.json target/e2e/floor-compare.json
+    # The measure's own noise: the floor against itself (two servers, two pages), paired the same way.
+    node tests/e2e/compare.mjs target/floor-dist target/floor-dist | tee target/e2e/floor-self.txt
+    cp target/e2e/compare.json target/e2e/floor-self.json
     python3 - "$doc" <<'PY'
 import json, os, sys, datetime, subprocess
 doc = sys.argv[1]
-r = json.load(open("target/e2e/compare.json"))
+r = json.load(open("target/e2e/floor-compare.json"))
+noise = json.load(open("target/e2e/floor-self.json"))
 sys.path.insert(0, "scripts")
 from doc_section import cpu, load_average, write_section
 cpu = cpu()
@@ -126,9 +140,15 @@ for name in ("base", "asymmetric"):
     p = r["cases"].get(f"{name}_paired")
     if not p:
         continue
-    d, t = p["busy_difference_ms"], p["a_input_to_drawn_ms"]
+    d, c, t = p["busy_difference_ms"], p["cpu_difference_ms"], p["a_input_to_drawn_ms"]
     verdict = "met" if d["p95"] <= 8.0 else "**not met**"
-    rows.append(f"| {name} | {d['median']:.1f} ms | {d['p95']:.1f} ms ({verdict}, budget 8 ms) | {t['median']:.1f} / {t['p95']:.1f} ms |")
+    rows.append(f"| {name} | {d['median']:.1f} ms | {d['p95']:.1f} ms ({verdict}, budget 8 ms) | {c['median']:.1f} / {c['p95']:.1f} ms | {t['median']:.1f} / {t['p95']:.1f} ms |")
+for name in ("base", "asymmetric"):
+    p = noise["cases"].get(f"{name}_paired")
+    if not p:
+        continue
+    d, c = p["busy_difference_ms"], p["cpu_difference_ms"]
+    rows.append(f"| {name}, the floor against itself | {d['median']:.1f} ms | {d['p95']:.1f} ms | {c['median']:.1f} / {c['p95']:.1f} ms | |")
 load = load_average()
 out = ["<!-- floor:start -->", "## The app's share over a do-nothing floor (issue 19 item 3)", "",
        "Written by `bash scripts/performance.sh`: the release app and the floor build (`trunk build --features floor`:",
@@ -136,9 +156,12 @@ out = ["<!-- floor:start -->", "## The app's share over a do-nothing floor (issu
        "computed or drawn), one slider step on each in turn (`node tests/e2e/compare.mjs dist target/floor-dist`),",
        f"on {os.cpu_count()} × {cpu}, {chromium}, headless, {datetime.date.today().isoformat()}, load average {' '.join(load)}.",
        "The app's share is its main-thread busy time less the floor's for the same step, paired step by step;",
-       "input to drawn is the app's own (the key press to the drawn chart and views).", "",
-       "| Case | App − floor, median | App − floor, 95th percentile | App input → drawn, median / p95 |",
-       "|---|---:|---:|---:|", *rows, "", "<!-- floor:end -->"]
+       "input to drawn is the app's own (the key press to the drawn chart and views). CPU is the main thread's",
+       "thread time paired the same way (the busy time less its waits for a core). The last rows are the floor",
+       "against a second page of itself (`node tests/e2e/compare.mjs target/floor-dist target/floor-dist`, in the",
+       "same run): the spread the measure has with no difference at all.", "",
+       "| Case | App − floor, median | App − floor, 95th percentile | CPU, median / p95 | App input → drawn, median / p95 |",
+       "|---|---:|---:|---:|---:|", *rows, "", "<!-- floor:end -->"]
 write_section(doc, "floor", "\n".join(out) + "\n")
 PY
 fi

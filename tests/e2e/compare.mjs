@@ -92,10 +92,16 @@ try {
     const [ca, cb] = out.map((xs) => stat(xs, 'thread'));
     // Paired per step (the same step on both builds, back to back): A's busy time less B's.
     // With B the floor build (`--features floor`), this is the app's own share of each step.
-    const diffs = out[0].map((x, i) => x.busy - out[1][i].busy);
-    const dd = { median: q(diffs, 0.5), p95: q(diffs, 0.95) };
-    result.cases[`${name}_paired`] = { busy_difference_ms: dd, a_input_to_drawn_ms: ta0(out[0]) };
-    console.log(`${name}: A − B busy per step, paired: median ${dd.median.toFixed(1)} ms, p95 ${dd.p95.toFixed(1)} ms; A input→drawn median ${ta0(out[0]).median.toFixed(1)} ms, p95 ${ta0(out[0]).p95.toFixed(1)} ms`);
+    // The main thread's CPU time (ThreadTime) paired the same way: the busy time less the waits
+    // for a core the machine's other threads hold.
+    const paired = (k) => {
+      const xs = out[0].map((x, i) => x[k] - out[1][i][k]);
+      return { median: q(xs, 0.5), p95: q(xs, 0.95) };
+    };
+    const dd = paired('busy');
+    const dc = paired('thread');
+    result.cases[`${name}_paired`] = { busy_difference_ms: dd, cpu_difference_ms: dc, a_input_to_drawn_ms: ta0(out[0]) };
+    console.log(`${name}: A − B busy per step, paired: median ${dd.median.toFixed(1)} ms, p95 ${dd.p95.toFixed(1)} ms (CPU ${dc.median.toFixed(1)} / ${dc.p95.toFixed(1)} ms); A input→drawn median ${ta0(out[0]).median.toFixed(1)} ms, p95 ${ta0(out[0]).p95.toFixed(1)} ms`);
     // The app's own record of each step: the envelope's computation, the chart, the other views.
     const part = (xs, k) => q(xs.map((x) => x[k]).filter((v) => v != null), 0.5);
     console.log(`${name}: compute / chart / views, median — ${out.map((xs, i) => `${'AB'[i]} ${['compute', 'draw', 'views'].map((k) => part(xs, k).toFixed(2)).join(' / ')} ms`).join('; ')}`);
