@@ -70,6 +70,18 @@ pub fn contours(xs: &[f64], ys: &[f64], value: impl Fn(usize, usize) -> f64, lev
     out
 }
 
+/// Where the level crosses edge `k` of the cell with corners `c` and values `v` (from corner k
+/// to corner k + 1), by linear interpolation.
+fn crossing(xs: &[f64], ys: &[f64], c: [(usize, usize); 4], v: [f64; 4], level: f64, k: usize) -> [f64; 2] {
+    let (a, b) = (k, (k + 1) % 4);
+    let t = (level - v[a]) / (v[b] - v[a]);
+    let (pa, pb) = (c[a], c[b]);
+    [
+        xs[pa.0] + t * (xs[pb.0] - xs[pa.0]),
+        ys[pa.1] + t * (ys[pb.1] - ys[pa.1]),
+    ]
+}
+
 /// The segments of one cell that the level crosses (`above`: its corners' sides, not all the
 /// same), by linear interpolation on the crossed edges; a saddle by the mean of the corners.
 fn cell(
@@ -81,15 +93,7 @@ fn cell(
     level: f64,
     segments: &mut Vec<[[f64; 2]; 2]>,
 ) {
-    let point = |k: usize| -> [f64; 2] {
-        let (a, b) = (k, (k + 1) % 4);
-        let t = (level - v[a]) / (v[b] - v[a]);
-        let (pa, pb) = (c[a], c[b]);
-        [
-            xs[pa.0] + t * (xs[pb.0] - xs[pa.0]),
-            ys[pa.1] + t * (ys[pb.1] - ys[pa.1]),
-        ]
-    };
+    let point = |k: usize| crossing(xs, ys, c, v, level, k);
     // The crossed edges, in order: two, or four at a saddle.
     let mut crossed = [0; 4];
     let mut m = 0;
@@ -155,8 +159,9 @@ mod tests {
         assert!(together.iter().map(|c| c.segments.len()).sum::<usize>() > 60);
     }
 
-    /// The contour as first written (each cell reads its four values and compares each with
-    /// the level): the grid's flags must give the same segments in the same order, bit for bit.
+    /// The contour as first written (each cell reads its four values, compares each with the
+    /// level and collects its crossed edges): the grid's flags, the levels' words and the
+    /// crossed edges' array must give the same segments in the same order, bit for bit.
     fn cell_by_cell(xs: &[f64], ys: &[f64], value: impl Fn(usize, usize) -> f64, level: f64) -> Contour {
         let mut segments = Vec::new();
         for i in 1..xs.len() {
@@ -167,15 +172,9 @@ mod tests {
                 if above.iter().all(|&a| a) || above.iter().all(|&a| !a) {
                     continue;
                 }
-                let point = |k: usize| -> [f64; 2] {
-                    let (a, b) = (k, (k + 1) % 4);
-                    let t = (level - v[a]) / (v[b] - v[a]);
-                    let (pa, pb) = (c[a], c[b]);
-                    [
-                        xs[pa.0] + t * (xs[pb.0] - xs[pa.0]),
-                        ys[pa.1] + t * (ys[pb.1] - ys[pa.1]),
-                    ]
-                };
+                // The interpolation on an edge is unchanged from the first form; what changed is
+                // which cells and edges reach it.
+                let point = |k: usize| crossing(xs, ys, c, v, level, k);
                 let crossed: Vec<usize> = (0..4).filter(|&k| above[k] != above[(k + 1) % 4]).collect();
                 if crossed.len() == 2 {
                     segments.push([point(crossed[0]), point(crossed[1])]);
