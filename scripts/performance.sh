@@ -76,12 +76,14 @@ write_section(doc, "native", "\n".join(out) + "\n")
 PY
 fi
 
-if [ "$what" != "--native-only" ] && [ "$what" != "--floor-only" ]; then
+if [ "$what" != "--native-only" ]; then
     ensure_wasm_toolchain
     ensure_browser
     build_app
-    log "end-to-end test with --docs (browser section of $doc, docs/screenshot.png)"
     (cd tests/e2e && npm ci --no-audit --no-fund --silent)
+fi
+if [ "$what" != "--native-only" ] && [ "$what" != "--floor-only" ]; then
+    log "end-to-end test with --docs (browser section of $doc, docs/screenshot.png)"
     node tests/e2e/e2e.mjs dist --docs
     node tests/e2e/route.mjs dist --docs
     node tests/e2e/tool-force.mjs dist --docs
@@ -112,12 +114,6 @@ write_section(doc, "route", "\n".join(out) + "\n", before="## The route look-up 
 PY
 fi
 if [ "$what" != "--native-only" ]; then
-    if [ "$what" = "--floor-only" ]; then
-        ensure_wasm_toolchain
-        ensure_browser
-        (cd tests/e2e && npm ci --no-audit --no-fund --silent)
-        build_app
-    fi
     log "the floor build (trunk --features floor: computes and draws nothing) and the app against it, step by step"
     trunk build --release --offline --features floor --dist target/floor-dist
     node scripts/wasm-opt.mjs target/floor-dist
