@@ -55,6 +55,9 @@ struct Prob {
     /// samples.
     sent_at: f64,
     first: Option<(f64, usize)>,
+    /// The first map's time from the request to drawn on the page [ms] (its canvas calls made;
+    /// on screen with the next frame).
+    first_drawn: Option<f64>,
     worker_ms: f64,
     /// The page's own time on the maps received [ms], summed.
     page_ms: f64,
@@ -299,6 +302,7 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions, after_input: bo
         p.requested = Some((s.clone(), o));
         p.sent_at = io::now_ms();
         p.first = None;
+        p.first_drawn = None;
         // A request kept for after an input's frames is older than this one: dropped.
         p.after_frames = None;
         if !p.ready {
@@ -311,6 +315,8 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions, after_input: bo
                 request_animation_frame(|| request_animation_frame(post_after_frames));
             }
         } else if let Some(w) = &p.worker {
+            // The worker's START_MS counts from here, not from when its queue reaches it.
+            let _ = js_sys::Reflect::set(&msg, &"sentAt".into(), &js_sys::Date::now().into());
             let _ = w.post_message(&msg);
         }
         Ok(false)
@@ -375,7 +381,7 @@ fn receive(state: AppState, data: &JsValue) {
     };
     let taken = num("taken") as usize;
     let done = taken >= o.samples;
-    let (first, worker_ms, full) = PROB.with(|p| {
+    let (first, worker_ms, full, is_first) = PROB.with(|p| {
         let mut p = p.borrow_mut();
         let is_first = p.first.is_none();
         if is_first {
@@ -388,7 +394,7 @@ fn receive(state: AppState, data: &JsValue) {
         if full {
             p.last_full = t0;
         }
-        (p.first.map(|(ms, _)| ms), p.worker_ms, full)
+        (p.first.map(|(ms, _)| ms), p.worker_ms, full, is_first)
     });
     if !full {
         show_progress(taken, o.samples, done);
@@ -429,6 +435,9 @@ fn receive(state: AppState, data: &JsValue) {
     let t_end = io::now_ms();
     PROB.with(|p| {
         let mut p = p.borrow_mut();
+        if is_first {
+            p.first_drawn = Some(t_end - p.sent_at);
+        }
         p.page_ms += t_end - t0;
         p.build_ms += t_built - t0;
         p.maps += 1;
@@ -460,14 +469,16 @@ fn show_progress(taken: usize, asked: usize, done: bool) {
 }
 
 /// The timings on `window.__mobilityProbability` for the e2e: per map received, the samples
-/// taken, the first map's time after the request and its samples, the worker's time so far and
+/// taken, the first map's time after the request (`firstMs`, when the page receives it;
+/// `firstDrawnMs`, when the page has drawn it) and its samples, the worker's time so far and
 /// the page's.
 fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: bool) {
     let Some(w) = web_sys::window() else { return };
     let o = js_sys::Object::new();
-    let (page_ms, build_ms, draw_ms, maps, first_taken) = PROB.with(|p| {
+    let (page_ms, build_ms, draw_ms, maps, first_taken, first_drawn) = PROB.with(|p| {
         let p = p.borrow();
-        (p.page_ms, p.build_ms, p.draw_ms, p.maps, p.first.map_or(0, |(_, n)| n))
+        let first_taken = p.first.map_or(0, |(_, n)| n);
+        (p.page_ms, p.build_ms, p.draw_ms, p.maps, first_taken, p.first_drawn)
     });
     for (k, v) in [
         ("buildMs", build_ms),
@@ -477,6 +488,7 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
         ("asked", asked as f64),
         ("firstMs", first.unwrap_or(f64::NAN)),
         ("firstTaken", first_taken as f64),
+        ("firstDrawnMs", first_drawn.unwrap_or(f64::NAN)),
         ("workerMs", worker_ms),
         ("pageMs", page_ms),
     ] {

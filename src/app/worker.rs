@@ -4,7 +4,8 @@
 //!
 //! A request `{id, scenario (JSON), samples, seed}` starts a map ([`Accumulator`]) and drops
 //! any map before it. The samples are taken in chunks, a first small one for a coarse map at
-//! once, then larger ones; after each chunk the counts go back to the page
+//! once (cut short at [`FIRST_MS`] when its samples run slowly, with the samples taken by then),
+//! then larger ones; after each chunk the counts go back to the page
 //! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`). A chunk
 //! is taken a sample at a time in slices of at most [`SLICE_MS`], each its own task (queued
 //! through a `MessageChannel`, which has no timer's clamp), so a newer request is read within
@@ -30,6 +31,13 @@ use wasm_bindgen::JsCast;
 /// time once its code is warm. The first samples after the worker loads run cold: 8 took
 /// 48 ms, 16 took 62 (medians of 8 pages, 2026-12-20).
 pub const FIRST_CHUNK: usize = 8;
+/// The first counts go back at most this long after the map's first sample began [ms], with
+/// the samples taken by then (at least one) where [`FIRST_CHUNK`] takes longer: the first
+/// samples after the worker loads run cold (9–21 ms each, traced), so the page's first map
+/// came 71–108 ms after its request without this bound and 43–87 ms with it, against the coarse
+/// map's 100 ms (issue 18; 6 pages a side in turn, 2026-12-21, docs/performance.md). Then the
+/// map follows at [`FIRST_CHUNK`] samples and every [`CHUNK`] after.
+pub const FIRST_MS: f64 = 30.0;
 /// Samples in every later chunk.
 pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
@@ -48,7 +56,8 @@ pub const DRAG_GAP_MS: f64 = 200.0;
 /// 200 ms) 0.97–1.11× (median of 9 runs 1.05×; p95 0.95–1.31×), 2026-12-20, 2 × AMD EPYC
 /// (docs/performance.md).
 pub const QUIET_MS: f64 = 150.0;
-/// A request that is no part of a drag starts after this [ms], when its page's frame is drawn.
+/// A request that is no part of a drag starts this long after the page sent it [ms] (its
+/// `sentAt`), when its page's frame is drawn.
 /// (A request that answers an input comes with `now`: the page sends it once that input's frame
 /// and the next are drawn, `probability::follow`.)
 pub const START_MS: f64 = 20.0;
@@ -62,6 +71,11 @@ struct Job {
     spent_ms: f64,
     /// The counts go back when this many samples are taken.
     post_at: usize,
+    /// When the map's first sample began [ms, `Date.now()`], until its first counts went back
+    /// (the [`FIRST_MS`] bound); `None` before the first sample and after the first counts.
+    first_from: Option<f64>,
+    /// Whether any counts went back.
+    posted: bool,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
     /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise (at once for a request the
     /// page kept while the worker loaded or until its input's frames were drawn, `now: true`).
@@ -126,11 +140,17 @@ pub fn serve() {
     post(&ready);
     // A first map with the model's code not yet run took 80-110 ms to its coarse answer, one
     // after a slider step 50 (the engine compiles a wasm function at its first call and
-    // optimises it once it is hot): two throwaway samples of the base case warm it, each its
-    // own task, so a request that comes meanwhile waits for one sample at most, not for both.
+    // optimises it once it is hot): throwaway samples of the base case warm it, each its own
+    // task. A request that comes meanwhile waits for the one running, so each is small: on a
+    // pitch grid of WARM_PITCH_STEP_DEG, a fifth of a sample, where a whole first sample took
+    // 27-37 ms and held the page's first request that long (2026-12-21, docs/performance.md).
     let s = crate::presets::cohesive();
     let options = ProbabilityOptions {
         samples: WARM_SAMPLES,
+        envelope: crate::model::envelope::EnvelopeOptions {
+            pitch_step_deg: WARM_PITCH_STEP_DEG,
+            ..Default::default()
+        },
         ..ProbabilityOptions::default()
     };
     let warm = Accumulator::new(
@@ -144,8 +164,11 @@ pub fn serve() {
     warm_later();
 }
 
-/// The throwaway samples that warm the worker's code.
-const WARM_SAMPLES: usize = 2;
+/// The throwaway samples that warm the worker's code: as many pitch slices as two samples of
+/// the map's grid (81 pitches) take.
+const WARM_SAMPLES: usize = 10;
+/// Their pitch grid [°]: 17 pitches from −40° to 40°.
+const WARM_PITCH_STEP_DEG: f64 = 5.0;
 
 /// The next warm-up sample as a task of its own.
 fn warm_later() {
@@ -235,13 +258,19 @@ fn receive(data: &JsValue) {
     }
     let now = js_sys::Date::now();
     let dragging = now - LAST_REQUEST.with(|l| l.replace(now)) < DRAG_GAP_MS;
+    // When the page sent it [ms, `Date.now()`, the same clock here]: a request that waited in
+    // the queue (behind a warm-up sample) has waited its START_MS there already.
+    let sent_at = get("sentAt")
+        .as_f64()
+        .filter(|t| t.is_finite() && *t <= now)
+        .unwrap_or(now);
     let start_after = if dragging {
         now + QUIET_MS
     } else if get("now").is_truthy() {
         // Asked for while the worker loaded: the page's frame is long drawn.
         now
     } else {
-        now + START_MS
+        sent_at + START_MS
     };
     PAUSED_UNTIL.with(|p| p.set(f64::NEG_INFINITY));
     let job = Scenario::from_json(&text)
@@ -251,6 +280,8 @@ fn receive(data: &JsValue) {
             acc,
             spent_ms: 0.0,
             post_at: FIRST_CHUNK,
+            first_from: None,
+            posted: false,
             start_after,
         });
     match job {
@@ -387,17 +418,33 @@ fn map_step() -> bool {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
-        while job.acc.taken() < job.post_at && !job.acc.done() {
+        let first_from = (!job.posted).then(|| *job.first_from.get_or_insert(t0));
+        // The first counts are due at FIRST_MS after the first sample began, once one is taken.
+        let due = |job: &Job, now: f64| {
+            job.acc.taken() >= job.post_at
+                || job.acc.done()
+                || first_from.is_some_and(|f| job.acc.taken() > 0 && now - f >= FIRST_MS)
+        };
+        let mut now = t0;
+        while !due(job, now) {
             job.acc.run(job.acc.taken() + 1);
-            if js_sys::Date::now() - t0 >= SLICE_MS {
+            now = js_sys::Date::now();
+            if now - t0 >= SLICE_MS {
                 break;
             }
         }
-        job.spent_ms += js_sys::Date::now() - t0;
-        if job.acc.taken() < job.post_at && !job.acc.done() {
+        job.spent_ms += now - t0;
+        if !due(job, now) {
             return true;
         }
-        job.post_at = job.acc.taken() + CHUNK;
+        // After a first map cut short, the next at FIRST_CHUNK samples, then every CHUNK.
+        job.post_at = if job.acc.taken() < FIRST_CHUNK {
+            FIRST_CHUNK
+        } else {
+            job.acc.taken() + CHUNK
+        };
+        job.posted = true;
+        job.first_from = None;
         let o = js_sys::Object::new();
         let (kept, rejected, first) = job.acc.kept();
         set(&o, "id", job.id.into());

@@ -63,6 +63,7 @@ try {
   check('a first coarse map comes before the last sample', first.taken < 500 && first.taken > 0, JSON.stringify(first));
   check('the progress indicator counts the samples', prog.max === 500 && prog.value > 0 && /of 500 samples/.test(prog.text), JSON.stringify(prog));
   timing.readyFirstMs = first.firstMs;
+  timing.readyFirstDrawnMs = first.firstDrawnMs;
   // The first map's own samples (the page's record), not the map this poll happened to see.
   timing.firstTaken = first.firstTaken;
   const legend = await page.evaluate(() => ({ text: document.getElementById('prob-legend').innerText,
@@ -128,6 +129,7 @@ try {
   const restarted = await prob(page);
   check('a slider step restarts the map (a new coarse map first)', restarted.taken < 500, JSON.stringify(restarted));
   timing.warmFirstMs = restarted.firstMs;
+  timing.warmFirstDrawnMs = restarted.firstDrawnMs;
   const again = await waitDone(page);
   const sumAfter = await page.evaluate(() => document.getElementById('prob-map').dataset.sum);
   const segsAfter = await page.evaluate(() => document.getElementById('prob-map').dataset.segments);
@@ -254,7 +256,7 @@ const cpu = os.cpus();
 const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').replace(/\s+/g, ' ').trim()}`;
 fs.writeFileSync(path.join(outDir, 'probability-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, timing }, null, 1));
 if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs)} (build ${ms(timing.perMap.buildMs)}, draw ${ms(timing.perMap.drawMs)}) over ${timing.perMap.maps} maps`);
-console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; the worker ready ${ms(timing.workerStartMs)} after the box opened; first map after the request: ${ms(timing.readyFirstMs)} (the first), ${ms(timing.warmFirstMs)} (after a slider step)`);
+console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; the worker ready ${ms(timing.workerStartMs)} after the box opened; first map after the request: ${ms(timing.readyFirstMs)} received, ${ms(timing.readyFirstDrawnMs)} drawn (the first), ${ms(timing.warmFirstMs)} received, ${ms(timing.warmFirstDrawnMs)} drawn (after a slider step)`);
 if (timing.busyOn) {
   console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
   console.log(`main-thread busy, first step of a block: map running ${ms(timing.busySplitOn.first.median)}, hidden ${ms(timing.busySplitOff.first.median)}; later steps ${ms(timing.busySplitOn.later.median)} / ${ms(timing.busySplitOn.later.p95)} against ${ms(timing.busySplitOff.later.median)} / ${ms(timing.busySplitOff.later.p95)} (median / p95)`);
@@ -267,15 +269,18 @@ if (writeDocs && timing.busyOn) {
 Measured by \`node tests/e2e/probability.mjs dist --docs\` (run by \`bash scripts/performance.sh\`) on the
 release build in headless Chromium (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}: the clay
 base case with the usual spreads ("Map with the usual spreads"), 500 Latin-hypercube samples in the
-Web Worker (counts sent back after ${timing.firstTaken} samples, then every 32; taken a sample at a time in
+Web Worker (counts sent back after 8 samples, or 30 ms after the first began with the samples
+taken by then (this run's first map: ${timing.firstTaken}), then every 32; taken a sample at a time in
 slices of at most 4 ms, between which the worker reads a newer request and drops the old map).
+A first map's time runs from the page's request to the page receiving the counts, and to the
+page having drawn the map (its canvas calls made; on screen with the next frame).
 
 | Measure | Value |
 |---|---:|
 | Worker time for 500 samples | ${ms(timing.worker500Ms)} |
 | The worker ready after the box is opened (it loads and compiles the app's wasm once) | ${ms(timing.workerStartMs)} |
-| First coarse map after "Map with the usual spreads" | ${ms(timing.readyFirstMs)} |
-| First coarse map after a slider step (the worker running) | ${ms(timing.warmFirstMs)} |
+| First coarse map after "Map with the usual spreads", received / drawn | ${ms(timing.readyFirstMs)} / ${ms(timing.readyFirstDrawnMs)} |
+| First coarse map after a slider step (the worker running), received / drawn | ${ms(timing.warmFirstMs)} / ${ms(timing.warmFirstDrawnMs)} |
 | Page's own time on the maps received (500 samples, summed) | ${ms(timing.pageMs)} |
 
 An input event tells the worker to pause (it takes no sample until that input's request comes,

@@ -1,12 +1,20 @@
 // The probability map's worker time for 500 samples, builds side by side (issue 18): for each
 // build in turn, a page maps the base case with the usual spreads, then six more maps, a slider
 // step between them (so each is a new map of the same cost); the page's record of the worker's
-// time (`workerMs` in window.__mobilityProbability) is kept for those six. Three rounds, so
-// every build is read at three moments of a drifting machine.
+// time (`workerMs` in window.__mobilityProbability) is kept for those six. Also the first map's
+// time after its request, received (`firstMs`) and drawn (`firstDrawnMs`, where the build
+// records it), and its samples (`firstTaken`): the page's first map, with
+// the worker's code cold, and the six after a slider step. Three rounds, so every build is read
+// at three moments of a drifting machine.
 //
 // Writes target/e2e/worker-time.json. Measures, never asserts.
 //
-// Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N]   (3 rounds unless N)
+// `--settle=MS`: the click on "Map with the usual spreads" comes MS after the worker is ready
+// (0 unless given: at once, before the worker's warm-up has run), as a user who reads the box
+// first would click.
+//
+// Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N] [--settle=MS]
+//        (3 rounds unless N)
 
 import { serve, launch, openApp, e2eSetup, median } from './harness.mjs';
 import fs from 'node:fs';
@@ -20,8 +28,12 @@ if (!dists.length) {
 }
 const roundsArg = args.find((a) => a.startsWith('--rounds='));
 const rounds = roundsArg ? Math.max(1, Number(roundsArg.slice('--rounds='.length)) || 3) : 3;
+const settleArg = args.find((a) => a.startsWith('--settle='));
+const settle = settleArg ? Math.max(0, Number(settleArg.slice('--settle='.length)) || 0) : 0;
 const MAPS = 6;
 const times = Object.fromEntries(dists.map((d) => [d, []]));
+// The first map of each map: { round, cold (the page's first), ms, taken }.
+const firsts = Object.fromEntries(dists.map((d) => [d, []]));
 for (let r = 0; r < rounds; r += 1) {
   for (const dist of dists) {
     const { server, base } = await serve(dist);
@@ -30,10 +42,12 @@ for (let r = 0; r < rounds; r += 1) {
       const page = await openApp(browser, base, []);
       await page.evaluate(() => document.getElementById('prob-summary').click());
       await page.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
+      if (settle) await page.waitForTimeout(settle);
       await page.click('#prob-usual');
       for (let k = 0; k <= MAPS; k += 1) {
         await page.waitForFunction(() => (window.__mobilityProbability || {}).done === true, null, { timeout: 60000 });
         const p = await page.evaluate(() => window.__mobilityProbability);
+        firsts[dist].push({ round: r, cold: k === 0, ms: p.firstMs, drawn: p.firstDrawnMs, taken: p.firstTaken });
         // The first map is left out: its first samples run while the worker's code is cold.
         if (k > 0) times[dist].push({ round: r, ms: p.workerMs });
         if (k === MAPS) break;
@@ -52,5 +66,12 @@ for (const d of dists) {
   const ms = times[d].map((t) => t.ms);
   const perRound = [...Array(rounds).keys()].map((r) => median(times[d].filter((t) => t.round === r).map((t) => t.ms)));
   console.log(`${d}: 500 samples ${Math.min(...ms)}–${Math.max(...ms)} ms, median ${median(ms)} (÷ the first build's ${(median(ms) / ref).toFixed(2)}); per round ${perRound.join(', ')}; over 1 s ${ms.filter((x) => x > 1000).length} of ${ms.length}`);
+  for (const cold of [true, false]) {
+    const f = firsts[d].filter((x) => x.cold === cold);
+    const fm = f.map((x) => x.ms);
+    const fd = f.map((x) => x.drawn).filter((x) => Number.isFinite(x));
+    const drawn = fd.length ? `; drawn ${Math.min(...fd).toFixed(1)}–${Math.max(...fd).toFixed(1)} ms, median ${median(fd).toFixed(1)}, over 100 ms ${fd.filter((x) => x > 100).length} of ${fd.length}` : '';
+    console.log(`${d}: first map ${cold ? 'of the page (cold)' : 'after a slider step'}: received ${Math.min(...fm).toFixed(1)}–${Math.max(...fm).toFixed(1)} ms after the request, median ${median(fm).toFixed(1)}, over 100 ms ${fm.filter((x) => x > 100).length} of ${fm.length}${drawn}; samples ${Math.min(...f.map((x) => x.taken))}–${Math.max(...f.map((x) => x.taken))}`);
+  }
 }
-fs.writeFileSync(path.join(outDir, 'worker-time.json'), JSON.stringify({ date: new Date().toISOString(), times }, null, 1));
+fs.writeFileSync(path.join(outDir, 'worker-time.json'), JSON.stringify({ date: new Date().toISOString(), times, firsts }, null, 1));
