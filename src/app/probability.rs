@@ -381,7 +381,7 @@ fn receive(state: AppState, data: &JsValue) {
     };
     let taken = num("taken") as usize;
     let done = taken >= o.samples;
-    let (first, worker_ms, full, is_first) = PROB.with(|p| {
+    let (first, worker_ms, full) = PROB.with(|p| {
         let mut p = p.borrow_mut();
         let is_first = p.first.is_none();
         if is_first {
@@ -394,7 +394,7 @@ fn receive(state: AppState, data: &JsValue) {
         if full {
             p.last_full = t0;
         }
-        (p.first.map(|(ms, _)| ms), p.worker_ms, full, is_first)
+        (p.first.map(|(ms, _)| ms), p.worker_ms, full)
     });
     if !full {
         show_progress(taken, o.samples, done);
@@ -435,9 +435,6 @@ fn receive(state: AppState, data: &JsValue) {
     let t_end = io::now_ms();
     PROB.with(|p| {
         let mut p = p.borrow_mut();
-        if is_first {
-            p.first_drawn = Some(t_end - p.sent_at);
-        }
         p.page_ms += t_end - t0;
         p.build_ms += t_built - t0;
         p.maps += 1;
@@ -496,6 +493,16 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
     }
     let _ = js_sys::Reflect::set(&o, &"done".into(), &done.into());
     let _ = js_sys::Reflect::set(&w, &"__mobilityProbability".into(), &o);
+}
+
+/// One figure of `window.__mobilityProbability` set afresh (a map drawn after its record).
+fn set_recorded(key: &str, v: f64) {
+    let Some(w) = web_sys::window() else { return };
+    if let Ok(o) = js_sys::Reflect::get(&w, &"__mobilityProbability".into()) {
+        if o.is_object() {
+            let _ = js_sys::Reflect::set(&o, &key.into(), &v.into());
+        }
+    }
 }
 
 fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64>, worker_ms: f64) {
@@ -577,11 +584,24 @@ pub fn draw_if_moved(state: AppState) {
 }
 
 /// The map's canvas, fitted and drawn from the chart's geometry; cleared when the map is off.
+/// The first map of a request drawn here (at once, or with the whole chart at the next frame)
+/// records its time from the request (`firstDrawnMs`).
 pub fn draw(state: AppState) {
     let t0 = io::now_ms();
     draw_map(state);
-    let ms = io::now_ms() - t0;
-    PROB.with(|p| p.borrow_mut().last_draw_ms = ms);
+    let t1 = io::now_ms();
+    let first_drawn = PROB.with(|p| {
+        let mut p = p.borrow_mut();
+        p.last_draw_ms = t1 - t0;
+        let first = p.on && p.first.is_some() && p.first_drawn.is_none() && p.map.is_some();
+        if first {
+            p.first_drawn = Some(t1 - p.sent_at);
+        }
+        p.first_drawn.filter(|_| first)
+    });
+    if let Some(ms) = first_drawn {
+        set_recorded("firstDrawnMs", ms);
+    }
 }
 
 fn draw_map(state: AppState) {

@@ -2,7 +2,7 @@
 //! own (`src/map_worker.rs`, built for speed), loaded there by `assets/probability-worker.js`,
 //! whose `main` calls [`serve`].
 //!
-//! A request `{id, scenario (JSON), samples, seed}` starts a map ([`Accumulator`]) and drops
+//! A request `{id, scenario (JSON), samples, seed, sentAt or now}` starts a map ([`Accumulator`]) and drops
 //! any map before it. The samples are taken in chunks, a first small one for a coarse map at
 //! once (cut short at [`FIRST_MS`] when its samples run slowly, with the samples taken by then),
 //! then larger ones; after each chunk the counts go back to the page
@@ -27,16 +27,18 @@ use std::cell::{Cell, RefCell};
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
-/// Samples in the first chunk: a coarse map (P in eighths) within about 20 ms of the worker's
-/// time once its code is warm. The first samples after the worker loads run cold: 8 took
+/// Samples in the first chunk: a coarse map (P in eighths, or coarser where [`FIRST_MS`] cuts
+/// the chunk short) within about 20 ms of the worker's time once its code is warm. The first samples after the worker loads run cold: 8 took
 /// 48 ms, 16 took 62 (medians of 8 pages, 2026-12-20).
 pub const FIRST_CHUNK: usize = 8;
-/// The first counts go back at most this long after the map's first sample began [ms], with
-/// the samples taken by then (at least one) where [`FIRST_CHUNK`] takes longer: the first
-/// samples after the worker loads run cold (9–21 ms each, traced), so the page's first map
-/// came 71–108 ms after its request without this bound and 43–87 ms with it, against the coarse
-/// map's 100 ms (issue 18; 6 pages a side in turn, 2026-12-21, docs/performance.md). Then the
-/// map follows at [`FIRST_CHUNK`] samples and every [`CHUNK`] after.
+/// The first counts go back once this long has passed since the map's first sample began [ms]
+/// (checked after each sample, so up to a sample later), with the samples taken by then (at
+/// least one), where [`FIRST_CHUNK`] takes longer: the first samples after the worker loads run
+/// cold (4–21 ms each, traced). The page's first map was received 61.6–91.8 ms after its
+/// request (median 73.3, 8 pages) against 60.8–115.6 (83.9) before this bound, the `sentAt`
+/// start and the small warm-up tasks, and 48.0–112.5 (81.7) with the other two alone; the
+/// coarse map's budget is 100 ms (issue 18; builds in turn, 2026-12-21, docs/performance.md).
+/// Then the map follows at [`FIRST_CHUNK`] samples and every [`CHUNK`] after.
 pub const FIRST_MS: f64 = 30.0;
 /// Samples in every later chunk.
 pub const CHUNK: usize = 32;
@@ -77,8 +79,9 @@ struct Job {
     /// Whether any counts went back.
     posted: bool,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
-    /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] otherwise (at once for a request the
-    /// page kept while the worker loaded or until its input's frames were drawn, `now: true`).
+    /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] after the page's `sentAt` otherwise (at
+    /// once for a request the page kept while the worker loaded or until its input's frames
+    /// were drawn, `now: true`).
     start_after: f64,
 }
 

@@ -270,7 +270,7 @@ Measured by \`node tests/e2e/probability.mjs dist --docs\` (run by \`bash script
 release build in headless Chromium (1280×800), ${new Date().toISOString().slice(0, 10)}, on ${machine}: the clay
 base case with the usual spreads ("Map with the usual spreads"), 500 Latin-hypercube samples in the
 Web Worker (counts sent back after 8 samples, or 30 ms after the first began with the samples
-taken by then (this run's first map: ${timing.firstTaken}), then every 32; taken a sample at a time in
+taken by then (this run's first map: ${timing.firstTaken}), then at 8 and every 32 after; taken a sample at a time in
 slices of at most 4 ms, between which the worker reads a newer request and drops the old map).
 A first map's time runs from the page's request to the page receiving the counts, and to the
 page having drawn the map (its canvas calls made; on screen with the next frame).

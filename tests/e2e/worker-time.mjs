@@ -10,7 +10,7 @@
 // Writes target/e2e/worker-time.json. Measures, never asserts.
 //
 // `--settle=MS`: the click on "Map with the usual spreads" comes MS after the worker is ready
-// (0 unless given: at once, before the worker's warm-up has run), as a user who reads the box
+// (0 unless given: at once, while the worker's warm-up runs), as a user who reads the box
 // first would click.
 //
 // Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N] [--settle=MS]
@@ -23,7 +23,7 @@ import path from 'node:path';
 const { args, outDir, browserPath } = e2eSetup(import.meta.url);
 const dists = args.filter((a) => !a.startsWith('--')).map((d) => path.resolve(d));
 if (!dists.length) {
-  console.error('usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N]');
+  console.error('usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N] [--settle=MS]');
   process.exit(2);
 }
 const roundsArg = args.find((a) => a.startsWith('--rounds='));
@@ -32,7 +32,7 @@ const settleArg = args.find((a) => a.startsWith('--settle='));
 const settle = settleArg ? Math.max(0, Number(settleArg.slice('--settle='.length)) || 0) : 0;
 const MAPS = 6;
 const times = Object.fromEntries(dists.map((d) => [d, []]));
-// The first map of each map: { round, cold (the page's first), ms, taken }.
+// The first counts of each map: { round, cold (the page's first), ms (received), drawn, taken }.
 const firsts = Object.fromEntries(dists.map((d) => [d, []]));
 for (let r = 0; r < rounds; r += 1) {
   for (const dist of dists) {
