@@ -492,13 +492,16 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
         let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
     }
     let _ = js_sys::Reflect::set(&o, &"done".into(), &done.into());
-    let _ = js_sys::Reflect::set(&w, &"__mobilityProbability".into(), &o);
+    let _ = js_sys::Reflect::set(&w, &RECORD.into(), &o);
 }
+
+/// Where the page keeps its record of the map's timings for the e2e: `window[RECORD]`.
+const RECORD: &str = "__mobilityProbability";
 
 /// One figure of `window.__mobilityProbability` set afresh (a map drawn after its record).
 fn set_recorded(key: &str, v: f64) {
     let Some(w) = web_sys::window() else { return };
-    if let Ok(o) = js_sys::Reflect::get(&w, &"__mobilityProbability".into()) {
+    if let Ok(o) = js_sys::Reflect::get(&w, &RECORD.into()) {
         if o.is_object() {
             let _ = js_sys::Reflect::set(&o, &key.into(), &v.into());
         }
@@ -594,10 +597,9 @@ pub fn draw(state: AppState) {
         let mut p = p.borrow_mut();
         p.last_draw_ms = t1 - t0;
         let first = p.on && p.first.is_some() && p.first_drawn.is_none() && p.map.is_some();
-        if first {
-            p.first_drawn = Some(t1 - p.sent_at);
-        }
-        p.first_drawn.filter(|_| first)
+        let ms = first.then(|| t1 - p.sent_at);
+        p.first_drawn = p.first_drawn.or(ms);
+        ms
     });
     if let Some(ms) = first_drawn {
         set_recorded("firstDrawnMs", ms);

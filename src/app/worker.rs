@@ -2,8 +2,8 @@
 //! own (`src/map_worker.rs`, built for speed), loaded there by `assets/probability-worker.js`,
 //! whose `main` calls [`serve`].
 //!
-//! A request `{id, scenario (JSON), samples, seed, sentAt or now}` starts a map ([`Accumulator`]) and drops
-//! any map before it. The samples are taken in chunks, a first small one for a coarse map at
+//! A request `{id, scenario (JSON), samples, seed, sentAt or now}` starts a map
+//! ([`Accumulator`]) and drops any map before it. The samples are taken in chunks, a first small one for a coarse map at
 //! once (cut short at [`FIRST_MS`] when its samples run slowly, with the samples taken by then),
 //! then larger ones; after each chunk the counts go back to the page
 //! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`). A chunk
@@ -28,8 +28,9 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 /// Samples in the first chunk: a coarse map (P in eighths, or coarser where [`FIRST_MS`] cuts
-/// the chunk short) within about 20 ms of the worker's time once its code is warm. The first samples after the worker loads run cold: 8 took
-/// 48 ms, 16 took 62 (medians of 8 pages, 2026-12-20).
+/// the chunk short) within about 20 ms of the worker's time once its code is warm. The first
+/// samples after the worker loads run cold: 8 took 48 ms, 16 took 62 (medians of 8 pages,
+/// 2026-12-20).
 pub const FIRST_CHUNK: usize = 8;
 /// The first counts go back once this long has passed since the map's first sample began [ms]
 /// (checked after each sample, so up to a sample later), with the samples taken by then (at
