@@ -106,6 +106,54 @@ mod native {
     }
 
     #[test]
+    fn shares_of_the_batches_summed_give_the_map_at_once() {
+        use trencher_mobility::model::probability::{failure_codes_of, ShareCounts};
+        // The app's workers each take the batches given them, in the order given, a few
+        // samples at a time; their counts summed are the whole map's (clay, with refusals
+        // possible from the spreads' combination rules, and a short last batch).
+        let mut s = presets::cohesive();
+        s.spreads = trencher_mobility::scenario::spread::usual(&s);
+        let o = ProbabilityOptions {
+            samples: 150,
+            ..coarse(150, 3)
+        };
+        let mut whole = Accumulator::new(&s, &o).expect("valid");
+        whole.run(o.samples);
+        let mut a = Accumulator::share(&s, &o).expect("valid");
+        let mut b = Accumulator::share(&s, &o).expect("valid");
+        assert_eq!(
+            (a.to_take(), a.done()),
+            (0, true),
+            "a share with no batch has nothing to take"
+        );
+        a.assign(2);
+        b.assign(1);
+        b.assign(9); // past the map's last batch: ignored
+        assert_eq!((a.to_take(), b.to_take()), (22, 64));
+        a.run(5);
+        b.run(40);
+        a.assign(0);
+        for upto in [6, 30, 70, 86, 200] {
+            a.run(upto);
+            b.run(upto);
+        }
+        assert!(a.done() && b.done());
+        assert_eq!((a.assigned(), b.assigned()), (vec![2, 0], vec![1]));
+        let mut sum = ShareCounts::default();
+        sum.add(&a.share_counts());
+        sum.add(&b.share_counts());
+        let all = whole.share_counts();
+        assert_eq!((sum.taken, sum.kept, sum.rejected), (all.taken, all.kept, all.rejected));
+        assert_eq!(sum.mobile, all.mobile);
+        assert_eq!(sum.modes, all.modes);
+        assert_eq!(failure_codes_of(&sum.modes), whole.failure_codes());
+        assert!(
+            all.mobile.iter().any(|&m| m > 0 && (m as usize) < all.kept),
+            "some cells are uncertain"
+        );
+    }
+
+    #[test]
     fn sample_by_sample_as_the_worker_takes_them_gives_the_map_and_the_route_at_once() {
         use trencher_mobility::route::probability::{route_risk, RouteAccumulator};
         use trencher_mobility::route::{self, RouteOptions};

@@ -186,6 +186,19 @@ pub struct Accumulator {
     probe_soils: Vec<Option<SoilState>>,
     /// The batch being taken, by its index.
     batch: Option<(usize, Vec<Sample>)>,
+    /// The batches this accumulator takes, in the order given ([`Accumulator::share`]: one of
+    /// the app's workers, a share of the map); `None`: every batch in order.
+    assigned: Option<Vec<usize>>,
+}
+
+/// The batches of a map of `samples` samples (the last may be short).
+pub fn batch_count(samples: usize) -> usize {
+    samples.div_ceil(BATCH)
+}
+
+/// The samples of batch `batch` in a map of `samples`: [`BATCH`], fewer in the last, none past it.
+pub fn batch_len(samples: usize, batch: usize) -> usize {
+    samples.saturating_sub(batch.saturating_mul(BATCH)).min(BATCH)
 }
 
 impl Accumulator {
@@ -213,7 +226,44 @@ impl Accumulator {
             pending: Vec::new(),
             probe_soils: Vec::new(),
             batch: None,
+            assigned: None,
         })
+    }
+
+    /// An accumulator for a share of the map: no batch until [`Accumulator::assign`] gives it
+    /// some. The shares' counts summed ([`ShareCounts::add`]) are the whole map's, whichever
+    /// batches each took: a sample's numbers depend on the seed and its index only.
+    pub fn share(base: &Scenario, options: &ProbabilityOptions) -> Result<Accumulator, ValidationErrors> {
+        Ok(Accumulator {
+            assigned: Some(Vec::new()),
+            ..Accumulator::new(base, options)?
+        })
+    }
+
+    /// Give a share one more batch to take, after those given before (a batch past the map's
+    /// last is ignored; so is every batch for the whole map's accumulator).
+    pub fn assign(&mut self, batch: usize) {
+        let samples = self.options.samples;
+        if let Some(list) = self.assigned.as_mut().filter(|_| batch_len(samples, batch) > 0) {
+            list.push(batch);
+        }
+    }
+
+    /// The batches given to a share, in order (every batch of the map for the whole map).
+    pub fn assigned(&self) -> Vec<usize> {
+        match &self.assigned {
+            Some(list) => list.clone(),
+            None => (0..batch_count(self.options.samples)).collect(),
+        }
+    }
+
+    /// The samples this accumulator is to take: the map's, or its share's batches'.
+    pub fn to_take(&self) -> usize {
+        let samples = self.options.samples;
+        match &self.assigned {
+            Some(list) => list.iter().map(|&b| batch_len(samples, b)).sum(),
+            None => samples,
+        }
     }
 
     /// Samples taken so far (kept and refused).
@@ -221,28 +271,46 @@ impl Accumulator {
         self.next
     }
 
-    /// Whether every sample asked for is taken.
+    /// Whether every sample it is to take is taken ([`Accumulator::to_take`]).
     pub fn done(&self) -> bool {
-        self.next >= self.options.samples
+        self.next >= self.to_take()
     }
 
-    /// Take the samples up to `upto` (at most the samples asked for), batch by batch.
+    /// The batch and the place in it of this accumulator's `k`-th sample (k < `to_take`).
+    fn locate(&self, k: usize) -> (usize, usize) {
+        let Some(list) = &self.assigned else {
+            return (k / BATCH, k % BATCH);
+        };
+        let mut k = k;
+        for &b in list {
+            let len = batch_len(self.options.samples, b);
+            if k < len {
+                return (b, k);
+            }
+            k -= len;
+        }
+        (batch_count(self.options.samples), 0)
+    }
+
+    /// Take its samples up to `upto` (at most [`Accumulator::to_take`]), batch by batch.
     pub fn run(&mut self, upto: usize) {
-        let upto = upto.min(self.options.samples);
+        let upto = upto.min(self.to_take());
         while self.next < upto {
-            let batch = self.next / BATCH;
+            let (batch, first) = self.locate(self.next);
             // The batch's samples are drawn once however finely it is taken (the worker takes
             // a sample at a time between its messages).
             let samples = match self.batch.take() {
                 Some((b, samples)) if b == batch => samples,
                 _ => batch_samples(&self.base, self.options.design, self.options.seed, batch),
             };
-            let first = self.next - batch * BATCH;
-            let last = (upto - batch * BATCH).min(BATCH);
+            let last = (first + (upto - self.next)).min(batch_len(self.options.samples, batch));
+            if last <= first {
+                break;
+            }
             for sample in samples.get(first..last).unwrap_or_default() {
                 self.add(sample);
             }
-            self.next = batch * BATCH + last;
+            self.next += last - first;
             self.batch = Some((batch, samples));
         }
     }
@@ -346,7 +414,24 @@ impl Accumulator {
 
     /// Per cell, the main failure as a [`failure_code`].
     pub fn failure_codes(&self) -> Vec<u8> {
-        self.modes.iter().map(|m| failure_code(main_failure(m))).collect()
+        failure_codes_of(&self.modes)
+    }
+
+    /// Per cell (pitch-major), the failing samples by [`MODES`].
+    pub fn mode_counts(&self) -> &[[u32; 4]] {
+        &self.modes
+    }
+
+    /// Its counts, to be summed with the other shares'.
+    pub fn share_counts(&self) -> ShareCounts {
+        ShareCounts {
+            taken: self.next,
+            kept: self.accepted,
+            rejected: self.rejected,
+            first_rejection: self.first_rejection.clone(),
+            mobile: self.mobile.clone(),
+            modes: self.modes.clone(),
+        }
     }
 
     /// Samples kept, samples refused, and the first refusal's reason.
@@ -364,6 +449,51 @@ impl Accumulator {
             first_rejection: self.first_rejection.clone(),
         };
         ProbabilityMap::from_counts(&self.base, &self.options, &counts)
+    }
+}
+
+/// Per cell, the main failure of its counts by [`MODES`] as a [`failure_code`].
+pub fn failure_codes_of(modes: &[[u32; 4]]) -> Vec<u8> {
+    modes.iter().map(|m| failure_code(main_failure(m))).collect()
+}
+
+/// The counts of a share of a map ([`Accumulator::share`]), or of several summed: what the
+/// app's workers add up.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ShareCounts {
+    pub taken: usize,
+    pub kept: usize,
+    pub rejected: usize,
+    pub first_rejection: Option<String>,
+    /// Per cell (pitch-major), the samples mobile there, and the failing ones by [`MODES`].
+    pub mobile: Vec<u32>,
+    pub modes: Vec<[u32; 4]>,
+}
+
+impl ShareCounts {
+    /// Add another share's counts (of the same map: the same grid) to these; the first refusal
+    /// kept is these counts' own where they have one.
+    pub fn add(&mut self, other: &ShareCounts) {
+        self.taken += other.taken;
+        self.kept += other.kept;
+        self.rejected += other.rejected;
+        if self.first_rejection.is_none() {
+            self.first_rejection.clone_from(&other.first_rejection);
+        }
+        if self.mobile.len() < other.mobile.len() {
+            self.mobile.resize(other.mobile.len(), 0);
+        }
+        for (a, b) in self.mobile.iter_mut().zip(&other.mobile) {
+            *a += b;
+        }
+        if self.modes.len() < other.modes.len() {
+            self.modes.resize(other.modes.len(), [0; 4]);
+        }
+        for (a, b) in self.modes.iter_mut().zip(&other.modes) {
+            for (x, y) in a.iter_mut().zip(b) {
+                *x += y;
+            }
+        }
     }
 }
 
