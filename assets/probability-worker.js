@@ -3,10 +3,16 @@
 // worker keeps it offline) and computes the map there while the page's main thread stays free
 // for the sliders. The first message names its two files (the page reads them from its
 // `map-worker` meta); the worker's `main` takes over `onmessage` and answers `{ready: true}`
-// (src/app/worker.rs).
+// (src/app/worker.rs). The page's worker starts helpers from this same file (one per core
+// beyond two, or as the page's address asks), whose first message says `helper: true`: they take the batches of the map
+// it gives them and send it their counts.
 self.onmessage = async (ev) => {
-  const { js, wasm } = ev.data || {};
+  const { js, wasm, helper, page, workers } = ev.data || {};
   if (!js || !wasm) return;
+  // Read by the wasm's `serve` (src/app/worker.rs) as it starts; `page`, a helper's end of its
+  // line from the page (for the page's pauses); `workers`, the workers the page asked for
+  // (`?map-workers=N`).
+  self.mapWorker = { js, wasm, helper: !!helper, page, workers };
   try {
     const glue = await import(js);
     await glue.default({ module_or_path: wasm });

@@ -132,12 +132,16 @@ mod native {
         assert_eq!((a.to_take(), b.to_take()), (22, 64));
         a.run(5);
         b.run(40);
+        assert_eq!((a.batches_taken(), b.batches_taken()), (0, 0));
+        a.run(22);
+        assert_eq!(a.batches_taken(), 1, "a short last batch taken whole");
         a.assign(0);
         for upto in [6, 30, 70, 86, 200] {
             a.run(upto);
             b.run(upto);
         }
         assert!(a.done() && b.done());
+        assert_eq!((a.batches_taken(), b.batches_taken()), (2, 1));
         assert_eq!((a.assigned(), b.assigned()), (vec![2, 0], vec![1]));
         let mut sum = ShareCounts::default();
         sum.add(&a.share_counts());

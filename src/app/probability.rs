@@ -39,6 +39,9 @@ struct Prob {
     /// The map is wanted (after "Show the map", until "Hide the map").
     on: bool,
     worker: Option<web_sys::Worker>,
+    /// The page's lines to the worker's helpers ([`crate::app::worker::MAX_WORKERS`]), for the
+    /// pauses.
+    helper_ports: Vec<web_sys::MessagePort>,
     ready: bool,
     /// A request waiting for the worker to be ready.
     pending: Option<js_sys::Object>,
@@ -58,7 +61,8 @@ struct Prob {
     /// The first map's time from the request to drawn on the page [ms] (its canvas calls made;
     /// on screen with the next frame).
     first_drawn: Option<f64>,
-    worker_ms: f64,
+    /// The map's time in its workers, as last received.
+    time: WorkerTime,
     /// The page's own time on the maps received [ms], summed.
     page_ms: f64,
     /// Of it, building the maps from the counts and drawing them [ms], and the maps drawn.
@@ -226,6 +230,16 @@ fn worker_files() -> Option<(String, String)> {
     Some((url(&js)?, url(&wasm)?))
 }
 
+/// The workers the page's address asks the map to be shared between (`?map-workers=N`,
+/// 1 … [`MAX_WORKERS`](crate::app::worker::MAX_WORKERS)), where it does: by default the worker
+/// decides from the machine's cores ([`crate::app::worker::helpers_for`]).
+fn workers_asked() -> Option<usize> {
+    let search = web_sys::window()?.location().search().ok()?;
+    let params = web_sys::UrlSearchParams::new_with_str(&search).ok()?;
+    let n = params.get("map-workers")?.trim().parse::<usize>().ok()?;
+    Some(n.clamp(1, crate::app::worker::MAX_WORKERS))
+}
+
 fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
     let (js, wasm) = worker_files().ok_or("the page has no address to load the map's worker from")?;
     let opts = web_sys::WorkerOptions::new();
@@ -249,6 +263,7 @@ fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
         PROB.with(|p| {
             let mut p = p.borrow_mut();
             p.worker = None;
+            p.helper_ports.clear();
             p.ready = false;
             p.requested = None;
         });
@@ -258,6 +273,9 @@ fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
     let init = js_sys::Object::new();
     let _ = js_sys::Reflect::set(&init, &"js".into(), &js.into());
     let _ = js_sys::Reflect::set(&init, &"wasm".into(), &wasm.into());
+    if let Some(n) = workers_asked() {
+        let _ = js_sys::Reflect::set(&init, &"workers".into(), &(n as f64).into());
+    }
     w.post_message(&init).map_err(|e| format!("{e:?}"))?;
     Ok(w)
 }
@@ -275,6 +293,9 @@ pub fn pause() {
             let msg = js_sys::Object::new();
             let _ = js_sys::Reflect::set(&msg, &"kind".into(), &"pause".into());
             let _ = w.post_message(&msg);
+            for port in &p.helper_ports {
+                let _ = port.post_message(&msg);
+            }
         }
     });
 }
@@ -337,10 +358,17 @@ fn request(state: AppState, s: &Scenario, o: ProbabilityOptions, after_input: bo
 
 fn receive(state: AppState, data: &JsValue) {
     let get = |k: &str| js_sys::Reflect::get(data, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    // The page's lines to the worker's helpers, once they start (for the pauses).
+    if let Ok(ports) = get("helperPorts").dyn_into::<js_sys::Array>() {
+        let ports = ports.iter().filter_map(|port| port.dyn_into().ok()).collect();
+        PROB.with(|p| p.borrow_mut().helper_ports = ports);
+        return;
+    }
     if get("ready").is_truthy() {
         PROB.with(|p| {
             let mut p = p.borrow_mut();
             p.ready = true;
+
             if let Some(e) = element("prob-box") {
                 let _ = e.set_attribute("data-worker", "ready");
             }
@@ -381,24 +409,28 @@ fn receive(state: AppState, data: &JsValue) {
     };
     let taken = num("taken") as usize;
     let done = taken >= o.samples;
-    let (first, worker_ms, full) = PROB.with(|p| {
+    let (first, time, full) = PROB.with(|p| {
         let mut p = p.borrow_mut();
         let is_first = p.first.is_none();
         if is_first {
             p.first = Some((t0 - p.sent_at, taken));
         }
-        p.worker_ms = num("workerMs");
+        p.time = WorkerTime {
+            worker_ms: num("workerMs"),
+            elapsed_ms: num("elapsedMs"),
+            workers: num("workers").max(1.0) as u32,
+        };
         // The map is rebuilt and drawn for the first chunk, the last, and at most every
         // REFINE_MS between: the page's share stays small however fast the chunks come.
         let full = is_first || done || t0 - p.last_full >= REFINE_MS;
         if full {
             p.last_full = t0;
         }
-        (p.first.map(|(ms, _)| ms), p.worker_ms, full)
+        (p.first.map(|(ms, _)| ms), p.time, full)
     });
     if !full {
         show_progress(taken, o.samples, done);
-        record(taken, o.samples, first, worker_ms, done);
+        record(taken, o.samples, first, time, done);
         return;
     }
     let mobile = get("mobile")
@@ -418,7 +450,7 @@ fn receive(state: AppState, data: &JsValue) {
     };
     let map = ProbabilityMap::from_counts(&s, &o, &counts);
     let t_built = io::now_ms();
-    show_status(&map, taken, done, first, worker_ms);
+    show_status(&map, taken, done, first, time);
     show_figures(&map);
     let was_shown = shown();
     PROB.with(|p| {
@@ -442,7 +474,7 @@ fn receive(state: AppState, data: &JsValue) {
             p.draw_ms += p.last_draw_ms;
         }
     });
-    record(taken, o.samples, first, worker_ms, done);
+    record(taken, o.samples, first, time, done);
 }
 
 /// The progress bar at `taken` of `asked`.
@@ -469,7 +501,7 @@ fn show_progress(taken: usize, asked: usize, done: bool) {
 /// taken, the first map's time after the request (`firstMs`, when the page receives it;
 /// `firstDrawnMs`, when the page has drawn it) and its samples, the worker's time so far and
 /// the page's.
-fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: bool) {
+fn record(taken: usize, asked: usize, first: Option<f64>, time: WorkerTime, done: bool) {
     let Some(w) = web_sys::window() else { return };
     let o = js_sys::Object::new();
     let (page_ms, build_ms, draw_ms, maps, first_taken, first_drawn) = PROB.with(|p| {
@@ -486,13 +518,38 @@ fn record(taken: usize, asked: usize, first: Option<f64>, worker_ms: f64, done: 
         ("firstMs", first.unwrap_or(f64::NAN)),
         ("firstTaken", first_taken as f64),
         ("firstDrawnMs", first_drawn.unwrap_or(f64::NAN)),
-        ("workerMs", worker_ms),
+        ("workerMs", time.worker_ms),
+        ("elapsedMs", time.elapsed_ms),
+        ("workers", f64::from(time.workers)),
         ("pageMs", page_ms),
     ] {
         let _ = js_sys::Reflect::set(&o, &k.into(), &v.into());
     }
     let _ = js_sys::Reflect::set(&o, &"done".into(), &done.into());
     let _ = js_sys::Reflect::set(&w, &RECORD.into(), &o);
+}
+
+/// The map's time in its workers: their time summed, the time since its first sample began,
+/// and how many workers share it (the page's worker and its helpers, `worker::MAX_WORKERS`).
+#[derive(Clone, Copy, Debug, Default)]
+struct WorkerTime {
+    worker_ms: f64,
+    elapsed_ms: f64,
+    workers: u32,
+}
+
+impl WorkerTime {
+    /// As the status says it.
+    fn describe(&self) -> String {
+        if self.workers > 1 {
+            format!(
+                "{} workers {:.0} ms ({:.0} ms of worker time)",
+                self.workers, self.elapsed_ms, self.worker_ms
+            )
+        } else {
+            format!("worker {:.0} ms", self.worker_ms)
+        }
+    }
 }
 
 /// Where the page keeps its record of the map's timings for the e2e: `window[RECORD]`.
@@ -508,7 +565,7 @@ fn set_recorded(key: &str, v: f64) {
     }
 }
 
-fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64>, worker_ms: f64) {
+fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64>, time: WorkerTime) {
     set_progress_bar(taken, map.asked);
     let refused = if map.rejected > 0 {
         format!(
@@ -522,12 +579,12 @@ fn show_status(map: &ProbabilityMap, taken: usize, done: bool, first: Option<f64
     set_text(
         "prob-count",
         &format!(
-            "{} {taken} of {} samples (Latin hypercube, seed {}){refused}; first map after {:.0} ms, worker {:.0} ms",
+            "{} {taken} of {} samples (Latin hypercube, seed {}){refused}; first map after {:.0} ms, {}",
             if done { "Done:" } else { "Sampling:" },
             map.asked,
             map.seed,
             first.unwrap_or(0.0),
-            worker_ms
+            time.describe()
         ),
     );
     set_state(if done { "done" } else { "running" });

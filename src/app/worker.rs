@@ -19,11 +19,12 @@
 //! A map request that comes within [`DRAG_GAP_MS`] of the one before (a slider being dragged)
 //! starts only after [`QUIET_MS`] with no newer one: the worker computes when the drag rests.
 
-use crate::model::probability::{Accumulator, ProbabilityOptions};
+use crate::model::probability::{batch_count, failure_codes_of, Accumulator, ProbabilityOptions, ShareCounts};
 use crate::route::probability::RouteAccumulator;
 use crate::route::{Direction, RouteOptions};
 use crate::scenario::Scenario;
 use std::cell::{Cell, RefCell};
+use std::collections::VecDeque;
 use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
@@ -84,6 +85,15 @@ struct Job {
     /// once for a request the page kept while the worker loaded or until its input's frames
     /// were drawn, `now: true`).
     start_after: f64,
+    /// When the map's first sample began [ms, `Date.now()`]: its elapsed time counts from here.
+    began: Option<f64>,
+    /// The map's batches given to no worker yet, in order (the main worker's; a helper's
+    /// batches come one by one from the main worker).
+    queue: VecDeque<usize>,
+    /// The request's scenario (JSON) and options, for the helpers that join the map.
+    scenario: String,
+    /// The samples taken when the counts last went back (a helper's: to post a done share once).
+    posted_taken: usize,
 }
 
 struct RouteJob {
@@ -110,6 +120,40 @@ thread_local! {
     static PAUSED_UNTIL: Cell<f64> = const { Cell::new(f64::NEG_INFINITY) };
     /// The warm-up's samples while they last ([`warm_up`]).
     static WARM: RefCell<Option<Accumulator>> = const { RefCell::new(None) };
+    /// This worker is a helper: it takes the batches the main worker gives it and sends its
+    /// counts there ([`share_step`]).
+    static IS_HELPER: Cell<bool> = const { Cell::new(false) };
+    /// The main worker's helpers ([`start_helpers`]).
+    static HELPERS: RefCell<Vec<Helper>> = const { RefCell::new(Vec::new()) };
+    /// The main worker's files (its JS glue and wasm), for its helpers, until they start.
+    static FILES: RefCell<Option<(String, String)>> = const { RefCell::new(None) };
+    /// The workers the page asked for (`?map-workers=N`), where it did.
+    static WORKERS_ASKED: Cell<Option<usize>> = const { Cell::new(None) };
+}
+
+/// The most workers one map is shared between: the page's worker and its helpers, one per core
+/// of the machine (`navigator.hardwareConcurrency`) up to this.
+pub const MAX_WORKERS: usize = 4;
+/// Batches a helper holds at once (the one it takes and the next), so that it never waits for
+/// the main worker between two.
+const HELPER_AHEAD: usize = 2;
+/// A helper's counts go to the main worker every this many of its samples, and when its
+/// batches are all taken (its first after [`FIRST_CHUNK`] samples or [`FIRST_MS`]).
+const HELPER_CHUNK: usize = 16;
+
+/// A helper as the main worker sees it: its worker, whether it is ready, and its share of the
+/// current map.
+struct Helper {
+    worker: web_sys::Worker,
+    ready: bool,
+    /// The map its batches are for (its request's id; NaN for none).
+    id: f64,
+    /// The batches given it for that map, in order.
+    batches: Vec<usize>,
+    /// Its counts for that map as last sent, the batches of them taken whole, and its time.
+    counts: ShareCounts,
+    batches_done: usize,
+    spent_ms: f64,
 }
 
 fn scope() -> web_sys::DedicatedWorkerGlobalScope {
@@ -139,8 +183,27 @@ pub fn serve() {
         });
         NEXT.with(|n| *n.borrow_mut() = Some(channel));
     }
+    // The files this worker was loaded from, and its part (`assets/probability-worker.js`).
+    let files = js_sys::Reflect::get(&js_sys::global(), &"mapWorker".into()).unwrap_or(JsValue::UNDEFINED);
+    let field = |k: &str| js_sys::Reflect::get(&files, &k.into()).unwrap_or(JsValue::UNDEFINED);
     let ready = js_sys::Object::new();
     set(&ready, "ready", JsValue::TRUE);
+    if field("helper").is_truthy() {
+        IS_HELPER.with(|h| h.set(true));
+        // The page's own line to this helper, for its pauses (no detour through the main
+        // worker, which reads its messages only between its slices).
+        if let Ok(port) = field("page").dyn_into::<web_sys::MessagePort>() {
+            let on_message =
+                Closure::<dyn FnMut(web_sys::MessageEvent)>::new(|ev: web_sys::MessageEvent| receive(&ev.data()));
+            port.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+            on_message.forget();
+        }
+    } else if let (Some(js), Some(wasm)) = (field("js").as_string(), field("wasm").as_string()) {
+        // The helpers start with the first map's first counts ([`post_map`]).
+        FILES.with(|f| *f.borrow_mut() = Some((js, wasm)));
+        let asked = field("workers").as_f64().filter(|n| n.is_finite() && *n >= 1.0);
+        WORKERS_ASKED.with(|w| w.set(asked.map(|n| n as usize)));
+    }
     post(&ready);
     // A first map with the model's code not yet run took 80-110 ms to its coarse answer, one
     // after a slider step 50 (the engine compiles a wasm function at its first call and
@@ -166,6 +229,229 @@ pub fn serve() {
     );
     WARM.with(|w| *w.borrow_mut() = warm.ok());
     warm_later();
+}
+
+/// The helpers for a machine of `cores` cores: one per core beyond two (the page's main thread
+/// keeps one, the main worker takes another), up to [`MAX_WORKERS`] workers in all.
+///
+/// On this project's 2-core VM a helper made the map's 500 samples done 0.69-0.87x as soon
+/// (medians), but the first slider step after a map started was 4-5 ms busier than with the
+/// main worker alone (both cores taken when the input came), and the workers' time summed
+/// 1.18-1.45x (two workers on two cores run slower each); so a 2-core machine gets none
+/// (2026-12-21, docs/performance.md). `?map-workers=N` in the page's address asks for N.
+pub fn helpers_for(cores: f64) -> usize {
+    if cores.is_finite() {
+        (cores.clamp(2.0, (MAX_WORKERS + 1) as f64) as usize) - 2
+    } else {
+        0
+    }
+}
+
+/// Start the main worker's helpers ([`helpers_for`], or as the page asked), each a worker of
+/// its own loading the same wasm. A helper that cannot start leaves the
+/// map to fewer workers; with none the main worker takes every batch itself.
+///
+/// Each helper also gets one end of a channel whose other end, returned here, goes to the
+/// page: the page's pauses reach the helpers at once.
+fn start_helpers(js: &str, wasm: &str) -> js_sys::Array {
+    let page_ports = js_sys::Array::new();
+    let global = js_sys::global();
+    let cores = js_sys::Reflect::get(&global, &"navigator".into())
+        .and_then(|n| js_sys::Reflect::get(&n, &"hardwareConcurrency".into()))
+        .ok()
+        .and_then(|c| c.as_f64())
+        .unwrap_or(1.0);
+    let count = match WORKERS_ASKED.with(|w| w.get()) {
+        Some(n) => n.clamp(1, MAX_WORKERS) - 1,
+        None => helpers_for(cores),
+    };
+    // The loader's own address (this worker's script), which the helpers load too.
+    let Some(script) = js_sys::Reflect::get(&global, &"location".into())
+        .and_then(|l| js_sys::Reflect::get(&l, &"href".into()))
+        .ok()
+        .and_then(|h| h.as_string())
+    else {
+        return page_ports;
+    };
+    for index in 0..count {
+        let opts = web_sys::WorkerOptions::new();
+        opts.set_type(web_sys::WorkerType::Module);
+        let (Ok(worker), Ok(channel)) = (
+            web_sys::Worker::new_with_options(&script, &opts),
+            web_sys::MessageChannel::new(),
+        ) else {
+            return page_ports;
+        };
+        let on_message = Closure::<dyn FnMut(web_sys::MessageEvent)>::new(move |ev: web_sys::MessageEvent| {
+            from_helper(index, &ev.data())
+        });
+        worker.set_onmessage(Some(on_message.as_ref().unchecked_ref()));
+        on_message.forget();
+        let on_error = Closure::<dyn FnMut(web_sys::Event)>::new(move |_: web_sys::Event| helper_failed(index));
+        worker.set_onerror(Some(on_error.as_ref().unchecked_ref()));
+        on_error.forget();
+        let init = js_sys::Object::new();
+        set(&init, "js", js.into());
+        set(&init, "wasm", wasm.into());
+        set(&init, "helper", JsValue::TRUE);
+        set(&init, "page", channel.port1().into());
+        if worker
+            .post_message_with_transfer(&init, &js_sys::Array::of1(&channel.port1()))
+            .is_err()
+        {
+            return page_ports;
+        }
+        page_ports.push(&channel.port2());
+        HELPERS.with(|h| {
+            h.borrow_mut().push(Helper {
+                worker,
+                ready: false,
+                id: f64::NAN,
+                batches: Vec::new(),
+                counts: ShareCounts::default(),
+                batches_done: 0,
+                spent_ms: 0.0,
+            })
+        });
+    }
+    page_ports
+}
+
+/// A message to every ready helper.
+fn to_helpers(o: &js_sys::Object) {
+    HELPERS.with(|h| {
+        for helper in h.borrow().iter().filter(|h| h.ready) {
+            let _ = helper.worker.post_message(o);
+        }
+    });
+}
+
+/// A helper's message in the main worker: it is ready, or its counts for a map.
+fn from_helper(index: usize, data: &JsValue) {
+    let get = |k: &str| js_sys::Reflect::get(data, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    let num = |k: &str| get(k).as_f64().unwrap_or(0.0);
+    if get("ready").is_truthy() {
+        HELPERS.with(|h| {
+            if let Some(helper) = h.borrow_mut().get_mut(index) {
+                helper.ready = true;
+            }
+        });
+        share_out();
+        return;
+    }
+    if get("error").is_truthy() {
+        return helper_failed(index);
+    }
+    let id = num("id");
+    let current = JOB.with(|j| j.borrow().as_ref().map(|job| job.id)) == Some(id);
+    if !current {
+        return;
+    }
+    let u32s = |k: &str| {
+        get(k)
+            .dyn_into::<js_sys::Uint32Array>()
+            .map(|a| a.to_vec())
+            .unwrap_or_default()
+    };
+    let modes = u32s("modes")
+        .chunks_exact(4)
+        .map(|c| [c[0], c[1], c[2], c[3]])
+        .collect();
+    HELPERS.with(|h| {
+        if let Some(helper) = h.borrow_mut().get_mut(index).filter(|helper| helper.id == id) {
+            helper.counts = ShareCounts {
+                taken: num("taken") as usize,
+                kept: num("kept") as usize,
+                rejected: num("rejected") as usize,
+                first_rejection: get("firstRejection").as_string(),
+                mobile: u32s("mobile"),
+                modes,
+            };
+            helper.batches_done = num("batchesDone") as usize;
+            helper.spent_ms = num("spentMs");
+        }
+    });
+    share_out();
+    // The counts go on to the page when they are due (the main worker's own slice may be
+    // waiting, or its share taken).
+    JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else { return };
+        if due(job, js_sys::Date::now()) {
+            post_map(&mut j);
+        }
+    });
+}
+
+/// A helper that stopped (its script not found, a panic): the batches given it go back to
+/// the map's queue, its counts are dropped, and the map goes on with the workers left.
+fn helper_failed(index: usize) {
+    let lost = HELPERS.with(|h| {
+        let mut h = h.borrow_mut();
+        let helper = h.get_mut(index)?;
+        helper.ready = false;
+        let lost = (helper.id, std::mem::take(&mut helper.batches));
+        helper.id = f64::NAN;
+        helper.counts = ShareCounts::default();
+        helper.batches_done = 0;
+        Some(lost)
+    });
+    let Some((id, batches)) = lost else { return };
+    JOB.with(|j| {
+        if let Some(job) = j.borrow_mut().as_mut().filter(|job| job.id == id) {
+            for b in batches.into_iter().rev() {
+                job.queue.push_front(b);
+            }
+        }
+    });
+    schedule();
+}
+
+/// Give the ready helpers batches of the current map: a helper new to it gets the request and
+/// its first [`HELPER_AHEAD`] batches, one that holds fewer than that untaken gets more, while
+/// the queue lasts.
+fn share_out() {
+    JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else { return };
+        HELPERS.with(|h| {
+            for helper in h.borrow_mut().iter_mut().filter(|h| h.ready) {
+                let new = helper.id != job.id;
+                if new {
+                    helper.id = job.id;
+                    helper.batches.clear();
+                    helper.counts = ShareCounts::default();
+                    helper.batches_done = 0;
+                    helper.spent_ms = 0.0;
+                }
+                let mut given = Vec::new();
+                while helper.batches.len() - helper.batches_done < HELPER_AHEAD {
+                    let Some(b) = job.queue.pop_front() else { break };
+                    helper.batches.push(b);
+                    given.push(b);
+                }
+                if given.is_empty() {
+                    continue;
+                }
+                let o = js_sys::Object::new();
+                set(&o, "kind", (if new { "share" } else { "assign" }).into());
+                set(&o, "id", job.id.into());
+                if new {
+                    let o_ = job.acc.options();
+                    set(&o, "scenario", job.scenario.as_str().into());
+                    set(&o, "samples", (o_.samples as f64).into());
+                    set(&o, "seed", (o_.seed as f64).into());
+                    set(&o, "startAfter", job.start_after.into());
+                }
+                let list = js_sys::Array::new();
+                for b in given {
+                    list.push(&(b as f64).into());
+                }
+                set(&o, "batches", list.into());
+                let _ = helper.worker.post_message(&o);
+            }
+        });
+    });
 }
 
 /// The throwaway samples that warm the worker's code: as many pitch slices as two samples of
@@ -212,12 +498,32 @@ fn receive(data: &JsValue) {
     let text = get("scenario").as_string().unwrap_or_default();
     match get("kind").as_string().as_deref() {
         Some("pause") => {
+            // (The page pauses the helpers on their own lines, `helperPorts`.)
             PAUSED_UNTIL.with(|p| p.set(js_sys::Date::now() + PAUSE_MS));
             return;
         }
         Some("stop") => {
             JOB.with(|j| *j.borrow_mut() = None);
             ROUTE_JOB.with(|j| *j.borrow_mut() = None);
+            forward(data);
+            HELPERS.with(|h| {
+                for helper in h.borrow_mut().iter_mut() {
+                    helper.id = f64::NAN;
+                    helper.batches.clear();
+                }
+            });
+            return;
+        }
+        Some("share") => return receive_share(data, id, &options, &text),
+        Some("assign") => {
+            JOB.with(|j| {
+                if let Some(job) = j.borrow_mut().as_mut().filter(|job| job.id == id) {
+                    for b in batches_of(data) {
+                        job.acc.assign(b);
+                    }
+                }
+            });
+            schedule();
             return;
         }
         Some("route") => {
@@ -278,7 +584,13 @@ fn receive(data: &JsValue) {
     };
     PAUSED_UNTIL.with(|p| p.set(f64::NEG_INFINITY));
     let job = Scenario::from_json(&text)
-        .and_then(|s| Accumulator::new(&s, &options).map_err(|e| e.to_string()))
+        .and_then(|s| Accumulator::share(&s, &options).map_err(|e| e.to_string()))
+        .map(|mut acc| {
+            // The main worker keeps the first batch: its code is warm, and the first map
+            // needs no helper's message.
+            acc.assign(0);
+            acc
+        })
         .map(|acc| Job {
             id,
             acc,
@@ -287,6 +599,75 @@ fn receive(data: &JsValue) {
             first_from: None,
             posted: false,
             start_after,
+            began: None,
+            queue: (1..batch_count(options.samples)).collect(),
+            scenario: text.clone(),
+            posted_taken: 0,
+        });
+    match job {
+        Ok(job) => {
+            JOB.with(|j| *j.borrow_mut() = Some(job));
+            share_out();
+            schedule();
+        }
+        Err(e) => {
+            JOB.with(|j| *j.borrow_mut() = None);
+            let o = js_sys::Object::new();
+            set(&o, "id", id.into());
+            set(&o, "error", e.into());
+            post(&o);
+        }
+    }
+}
+
+/// A message of the page's passed on to the helpers as it came.
+fn forward(data: &JsValue) {
+    if let Some(o) = data.dyn_ref::<js_sys::Object>() {
+        to_helpers(o);
+    }
+}
+
+/// The batch numbers of a `share` or `assign` message.
+fn batches_of(data: &JsValue) -> Vec<usize> {
+    js_sys::Reflect::get(data, &"batches".into())
+        .ok()
+        .map(|b| {
+            js_sys::Array::from(&b)
+                .iter()
+                .filter_map(|v| v.as_f64())
+                .map(|v| v as usize)
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A helper's share of a map, from the main worker: the request and its first batches, to be
+/// taken from `startAfter` on. It replaces any share before it.
+fn receive_share(data: &JsValue, id: f64, options: &ProbabilityOptions, text: &str) {
+    let start_after = js_sys::Reflect::get(data, &"startAfter".into())
+        .ok()
+        .and_then(|v| v.as_f64())
+        .unwrap_or_else(js_sys::Date::now);
+    PAUSED_UNTIL.with(|p| p.set(f64::NEG_INFINITY));
+    let job = Scenario::from_json(text)
+        .and_then(|s| Accumulator::share(&s, options).map_err(|e| e.to_string()))
+        .map(|mut acc| {
+            for b in batches_of(data) {
+                acc.assign(b);
+            }
+            Job {
+                id,
+                acc,
+                spent_ms: 0.0,
+                post_at: FIRST_CHUNK,
+                first_from: None,
+                posted: false,
+                start_after,
+                began: None,
+                queue: VecDeque::new(),
+                scenario: String::new(),
+                posted_taken: 0,
+            }
         });
     match job {
         Ok(job) => {
@@ -360,12 +741,19 @@ fn step() {
         schedule_in(w);
         return;
     }
+    if IS_HELPER.with(|h| h.get()) {
+        if share_step() {
+            schedule();
+        }
+        return;
+    }
     let map_more = map_step();
-    // The route's chunk only when no map is running: the map is the one on screen.
-    let route_more = if JOB.with(|j| j.borrow().is_none()) {
-        route_step()
-    } else {
+    // The route's chunk only when the map has no sample left for this worker: the map is the
+    // one on screen (its helpers may still be taking theirs).
+    let route_more = if map_more {
         ROUTE_JOB.with(|j| j.borrow().is_some())
+    } else {
+        route_step()
     };
     if map_more || route_more {
         schedule();
@@ -416,62 +804,189 @@ fn route_step() -> bool {
     })
 }
 
-/// One chunk of the map's samples, and its counts posted; whether more are to come.
+/// The map's samples taken over every worker, and whether every batch is taken.
+fn totals(job: &Job) -> (usize, bool) {
+    HELPERS.with(|h| {
+        let h = h.borrow();
+        let share = || h.iter().filter(|x| x.id == job.id);
+        let taken = job.acc.taken() + share().map(|x| x.counts.taken).sum::<usize>();
+        let done = job.queue.is_empty() && job.acc.done() && share().all(|x| x.batches_done >= x.batches.len());
+        (taken, done)
+    })
+}
+
+/// Whether the map's counts are due to go back: at its next post's sample count (over every
+/// worker), when every batch is taken, or at [`FIRST_MS`] after its first sample began for
+/// its first counts (once a sample is taken).
+fn due(job: &Job, now: f64) -> bool {
+    let (taken, done) = totals(job);
+    taken >= job.post_at || done || (!job.posted && taken > 0 && job.first_from.is_some_and(|f| now - f >= FIRST_MS))
+}
+
+/// Whether the main worker has samples of its own left to take (its batch, or one queued).
+fn own_work(job: &Job) -> bool {
+    !(job.acc.done() && job.queue.is_empty())
+}
+
+/// One slice of the map's samples in the main worker, taking a queued batch whenever its own
+/// are taken, and the counts posted when due; whether it has more to take.
 fn map_step() -> bool {
     JOB.with(|j| {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
-        let first_from = (!job.posted).then(|| *job.first_from.get_or_insert(t0));
-        // The first counts are due at FIRST_MS after the first sample began, once one is taken.
-        let due = |job: &Job, now: f64| {
-            job.acc.taken() >= job.post_at
-                || job.acc.done()
-                || first_from.is_some_and(|f| job.acc.taken() > 0 && now - f >= FIRST_MS)
+        job.began.get_or_insert(t0);
+        if !job.posted {
+            job.first_from.get_or_insert(t0);
+        }
+        // With helpers, which share the machine's cores, one sample a task as theirs: a pause
+        // is read within a sample.
+        let slice = if HELPERS.with(|h| h.borrow().is_empty()) {
+            SLICE_MS
+        } else {
+            0.0
         };
         let mut now = t0;
         while !due(job, now) {
+            if job.acc.done() {
+                match job.queue.pop_front() {
+                    Some(b) => job.acc.assign(b),
+                    None => break,
+                }
+            }
             job.acc.run(job.acc.taken() + 1);
             now = js_sys::Date::now();
-            if now - t0 >= SLICE_MS {
+            if now - t0 >= slice {
                 break;
             }
         }
         job.spent_ms += now - t0;
-        if !due(job, now) {
-            return true;
+        if due(job, now) {
+            post_map(&mut j);
         }
-        // After a first map cut short, the next at FIRST_CHUNK samples, then every CHUNK.
-        job.post_at = if job.acc.taken() < FIRST_CHUNK {
-            FIRST_CHUNK
-        } else {
-            job.acc.taken() + CHUNK
+        j.as_ref().is_some_and(own_work)
+    })
+}
+
+/// The map's counts over every worker to the page (and the job dropped once every batch is
+/// taken): `{id, taken, asked, kept, rejected, firstRejection, workerMs (summed over the
+/// workers), elapsedMs (since the first sample began), workers, mobile, failures}`.
+fn post_map(j: &mut Option<Job>) {
+    let Some(job) = j.as_mut() else { return };
+    let now = js_sys::Date::now();
+    let mut sum = job.acc.share_counts();
+    let (mut spent, mut workers) = (job.spent_ms, 1);
+    HELPERS.with(|h| {
+        for helper in h.borrow().iter().filter(|x| x.id == job.id && !x.batches.is_empty()) {
+            sum.add(&helper.counts);
+            spent += helper.spent_ms;
+            workers += 1;
+        }
+    });
+    let (_, done) = totals(job);
+    // After a first map cut short, the next at FIRST_CHUNK samples, then every CHUNK.
+    job.post_at = if sum.taken < FIRST_CHUNK {
+        FIRST_CHUNK
+    } else {
+        sum.taken + CHUNK
+    };
+    job.posted = true;
+    job.first_from = None;
+    // The helpers start once the first map's first counts go back: their loading and warm-up
+    // would hold the cores from the first map (traced: its counts came 80-130 ms after the
+    // request with the helpers started as the box opened, 72-77 ms with none).
+    if let Some((js, wasm)) = FILES.with(|f| f.borrow_mut().take()) {
+        let ports = start_helpers(&js, &wasm);
+        if ports.length() > 0 {
+            let o = js_sys::Object::new();
+            set(&o, "helperPorts", ports.clone().into());
+            let _ = scope().post_message_with_transfer(&o, &ports);
+        }
+    }
+    let o = js_sys::Object::new();
+    set(&o, "id", job.id.into());
+    set(&o, "taken", (sum.taken as f64).into());
+    set(&o, "kept", (sum.kept as f64).into());
+    set(&o, "rejected", (sum.rejected as f64).into());
+    set(
+        &o,
+        "firstRejection",
+        sum.first_rejection
+            .as_deref()
+            .map(JsValue::from_str)
+            .unwrap_or(JsValue::NULL),
+    );
+    set(&o, "workerMs", spent.into());
+    set(&o, "elapsedMs", (now - job.began.unwrap_or(now)).into());
+    set(&o, "workers", f64::from(workers).into());
+    set(&o, "mobile", js_sys::Uint32Array::from(&sum.mobile[..]).into());
+    set(
+        &o,
+        "failures",
+        js_sys::Uint8Array::from(&failure_codes_of(&sum.modes)[..]).into(),
+    );
+    post(&o);
+    if done {
+        *j = None;
+    }
+}
+
+/// One slice of a helper's share, and its counts sent to the main worker when due (every
+/// [`HELPER_CHUNK`] samples, the first at [`FIRST_CHUNK`] or [`FIRST_MS`], and when its batches
+/// are taken); whether it has more to take. Its job stays for the batches still to come.
+fn share_step() -> bool {
+    JOB.with(|j| {
+        let mut j = j.borrow_mut();
+        let Some(job) = j.as_mut() else { return false };
+        let t0 = js_sys::Date::now();
+        if !job.posted {
+            job.first_from.get_or_insert(t0);
+        }
+        let due = |job: &Job, now: f64| {
+            let taken = job.acc.taken();
+            taken >= job.post_at
+                || (job.acc.done() && taken != job.posted_taken)
+                || (!job.posted && taken > 0 && job.first_from.is_some_and(|f| now - f >= FIRST_MS))
         };
-        job.posted = true;
-        job.first_from = None;
-        let o = js_sys::Object::new();
-        let (kept, rejected, first) = job.acc.kept();
-        set(&o, "id", job.id.into());
-        set(&o, "taken", (job.acc.taken() as f64).into());
-        set(&o, "kept", (kept as f64).into());
-        set(&o, "rejected", (rejected as f64).into());
-        set(
-            &o,
-            "firstRejection",
-            first.map(JsValue::from_str).unwrap_or(JsValue::NULL),
-        );
-        set(&o, "workerMs", job.spent_ms.into());
-        set(&o, "mobile", js_sys::Uint32Array::from(job.acc.mobile_counts()).into());
-        set(
-            &o,
-            "failures",
-            js_sys::Uint8Array::from(&job.acc.failure_codes()[..]).into(),
-        );
-        post(&o);
-        let done = job.acc.done();
-        if done {
-            *j = None;
+        // One sample a task: a pause from the page is read within a sample.
+        let mut now = t0;
+        if !due(job, now) && !job.acc.done() {
+            job.acc.run(job.acc.taken() + 1);
+            now = js_sys::Date::now();
         }
-        !done
+        job.spent_ms += now - t0;
+        if due(job, now) {
+            let taken = job.acc.taken();
+            job.post_at = if taken < FIRST_CHUNK {
+                FIRST_CHUNK
+            } else {
+                taken + HELPER_CHUNK
+            };
+            job.posted = true;
+            job.posted_taken = taken;
+            job.first_from = None;
+            let c = job.acc.share_counts();
+            let o = js_sys::Object::new();
+            set(&o, "kind", "counts".into());
+            set(&o, "id", job.id.into());
+            set(&o, "taken", (c.taken as f64).into());
+            set(&o, "kept", (c.kept as f64).into());
+            set(&o, "rejected", (c.rejected as f64).into());
+            set(
+                &o,
+                "firstRejection",
+                c.first_rejection
+                    .as_deref()
+                    .map(JsValue::from_str)
+                    .unwrap_or(JsValue::NULL),
+            );
+            set(&o, "spentMs", job.spent_ms.into());
+            set(&o, "batchesDone", (job.acc.batches_taken() as f64).into());
+            set(&o, "mobile", js_sys::Uint32Array::from(&c.mobile[..]).into());
+            let modes: Vec<u32> = c.modes.iter().flatten().copied().collect();
+            set(&o, "modes", js_sys::Uint32Array::from(&modes[..]).into());
+            post(&o);
+        }
+        !job.acc.done()
     })
 }

@@ -266,6 +266,30 @@ impl Accumulator {
         }
     }
 
+    /// The options it was made with.
+    pub fn options(&self) -> &ProbabilityOptions {
+        &self.options
+    }
+
+    /// How many of the batches given it are taken whole, counted in the order given.
+    pub fn batches_taken(&self) -> usize {
+        let samples = self.options.samples;
+        match &self.assigned {
+            None => self.next / BATCH + usize::from(self.done() && self.next % BATCH > 0),
+            Some(list) => {
+                let mut left = self.next;
+                list.iter()
+                    .take_while(|&&b| {
+                        let len = batch_len(samples, b);
+                        let whole = left >= len;
+                        left = left.saturating_sub(len);
+                        whole
+                    })
+                    .count()
+            }
+        }
+    }
+
     /// Samples taken so far (kept and refused).
     pub fn taken(&self) -> usize {
         self.next

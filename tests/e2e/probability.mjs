@@ -243,6 +243,30 @@ try {
   await fresh.waitForFunction(() => (window.__mobilityProbability || {}).taken > 0, null, { timeout: 30000 });
   check('one click from the default case opens the box and shows the map', await fresh.evaluate(() => document.getElementById('prob-details').open
     && document.getElementById('prob-box').dataset.on === 'true' && document.getElementById('prob-map').hasAttribute('data-plot')));
+  // --- The map shared with a helper worker (`?map-workers=2`; a 2-core machine has none by
+  // default): the same numbers as the CLI's, whichever worker took which batch ---
+  const shared = await openApp(browser, `${base}?map-workers=2`, consoleErrors);
+  await shared.evaluate(() => document.getElementById('prob-summary').click());
+  await shared.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
+  await shared.click('#prob-usual');
+  await waitDone(shared);
+  // The helper starts with the first map's first counts: the second map is shared throughout.
+  await shared.focus('#sl-current_speed_ms');
+  await shared.keyboard.press('ArrowRight');
+  await shared.waitForFunction(() => (window.__mobilityProbability || {}).done === false, null, { timeout: 5000 }).catch(() => {});
+  await shared.keyboard.press('ArrowLeft');
+  await shared.waitForFunction(() => (window.__mobilityProbability || {}).done === false, null, { timeout: 5000 }).catch(() => {});
+  const two = await waitDone(shared);
+  timing.shared = { workers: two.workers, elapsedMs: two.elapsedMs, workerMs: two.workerMs };
+  check('a map shared by two workers takes its 500 samples in both', two.workers === 2 && two.taken === 500
+    && /Done: 500 of 500 samples.*2 workers/.test(await shared.innerText('#prob-count')), JSON.stringify(two));
+  if (cliMap) {
+    const segs = await shared.evaluate(() => document.getElementById('prob-map').dataset.segments);
+    const fig = await shared.innerText('#prob-pitch-range');
+    const [lo, hi] = cliMap.figures.pitch_range_deg;
+    check('and its contours and P ≥ 90 % pitch range are the CLI\'s', segs === cliMap.contours.map((c) => c.segments.length).join(' ')
+      && fig === `${lo.toFixed(1)}–${hi.toFixed(1)} °`, `${segs}; ${fig}`);
+  }
   check('no console error', consoleErrors.length === 0, consoleErrors.join(' | ').slice(0, 500));
 } catch (e) {
   check('end-to-end run completed', false, String(e && e.stack || e));
@@ -257,6 +281,7 @@ const machine = `${cpu.length} × ${(cpu[0] && cpu[0].model || 'unknown CPU').re
 fs.writeFileSync(path.join(outDir, 'probability-timings.json'), JSON.stringify({ date: new Date().toISOString(), machine, timing }, null, 1));
 if (timing.perMap) console.log(`page per map received: ${ms(timing.perMap.pageMs)} (build ${ms(timing.perMap.buildMs)}, draw ${ms(timing.perMap.drawMs)}) over ${timing.perMap.maps} maps`);
 console.log(`worker, 500 samples: ${ms(timing.worker500Ms)}; the worker ready ${ms(timing.workerStartMs)} after the box opened; first map after the request: ${ms(timing.readyFirstMs)} received, ${ms(timing.readyFirstDrawnMs)} drawn (the first), ${ms(timing.warmFirstMs)} received, ${ms(timing.warmFirstDrawnMs)} drawn (after a slider step)`);
+if (timing.shared) console.log(`shared by ${timing.shared.workers} workers (?map-workers=2), 500 samples done ${ms(timing.shared.elapsedMs)} after the first began, ${ms(timing.shared.workerMs)} of worker time`);
 if (timing.busyOn) {
   console.log(`main-thread busy per slider step: map running ${ms(timing.busyOn.median)} / ${ms(timing.busyOn.p95)}, hidden ${ms(timing.busyOff.median)} / ${ms(timing.busyOff.p95)} (median / p95)`);
   console.log(`main-thread busy, first step of a block: map running ${ms(timing.busySplitOn.first.median)}, hidden ${ms(timing.busySplitOff.first.median)}; later steps ${ms(timing.busySplitOn.later.median)} / ${ms(timing.busySplitOn.later.p95)} against ${ms(timing.busySplitOff.later.median)} / ${ms(timing.busySplitOff.later.p95)} (median / p95)`);

@@ -49,7 +49,10 @@ for (let r = 0; r < rounds; r += 1) {
         const p = await page.evaluate(() => window.__mobilityProbability);
         firsts[dist].push({ round: r, cold: k === 0, ms: p.firstMs, drawn: p.firstDrawnMs, taken: p.firstTaken });
         // The first map is left out: its first samples run while the worker's code is cold.
-        if (k > 0) times[dist].push({ round: r, ms: p.workerMs });
+        // `elapsedMs` (the first sample to the last counts) and `workers` where the build
+        // shares the map between workers; one worker's elapsed time is its worker time and the
+        // gaps between its slices.
+        if (k > 0) times[dist].push({ round: r, ms: p.workerMs, elapsed: p.elapsedMs, workers: p.workers || 1 });
         if (k === MAPS) break;
         await page.focus('#sl-current_speed_ms');
         await page.keyboard.press(k % 2 ? 'ArrowLeft' : 'ArrowRight');
@@ -65,7 +68,12 @@ const ref = median(times[dists[0]].map((t) => t.ms));
 for (const d of dists) {
   const ms = times[d].map((t) => t.ms);
   const perRound = [...Array(rounds).keys()].map((r) => median(times[d].filter((t) => t.round === r).map((t) => t.ms)));
-  console.log(`${d}: 500 samples ${Math.min(...ms)}–${Math.max(...ms)} ms, median ${median(ms)} (÷ the first build's ${(median(ms) / ref).toFixed(2)}); per round ${perRound.join(', ')}; over 1 s ${ms.filter((x) => x > 1000).length} of ${ms.length}`);
+  console.log(`${d}: 500 samples ${Math.min(...ms)}–${Math.max(...ms)} ms of worker time, median ${median(ms)} (÷ the first build's ${(median(ms) / ref).toFixed(2)}); per round ${perRound.join(', ')}; over 1 s ${ms.filter((x) => x > 1000).length} of ${ms.length}`);
+  const el = times[d].map((t) => t.elapsed).filter((x) => Number.isFinite(x));
+  if (el.length) {
+    const w = times[d].map((t) => t.workers);
+    console.log(`${d}: 500 samples done ${Math.min(...el).toFixed(1)}–${Math.max(...el).toFixed(1)} ms after the first began, median ${median(el).toFixed(1)}, over 1 s ${el.filter((x) => x > 1000).length} of ${el.length}; workers ${Math.min(...w)}–${Math.max(...w)}`);
+  }
   for (const cold of [true, false]) {
     const f = firsts[d].filter((x) => x.cold === cold);
     const fm = f.map((x) => x.ms);
