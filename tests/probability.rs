@@ -47,6 +47,14 @@ mod wasm {
     wasm_bindgen_test_configure!(run_in_browser);
 
     #[wasm_bindgen_test]
+    fn helpers_leave_a_core_to_the_page_and_one_to_the_main_worker() {
+        use trencher_mobility::app::worker::{helpers_for, MAX_WORKERS};
+        let helpers: Vec<usize> = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 64.0].map(helpers_for).to_vec();
+        assert_eq!(helpers, vec![0, 0, 0, 1, 2, 3, MAX_WORKERS - 1]);
+        assert_eq!(helpers_for(f64::NAN), 0);
+    }
+
+    #[wasm_bindgen_test]
     fn the_same_seed_gives_the_native_numbers() {
         let now = super::golden_map().to_csv();
         assert!(

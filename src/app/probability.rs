@@ -499,8 +499,9 @@ fn show_progress(taken: usize, asked: usize, done: bool) {
 
 /// The timings on `window.__mobilityProbability` for the e2e: per map received, the samples
 /// taken, the first map's time after the request (`firstMs`, when the page receives it;
-/// `firstDrawnMs`, when the page has drawn it) and its samples, the worker's time so far and
-/// the page's.
+/// `firstDrawnMs`, when the page has drawn it) and its samples, the worker's time so far
+/// (`workerMs`, summed over the workers; `elapsedMs` since the first sample began, `workers`)
+/// and the page's.
 fn record(taken: usize, asked: usize, first: Option<f64>, time: WorkerTime, done: bool) {
     let Some(w) = web_sys::window() else { return };
     let o = js_sys::Object::new();

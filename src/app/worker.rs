@@ -6,7 +6,8 @@
 //! ([`Accumulator`]) and drops any map before it. The samples are taken in chunks, a first small one for a coarse map at
 //! once (cut short at [`FIRST_MS`] when its samples run slowly, with the samples taken by then),
 //! then larger ones; after each chunk the counts go back to the page
-//! (`{id, taken, asked, kept, rejected, firstRejection, workerMs, mobile, failures}`). A chunk
+//! (`{id, taken, kept, rejected, firstRejection, workerMs, elapsedMs, workers, mobile,
+//! failures}`). A chunk
 //! is taken a sample at a time in slices of at most [`SLICE_MS`], each its own task (queued
 //! through a `MessageChannel`, which has no timer's clamp), so a newer request is read within
 //! a slice and replaces the map: an input change stops the old map's work at once, and the
@@ -18,6 +19,20 @@
 //!
 //! A map request that comes within [`DRAG_GAP_MS`] of the one before (a slider being dragged)
 //! starts only after [`QUIET_MS`] with no newer one: the worker computes when the drag rests.
+//!
+//! **Helpers.** On a machine of three cores or more ([`helpers_for`]), or as the page's
+//! `?map-workers=N` asks, this worker (the main one) starts helper workers from the same loader
+//! once its first map's first counts are sent, and shares each map with them by batches
+//! ([`crate::model::probability::sampling::BATCH`] samples): it keeps the first batch, and
+//! gives each ready helper [`HELPER_AHEAD`] at a time (`{kind: "share", id, scenario, samples,
+//! seed, startAfter, batches}`, then `{kind: "assign", id, batches}`), taking the rest itself one
+//! at a time. A helper takes its batches a sample a task and sends its counts back
+//! (`{kind: "counts", id, taken, kept, rejected, firstRejection, spentMs, batchesDone, mobile,
+//! modes}`) every [`HELPER_CHUNK`] samples; the main worker sends the page the sum, with
+//! `workerMs` the workers' time summed, `elapsedMs` the time since the first sample began and
+//! `workers`. The page pauses each helper on a line of its own (`helperPorts`, sent when they
+//! start), and the main worker passes `stop` on. A helper that fails gives its batches back to
+//! the queue and its counts are dropped.
 
 use crate::model::probability::{batch_count, failure_codes_of, Accumulator, ProbabilityOptions, ShareCounts};
 use crate::route::probability::RouteAccumulator;
@@ -47,7 +62,8 @@ pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
 pub const ROUTE_CHUNK: usize = 8;
 /// The longest a slice of samples runs before the worker reads its messages [ms]; a slice
-/// ends after the sample that passes it (a sample of the base case takes about 2 ms).
+/// ends after the sample that passes it (a sample of the base case takes about 2 ms). With
+/// helpers, which take the machine's other cores, every worker takes one sample a task.
 pub const SLICE_MS: f64 = 4.0;
 /// A request less than this after the one before is part of a drag [ms] …
 pub const DRAG_GAP_MS: f64 = 200.0;
@@ -234,11 +250,12 @@ pub fn serve() {
 /// The helpers for a machine of `cores` cores: one per core beyond two (the page's main thread
 /// keeps one, the main worker takes another), up to [`MAX_WORKERS`] workers in all.
 ///
-/// On this project's 2-core VM a helper made the map's 500 samples done 0.69-0.87x as soon
-/// (medians), but the first slider step after a map started was 4-5 ms busier than with the
-/// main worker alone (both cores taken when the input came), and the workers' time summed
-/// 1.18-1.45x (two workers on two cores run slower each); so a 2-core machine gets none
-/// (2026-12-21, docs/performance.md). `?map-workers=N` in the page's address asks for N.
+/// On this project's 2-core VM a helper had the map's 500 samples done in 0.67x the time
+/// (median 529.5 against 794.5 ms), but the first slider step after a map started was busier
+/// in each of nine pairs, by 0.3-4.6 ms (median 1.9), than with the main worker alone (both
+/// cores taken when the input came), and the workers' time summed 1.21x (each runs slower
+/// with the other beside it); so a 2-core machine gets none (2026-12-21, docs/performance.md).
+/// `?map-workers=N` in the page's address asks for N workers.
 pub fn helpers_for(cores: f64) -> usize {
     if cores.is_finite() {
         (cores.clamp(2.0, (MAX_WORKERS + 1) as f64) as usize) - 2
@@ -893,8 +910,8 @@ fn post_map(j: &mut Option<Job>) {
     job.posted = true;
     job.first_from = None;
     // The helpers start once the first map's first counts go back: their loading and warm-up
-    // would hold the cores from the first map (traced: its counts came 80-130 ms after the
-    // request with the helpers started as the box opened, 72-77 ms with none).
+    // would hold the cores from the first map (two pages each: its counts came 80-130 ms
+    // after the request with the helpers started as the box opened, 72-77 ms with none).
     if let Some((js, wasm)) = FILES.with(|f| f.borrow_mut().take()) {
         let ports = start_helpers(&js, &wasm);
         if ports.length() > 0 {

@@ -22,7 +22,8 @@
 //!
 //! The map comes in batches ([`sampling::BATCH`]), so the app's worker can show a coarse map
 //! at once and refine it ([`Accumulator::run`]); the numbers depend on the seed and the sample
-//! count only, not on how the work was cut.
+//! count only, not on how the work was cut, nor on which worker took which batch
+//! ([`Accumulator::share`], [`ShareCounts`]: the app's helper workers).
 
 pub mod contour;
 pub mod sampling;

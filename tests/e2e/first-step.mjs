@@ -12,7 +12,8 @@
 //
 // Writes target/e2e/first-step.json. Measures, never asserts.
 //
-// Usage: node tests/e2e/first-step.mjs [dist-dir] [--blocks=N]   (16 blocks unless N)
+// Usage: node tests/e2e/first-step.mjs [dist-dir] [--blocks=N] [--query=Q]   (16 blocks unless N;
+//        Q, the page's query, e.g. map-workers=2)
 
 import { serve, launch, openApp, timedKey, e2eSetup, median } from './harness.mjs';
 import fs from 'node:fs';
@@ -21,12 +22,15 @@ import path from 'node:path';
 const { args, dist, outDir, browserPath } = e2eSetup(import.meta.url);
 const blocksArg = args.find((a) => a.startsWith('--blocks='));
 const blocks = blocksArg ? Math.max(1, Number(blocksArg.slice('--blocks='.length)) || 16) : 16;
+// `--query=map-workers=2`: the page opened with that query (the map shared with a helper).
+const queryArg = args.find((a) => a.startsWith('--query='));
+const query = queryArg ? queryArg.slice('--query='.length) : '';
 const { server, base } = await serve(dist);
 const browser = await launch(browserPath);
 const errors = [];
 const rows = [];
 try {
-  const page = await openApp(browser, base, errors);
+  const page = await openApp(browser, query ? `${base}?${query}` : base, errors);
   await page.evaluate(() => { const d = document.getElementById('prob-details'); if (!d.open) document.getElementById('prob-summary').click(); });
   await page.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
   await page.click('#prob-usual');

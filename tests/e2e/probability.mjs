@@ -73,6 +73,7 @@ try {
     && legend.contours.join(' ') === '0.1 0.5 0.9', JSON.stringify(legend));
   const done = await waitDone(page);
   timing.worker500Ms = done.workerMs;
+  timing.workers = done.workers;
   timing.pageMs = done.pageMs;
   check('the map completes its 500 samples', done.taken === 500 && /Done: 500 of 500/.test(await page.innerText('#prob-count')));
 
@@ -302,7 +303,8 @@ page having drawn the map (its canvas calls made; on screen with the next frame)
 
 | Measure | Value |
 |---|---:|
-| Worker time for 500 samples | ${ms(timing.worker500Ms)} |
+| Worker time for 500 samples (${timing.workers === 1 ? 'one worker, as on any 2-core machine' : `${timing.workers} workers, summed`}) | ${ms(timing.worker500Ms)} |
+| The same map shared by two workers (\`?map-workers=2\`, a page of its own): done after its first sample began / the workers' time summed | ${timing.shared ? `${ms(timing.shared.elapsedMs)} / ${ms(timing.shared.workerMs)}` : '—'} |
 | The worker ready after the box is opened (it loads and compiles the app's wasm once) | ${ms(timing.workerStartMs)} |
 | First coarse map after "Map with the usual spreads", received / drawn | ${ms(timing.readyFirstMs)} / ${ms(timing.readyFirstDrawnMs)} |
 | First coarse map after a slider step (the worker running), received / drawn | ${ms(timing.warmFirstMs)} / ${ms(timing.warmFirstDrawnMs)} |

@@ -13,15 +13,20 @@
 // (0 unless given: at once, while the worker's warm-up runs), as a user who reads the box
 // first would click.
 //
-// Usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N] [--settle=MS]
-//        (3 rounds unless N)
+// Usage: node tests/e2e/worker-time.mjs DIST-A[#QUERY] [DIST-B …] [--rounds=N] [--settle=MS]
+//        (3 rounds unless N; `dist#map-workers=2` opens dist's page at ?map-workers=2)
 
 import { serve, launch, openApp, e2eSetup, median } from './harness.mjs';
 import fs from 'node:fs';
 import path from 'node:path';
 
 const { args, outDir, browserPath } = e2eSetup(import.meta.url);
-const dists = args.filter((a) => !a.startsWith('--')).map((d) => path.resolve(d));
+// A build may carry the page's query after '#': `dist#map-workers=2` opens `dist` at
+// `?map-workers=2` (the map shared with a helper worker).
+const dists = args.filter((a) => !a.startsWith('--')).map((d) => {
+  const [dir, query] = d.split('#');
+  return query ? `${path.resolve(dir)}#${query}` : path.resolve(dir);
+});
 if (!dists.length) {
   console.error('usage: node tests/e2e/worker-time.mjs DIST-A [DIST-B …] [--rounds=N] [--settle=MS]');
   process.exit(2);
@@ -36,10 +41,11 @@ const times = Object.fromEntries(dists.map((d) => [d, []]));
 const firsts = Object.fromEntries(dists.map((d) => [d, []]));
 for (let r = 0; r < rounds; r += 1) {
   for (const dist of dists) {
-    const { server, base } = await serve(dist);
+    const [dir, query] = dist.split('#');
+    const { server, base } = await serve(dir);
     const browser = await launch(browserPath);
     try {
-      const page = await openApp(browser, base, []);
+      const page = await openApp(browser, query ? `${base}?${query}` : base, []);
       await page.evaluate(() => document.getElementById('prob-summary').click());
       await page.waitForFunction(() => document.getElementById('prob-box').dataset.worker === 'ready', null, { timeout: 20000 });
       if (settle) await page.waitForTimeout(settle);
