@@ -166,6 +166,43 @@ mod native {
     }
 
     #[test]
+    fn shares_keep_the_first_refusal_by_sample_index() {
+        use trencher_mobility::model::probability::ShareCounts;
+        // Grousers of 0.13–0.27 m in elements of 0.2 m: about half the samples are refused, each
+        // with its own lengths in the reason. The share that takes the later batch first must
+        // not give its refusal for the map's first.
+        let mut s = presets::cohesive();
+        s.spreads.insert("grouser_length_m".into(), Spread::uniform(0.13, 0.27));
+        let o = coarse(128, 5);
+        let mut whole = Accumulator::new(&s, &o).expect("valid");
+        whole.run(o.samples);
+        let all = whole.share_counts();
+        let (first_at, first) = all.first_rejection.clone().expect("some samples are refused");
+        assert!(
+            all.rejected > 20 && all.kept > 20,
+            "{} refused, {} kept",
+            all.rejected,
+            all.kept
+        );
+        let mut late = Accumulator::share(&s, &o).expect("valid");
+        let mut early = Accumulator::share(&s, &o).expect("valid");
+        late.assign(1);
+        early.assign(0);
+        late.run(64);
+        early.run(64);
+        let mut sum = ShareCounts::default();
+        sum.add(&late.share_counts());
+        sum.add(&early.share_counts());
+        assert_eq!(sum.first_rejection, Some((first_at, first.clone())));
+        assert_eq!(whole.kept().2, Some(first.as_str()));
+        assert_ne!(
+            late.share_counts().first_rejection.map(|(_, e)| e),
+            Some(first),
+            "the later batch's first differs"
+        );
+    }
+
+    #[test]
     fn sample_by_sample_as_the_worker_takes_them_gives_the_map_and_the_route_at_once() {
         use trencher_mobility::route::probability::{route_risk, RouteAccumulator};
         use trencher_mobility::route::{self, RouteOptions};

@@ -262,7 +262,10 @@ fn start_worker(state: AppState) -> Result<web_sys::Worker, String> {
         }]);
         PROB.with(|p| {
             let mut p = p.borrow_mut();
-            p.worker = None;
+            // Its helpers end with it.
+            if let Some(w) = p.worker.take() {
+                w.terminate();
+            }
             p.helper_ports.clear();
             p.ready = false;
             p.requested = None;

@@ -62,8 +62,9 @@ pub const CHUNK: usize = 32;
 /// Samples per chunk of a route (each assesses every station).
 pub const ROUTE_CHUNK: usize = 8;
 /// The longest a slice of samples runs before the worker reads its messages [ms]; a slice
-/// ends after the sample that passes it (a sample of the base case takes about 2 ms). With
-/// helpers, which take the machine's other cores, every worker takes one sample a task.
+/// ends after the sample that passes it (a sample of the base case takes about 2 ms). While a
+/// helper is ready (the helpers take the machine's other cores) the map's workers take one
+/// sample a task; the route keeps these slices.
 pub const SLICE_MS: f64 = 4.0;
 /// A request less than this after the one before is part of a drag [ms] …
 pub const DRAG_GAP_MS: f64 = 200.0;
@@ -104,7 +105,7 @@ struct Job {
     /// When the map's first sample began [ms, `Date.now()`]: its elapsed time counts from here.
     began: Option<f64>,
     /// The map's batches given to no worker yet, in order (the main worker's; a helper's
-    /// batches come one by one from the main worker).
+    /// batches come from the main worker, [`HELPER_AHEAD`] at most held at once).
     queue: VecDeque<usize>,
     /// The request's scenario (JSON) and options, for the helpers that join the map.
     scenario: String,
@@ -147,8 +148,8 @@ thread_local! {
     static WORKERS_ASKED: Cell<Option<usize>> = const { Cell::new(None) };
 }
 
-/// The most workers one map is shared between: the page's worker and its helpers, one per core
-/// of the machine (`navigator.hardwareConcurrency`) up to this.
+/// The most workers one map is shared between: the page's worker and its helpers (one per core
+/// of the machine beyond two, `navigator.hardwareConcurrency`, [`helpers_for`]).
 pub const MAX_WORKERS: usize = 4;
 /// Batches a helper holds at once (the one it takes and the next), so that it never waits for
 /// the main worker between two.
@@ -380,7 +381,10 @@ fn from_helper(index: usize, data: &JsValue) {
                 taken: num("taken") as usize,
                 kept: num("kept") as usize,
                 rejected: num("rejected") as usize,
-                first_rejection: get("firstRejection").as_string(),
+                first_rejection: get("firstRejectionAt")
+                    .as_f64()
+                    .map(|at| at as usize)
+                    .zip(get("firstRejection").as_string()),
                 mobile: u32s("mobile"),
                 modes,
             };
@@ -390,11 +394,17 @@ fn from_helper(index: usize, data: &JsValue) {
     });
     share_out();
     // The counts go on to the page when they are due (the main worker's own slice may be
-    // waiting, or its share taken).
+    // waiting, or its share taken), but not while the page's input frame holds a pause: the
+    // next step after it posts them.
+    let now = js_sys::Date::now();
+    if PAUSED_UNTIL.with(|p| p.get()) > now {
+        schedule_in(PAUSED_UNTIL.with(|p| p.get()) - now);
+        return;
+    }
     JOB.with(|j| {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return };
-        if due(job, js_sys::Date::now()) {
+        if due(job, now) {
             post_map(&mut j);
         }
     });
@@ -425,8 +435,8 @@ fn helper_failed(index: usize) {
 }
 
 /// Give the ready helpers batches of the current map: a helper new to it gets the request and
-/// its first [`HELPER_AHEAD`] batches, one that holds fewer than that untaken gets more, while
-/// the queue lasts.
+/// up to [`HELPER_AHEAD`] batches (none where the queue is empty), one that holds fewer than
+/// that untaken gets more, while the queue lasts.
 fn share_out() {
     JOB.with(|j| {
         let mut j = j.borrow_mut();
@@ -447,7 +457,9 @@ fn share_out() {
                     helper.batches.push(b);
                     given.push(b);
                 }
-                if given.is_empty() {
+                // A helper new to the map always gets its request, with no batch where the
+                // queue is empty: it drops the map before, and later batches come as `assign`.
+                if given.is_empty() && !new {
                     continue;
                 }
                 let o = js_sys::Object::new();
@@ -522,13 +534,7 @@ fn receive(data: &JsValue) {
         Some("stop") => {
             JOB.with(|j| *j.borrow_mut() = None);
             ROUTE_JOB.with(|j| *j.borrow_mut() = None);
-            forward(data);
-            HELPERS.with(|h| {
-                for helper in h.borrow_mut().iter_mut() {
-                    helper.id = f64::NAN;
-                    helper.batches.clear();
-                }
-            });
+            stop_helpers();
             return;
         }
         Some("share") => return receive_share(data, id, &options, &text),
@@ -629,6 +635,7 @@ fn receive(data: &JsValue) {
         }
         Err(e) => {
             JOB.with(|j| *j.borrow_mut() = None);
+            stop_helpers();
             let o = js_sys::Object::new();
             set(&o, "id", id.into());
             set(&o, "error", e.into());
@@ -637,11 +644,17 @@ fn receive(data: &JsValue) {
     }
 }
 
-/// A message of the page's passed on to the helpers as it came.
-fn forward(data: &JsValue) {
-    if let Some(o) = data.dyn_ref::<js_sys::Object>() {
-        to_helpers(o);
-    }
+/// The helpers drop their maps (a `stop`, or a request refused).
+fn stop_helpers() {
+    let o = js_sys::Object::new();
+    set(&o, "kind", "stop".into());
+    to_helpers(&o);
+    HELPERS.with(|h| {
+        for helper in h.borrow_mut().iter_mut() {
+            helper.id = f64::NAN;
+            helper.batches.clear();
+        }
+    });
 }
 
 /// The batch numbers of a `share` or `assign` message.
@@ -858,10 +871,10 @@ fn map_step() -> bool {
         }
         // With helpers, which share the machine's cores, one sample a task as theirs: a pause
         // is read within a sample.
-        let slice = if HELPERS.with(|h| h.borrow().is_empty()) {
-            SLICE_MS
-        } else {
+        let slice = if HELPERS.with(|h| h.borrow().iter().any(|x| x.ready)) {
             0.0
+        } else {
+            SLICE_MS
         };
         let mut now = t0;
         while !due(job, now) {
@@ -886,8 +899,9 @@ fn map_step() -> bool {
 }
 
 /// The map's counts over every worker to the page (and the job dropped once every batch is
-/// taken): `{id, taken, asked, kept, rejected, firstRejection, workerMs (summed over the
-/// workers), elapsedMs (since the first sample began), workers, mobile, failures}`.
+/// taken): `{id, taken, kept, rejected, firstRejection, workerMs (summed over the workers),
+/// elapsedMs (since the first sample began), workers, mobile, failures}`; the helpers start
+/// after the first.
 fn post_map(j: &mut Option<Job>) {
     let Some(job) = j.as_mut() else { return };
     let now = js_sys::Date::now();
@@ -909,17 +923,6 @@ fn post_map(j: &mut Option<Job>) {
     };
     job.posted = true;
     job.first_from = None;
-    // The helpers start once the first map's first counts go back: their loading and warm-up
-    // would hold the cores from the first map (two pages each: its counts came 80-130 ms
-    // after the request with the helpers started as the box opened, 72-77 ms with none).
-    if let Some((js, wasm)) = FILES.with(|f| f.borrow_mut().take()) {
-        let ports = start_helpers(&js, &wasm);
-        if ports.length() > 0 {
-            let o = js_sys::Object::new();
-            set(&o, "helperPorts", ports.clone().into());
-            let _ = scope().post_message_with_transfer(&o, &ports);
-        }
-    }
     let o = js_sys::Object::new();
     set(&o, "id", job.id.into());
     set(&o, "taken", (sum.taken as f64).into());
@@ -929,8 +932,8 @@ fn post_map(j: &mut Option<Job>) {
         &o,
         "firstRejection",
         sum.first_rejection
-            .as_deref()
-            .map(JsValue::from_str)
+            .as_ref()
+            .map(|(_, e)| JsValue::from_str(e))
             .unwrap_or(JsValue::NULL),
     );
     set(&o, "workerMs", spent.into());
@@ -943,6 +946,18 @@ fn post_map(j: &mut Option<Job>) {
         js_sys::Uint8Array::from(&failure_codes_of(&sum.modes)[..]).into(),
     );
     post(&o);
+    // The helpers start once the first map's first counts have gone back: their loading and
+    // warm-up would hold the cores from the first map (two pages each: its counts came
+    // 80-130 ms after the request with the helpers started as the box opened, 72-77 ms with
+    // none).
+    if let Some((js, wasm)) = FILES.with(|f| f.borrow_mut().take()) {
+        let ports = start_helpers(&js, &wasm);
+        if ports.length() > 0 {
+            let o = js_sys::Object::new();
+            set(&o, "helperPorts", ports.clone().into());
+            let _ = scope().post_message_with_transfer(&o, &ports);
+        }
+    }
     if done {
         *j = None;
     }
@@ -989,14 +1004,12 @@ fn share_step() -> bool {
             set(&o, "taken", (c.taken as f64).into());
             set(&o, "kept", (c.kept as f64).into());
             set(&o, "rejected", (c.rejected as f64).into());
-            set(
-                &o,
-                "firstRejection",
-                c.first_rejection
-                    .as_deref()
-                    .map(JsValue::from_str)
-                    .unwrap_or(JsValue::NULL),
-            );
+            // The first refusal with its sample index: the main worker keeps the lowest.
+            let (at, first) = c
+                .first_rejection
+                .map_or((JsValue::NULL, JsValue::NULL), |(at, e)| ((at as f64).into(), e.into()));
+            set(&o, "firstRejection", first);
+            set(&o, "firstRejectionAt", at);
             set(&o, "spentMs", job.spent_ms.into());
             set(&o, "batchesDone", (job.acc.batches_taken() as f64).into());
             set(&o, "mobile", js_sys::Uint32Array::from(&c.mobile[..]).into());

@@ -179,7 +179,9 @@ pub struct Accumulator {
     modes: Vec<[u32; 4]>,
     accepted: usize,
     rejected: usize,
-    first_rejection: Option<String>,
+    /// The first refusal by sample index (whichever order the samples are taken in), and its
+    /// reason.
+    first_rejection: Option<(usize, String)>,
     next: usize,
     pending: Vec<usize>,
     /// The soil states the failure names are read at, per strength cell and probe ([`PROBES`]),
@@ -332,8 +334,8 @@ impl Accumulator {
             if last <= first {
                 break;
             }
-            for sample in samples.get(first..last).unwrap_or_default() {
-                self.add(sample);
+            for (k, sample) in samples.get(first..last).unwrap_or_default().iter().enumerate() {
+                self.add(sample, batch * BATCH + first + k);
             }
             self.next += last - first;
             self.batch = Some((batch, samples));
@@ -341,12 +343,13 @@ impl Accumulator {
     }
 
     /// Count one sample into the cells.
-    fn add(&mut self, sample: &Sample) {
+    /// Count one sample, the map's `index`-th, into the cells.
+    fn add(&mut self, sample: &Sample, index: usize) {
         let s = &sample.scenario;
         if let Err(e) = s.validate() {
             self.rejected += 1;
-            if self.first_rejection.is_none() {
-                self.first_rejection = Some(e.to_string());
+            if self.first_rejection.as_ref().is_none_or(|(at, _)| index < *at) {
+                self.first_rejection = Some((index, e.to_string()));
             }
             return;
         }
@@ -461,7 +464,11 @@ impl Accumulator {
 
     /// Samples kept, samples refused, and the first refusal's reason.
     pub fn kept(&self) -> (usize, usize, Option<&str>) {
-        (self.accepted, self.rejected, self.first_rejection.as_deref())
+        (
+            self.accepted,
+            self.rejected,
+            self.first_rejection.as_ref().map(|(_, e)| e.as_str()),
+        )
     }
 
     /// The map of the samples taken so far.
@@ -471,7 +478,7 @@ impl Accumulator {
             failures: &self.failure_codes(),
             kept: self.accepted,
             rejected: self.rejected,
-            first_rejection: self.first_rejection.clone(),
+            first_rejection: self.first_rejection.as_ref().map(|(_, e)| e.clone()),
         };
         ProbabilityMap::from_counts(&self.base, &self.options, &counts)
     }
@@ -489,7 +496,8 @@ pub struct ShareCounts {
     pub taken: usize,
     pub kept: usize,
     pub rejected: usize,
-    pub first_rejection: Option<String>,
+    /// The first refusal by sample index, and its reason.
+    pub first_rejection: Option<(usize, String)>,
     /// Per cell (pitch-major), the samples mobile there, and the failing ones by [`MODES`].
     pub mobile: Vec<u32>,
     pub modes: Vec<[u32; 4]>,
@@ -497,13 +505,15 @@ pub struct ShareCounts {
 
 impl ShareCounts {
     /// Add another share's counts (of the same map: the same grid) to these; the first refusal
-    /// kept is these counts' own where they have one.
+    /// kept is the one of the lower sample index, as one worker taking every batch would keep.
     pub fn add(&mut self, other: &ShareCounts) {
         self.taken += other.taken;
         self.kept += other.kept;
         self.rejected += other.rejected;
-        if self.first_rejection.is_none() {
-            self.first_rejection.clone_from(&other.first_rejection);
+        if let Some((at, _)) = &other.first_rejection {
+            if self.first_rejection.as_ref().is_none_or(|(mine, _)| at < mine) {
+                self.first_rejection.clone_from(&other.first_rejection);
+            }
         }
         if self.mobile.len() < other.mobile.len() {
             self.mobile.resize(other.mobile.len(), 0);
