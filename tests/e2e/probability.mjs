@@ -261,6 +261,19 @@ try {
   timing.shared = { workers: two.workers, elapsedMs: two.elapsedMs, workerMs: two.workerMs };
   check('a map shared by two workers takes its 500 samples in both', two.workers === 2 && two.taken === 500
     && /Done: 500 of 500 samples.*2 workers/.test(await shared.innerText('#prob-count')), JSON.stringify(two));
+  // One batch (the main worker's, the helper given none) and three (the helper's two, the
+  // main worker's one, the last short): each map ends with all its samples.
+  for (const [n, workers] of [[50, 1], [130, 2]]) {
+    await shared.fill('#prob-samples', String(n));
+    await shared.click('#prob-run');
+    await shared.waitForFunction((n) => (window.__mobilityProbability || {}).asked === n, n, { timeout: 5000 }).catch(() => {});
+    const m = await waitDone(shared);
+    check(`a map of ${n} samples shared by ${workers} worker${workers > 1 ? 's' : ''} ends with its ${n}`, m.taken === n && m.asked === n && m.workers === workers
+      && new RegExp(`Done: ${n} of ${n} samples`).test(await shared.innerText('#prob-count')), JSON.stringify(m));
+  }
+  await shared.fill('#prob-samples', '500');
+  await shared.click('#prob-run');
+  await shared.waitForFunction(() => { const p = window.__mobilityProbability || {}; return p.asked === 500 && p.done === true; }, null, { timeout: 60000 });
   if (cliMap) {
     const segs = await shared.evaluate(() => document.getElementById('prob-map').dataset.segments);
     const fig = await shared.innerText('#prob-pitch-range');
