@@ -171,6 +171,25 @@ try {
     const worker = await page.evaluate(() => document.getElementById('prob-box')?.dataset.worker);
     check('offline, one click shows the probability map (its worker\'s wasm from the cache)', mapped && worker === 'ready', String(worker));
     check('offline, nothing reached the server', served === 0, `${served} requests`);
+    // The map shared with a helper (`?map-workers=2`): the helper, a worker the map's worker
+    // starts, loads the same files from the cache.
+    await page.goto(`${base}?map-workers=2`);
+    await firstChart();
+    await page.evaluate(() => document.getElementById('prob-summary').click());
+    await page.waitForFunction(() => document.getElementById('prob-box')?.dataset.worker === 'ready', null, { timeout: 20000 }).catch(() => {});
+    await page.click('#prob-usual');
+    const finished = () => page.waitForFunction(() => (window.__mobilityProbability || {}).done === true, null, { timeout: 60000 }).catch(() => {});
+    await finished();
+    // The helper starts with the first map's first counts: the next map is shared.
+    await page.focus('#sl-current_speed_ms');
+    await page.keyboard.press('ArrowRight');
+    await page.waitForFunction(() => (window.__mobilityProbability || {}).done === false, null, { timeout: 5000 }).catch(() => {});
+    await finished();
+    const shared = await page.evaluate(() => window.__mobilityProbability || {});
+    check('offline, a map shared with a helper worker takes its 500 samples in both', shared.done === true && shared.taken === 500 && shared.workers === 2, JSON.stringify(shared));
+    check('and still nothing reached the server', served === 0, `${served} requests`);
+    await page.goto(base);
+    await firstChart();
     fs.rmSync(site, { recursive: true });
     fs.renameSync(stash, site);
     await context.setOffline(false);
