@@ -12,6 +12,7 @@
 //! Like the stop box, the box is plain HTML read and written by id with one click handler: the
 //! release wasm is over its size target, and Leptos views cost several times this code.
 
+use crate::app::worker::u32s;
 use crate::app::{io, AppState};
 use crate::chart::probability::{contour_style, MAP_ALPHA, MAP_BLUE};
 use crate::model::probability::{Counts, ProbabilityMap, ProbabilityOptions};
@@ -371,7 +372,6 @@ fn receive(state: AppState, data: &JsValue) {
         PROB.with(|p| {
             let mut p = p.borrow_mut();
             p.ready = true;
-
             if let Some(e) = element("prob-box") {
                 let _ = e.set_attribute("data-worker", "ready");
             }
@@ -436,10 +436,7 @@ fn receive(state: AppState, data: &JsValue) {
         record(taken, o.samples, first, time, done);
         return;
     }
-    let mobile = get("mobile")
-        .dyn_into::<js_sys::Uint32Array>()
-        .map(|a| a.to_vec())
-        .unwrap_or_default();
+    let mobile = u32s(get("mobile"));
     let failures = get("failures")
         .dyn_into::<js_sys::Uint8Array>()
         .map(|a| a.to_vec())
@@ -1005,13 +1002,7 @@ fn receive_route(get: &dyn Fn(&str) -> JsValue) {
     if !full {
         return;
     }
-    let u32s = |k: &str| {
-        get(k)
-            .dyn_into::<js_sys::Uint32Array>()
-            .map(|a| a.to_vec())
-            .unwrap_or_default()
-    };
-    let (fails, modes) = (u32s("fails"), u32s("modes"));
+    let (fails, modes) = (u32s(get("fails")), u32s(get("modes")));
     let assessed = get("assessed")
         .dyn_into::<js_sys::Uint8Array>()
         .map(|a| a.to_vec())

@@ -92,25 +92,48 @@ struct Job {
     spent_ms: f64,
     /// The counts go back when this many samples are taken.
     post_at: usize,
-    /// When the map's first sample began [ms, `Date.now()`], until its first counts went back
-    /// (the [`FIRST_MS`] bound); `None` before the first sample and after the first counts.
-    first_from: Option<f64>,
-    /// Whether any counts went back.
+    /// Whether any counts went back (until then the [`FIRST_MS`] bound counts from `began`).
     posted: bool,
     /// Not before this time [ms, `Date.now()`]: [`QUIET_MS`] after a request that came within
     /// [`DRAG_GAP_MS`] of the one before, [`START_MS`] after the page's `sentAt` otherwise (at
     /// once for a request the page kept while the worker loaded or until its input's frames
     /// were drawn, `now: true`).
     start_after: f64,
-    /// When the map's first sample began [ms, `Date.now()`]: its elapsed time counts from here.
+    /// When the map's first sample began [ms, `Date.now()`]: its first counts' [`FIRST_MS`] and
+    /// its elapsed time count from here.
     began: Option<f64>,
     /// The map's batches given to no worker yet, in order (the main worker's; a helper's
     /// batches come from the main worker, [`HELPER_AHEAD`] at most held at once).
     queue: VecDeque<usize>,
-    /// The request's scenario (JSON) and options, for the helpers that join the map.
+    /// The request's scenario (JSON), for the helpers that join the map (its options are the
+    /// accumulator's).
     scenario: String,
     /// The samples taken when the counts last went back (a helper's: to post a done share once).
     posted_taken: usize,
+}
+
+impl Job {
+    /// A map's job with no sample taken, no batch queued and no scenario kept for helpers.
+    fn new(id: f64, acc: Accumulator, start_after: f64) -> Job {
+        Job {
+            id,
+            acc,
+            spent_ms: 0.0,
+            post_at: FIRST_CHUNK,
+            posted: false,
+            start_after,
+            began: None,
+            queue: VecDeque::new(),
+            scenario: String::new(),
+            posted_taken: 0,
+        }
+    }
+}
+
+/// Whether a map's first counts are due by [`FIRST_MS`]: none went back yet, a sample is taken,
+/// and the bound has passed since the first sample began.
+fn first_due(job: &Job, taken: usize, now: f64) -> bool {
+    !job.posted && taken > 0 && job.began.is_some_and(|b| now - b >= FIRST_MS)
 }
 
 struct RouteJob {
@@ -173,6 +196,18 @@ struct Helper {
     spent_ms: f64,
 }
 
+impl Helper {
+    /// Its share set afresh for map `id` (NaN: none): no batch, no counts, no time. Returns the
+    /// batches it held.
+    fn reset(&mut self, id: f64) -> Vec<usize> {
+        self.id = id;
+        self.counts = ShareCounts::default();
+        self.batches_done = 0;
+        self.spent_ms = 0.0;
+        std::mem::take(&mut self.batches)
+    }
+}
+
 fn scope() -> web_sys::DedicatedWorkerGlobalScope {
     js_sys::global().unchecked_into()
 }
@@ -183,6 +218,23 @@ fn set(o: &js_sys::Object, k: &str, v: JsValue) {
 
 fn post(o: &js_sys::Object) {
     let _ = scope().post_message(o);
+}
+
+/// A map request refused: `{id, error}`.
+fn post_error(id: f64, e: String) {
+    let o = js_sys::Object::new();
+    set(&o, "id", id.into());
+    set(&o, "error", e.into());
+    post(&o);
+}
+
+/// A message's `Uint32Array` field as numbers (none where the field is no such array): the
+/// counts both sides of the worker read.
+pub fn u32s(field: JsValue) -> Vec<u32> {
+    field
+        .dyn_into::<js_sys::Uint32Array>()
+        .map(|a| a.to_vec())
+        .unwrap_or_default()
 }
 
 /// Answer requests from the page.
@@ -365,13 +417,8 @@ fn from_helper(index: usize, data: &JsValue) {
     if !current {
         return;
     }
-    let u32s = |k: &str| {
-        get(k)
-            .dyn_into::<js_sys::Uint32Array>()
-            .map(|a| a.to_vec())
-            .unwrap_or_default()
-    };
-    let modes = u32s("modes")
+    // Four counts a cell; `chunks_exact(4)` gives slices of four, so the indices hold.
+    let modes = u32s(get("modes"))
         .chunks_exact(4)
         .map(|c| [c[0], c[1], c[2], c[3]])
         .collect();
@@ -385,7 +432,7 @@ fn from_helper(index: usize, data: &JsValue) {
                     .as_f64()
                     .map(|at| at as usize)
                     .zip(get("firstRejection").as_string()),
-                mobile: u32s("mobile"),
+                mobile: u32s(get("mobile")),
                 modes,
             };
             helper.batches_done = num("batchesDone") as usize;
@@ -417,11 +464,8 @@ fn helper_failed(index: usize) {
         let mut h = h.borrow_mut();
         let helper = h.get_mut(index)?;
         helper.ready = false;
-        let lost = (helper.id, std::mem::take(&mut helper.batches));
-        helper.id = f64::NAN;
-        helper.counts = ShareCounts::default();
-        helper.batches_done = 0;
-        Some(lost)
+        let id = helper.id;
+        Some((id, helper.reset(f64::NAN)))
     });
     let Some((id, batches)) = lost else { return };
     JOB.with(|j| {
@@ -445,14 +489,10 @@ fn share_out() {
             for helper in h.borrow_mut().iter_mut().filter(|h| h.ready) {
                 let new = helper.id != job.id;
                 if new {
-                    helper.id = job.id;
-                    helper.batches.clear();
-                    helper.counts = ShareCounts::default();
-                    helper.batches_done = 0;
-                    helper.spent_ms = 0.0;
+                    helper.reset(job.id);
                 }
                 let mut given = Vec::new();
-                while helper.batches.len() - helper.batches_done < HELPER_AHEAD {
+                while helper.batches.len().saturating_sub(helper.batches_done) < HELPER_AHEAD {
                     let Some(b) = job.queue.pop_front() else { break };
                     helper.batches.push(b);
                     given.push(b);
@@ -615,17 +655,9 @@ fn receive(data: &JsValue) {
             acc
         })
         .map(|acc| Job {
-            id,
-            acc,
-            spent_ms: 0.0,
-            post_at: FIRST_CHUNK,
-            first_from: None,
-            posted: false,
-            start_after,
-            began: None,
             queue: (1..batch_count(options.samples)).collect(),
             scenario: text.clone(),
-            posted_taken: 0,
+            ..Job::new(id, acc, start_after)
         });
     match job {
         Ok(job) => {
@@ -636,10 +668,7 @@ fn receive(data: &JsValue) {
         Err(e) => {
             JOB.with(|j| *j.borrow_mut() = None);
             stop_helpers();
-            let o = js_sys::Object::new();
-            set(&o, "id", id.into());
-            set(&o, "error", e.into());
-            post(&o);
+            post_error(id, e);
         }
     }
 }
@@ -651,8 +680,7 @@ fn stop_helpers() {
     to_helpers(&o);
     HELPERS.with(|h| {
         for helper in h.borrow_mut().iter_mut() {
-            helper.id = f64::NAN;
-            helper.batches.clear();
+            helper.reset(f64::NAN);
         }
     });
 }
@@ -685,19 +713,7 @@ fn receive_share(data: &JsValue, id: f64, options: &ProbabilityOptions, text: &s
             for b in batches_of(data) {
                 acc.assign(b);
             }
-            Job {
-                id,
-                acc,
-                spent_ms: 0.0,
-                post_at: FIRST_CHUNK,
-                first_from: None,
-                posted: false,
-                start_after,
-                began: None,
-                queue: VecDeque::new(),
-                scenario: String::new(),
-                posted_taken: 0,
-            }
+            Job::new(id, acc, start_after)
         });
     match job {
         Ok(job) => {
@@ -706,10 +722,7 @@ fn receive_share(data: &JsValue, id: f64, options: &ProbabilityOptions, text: &s
         }
         Err(e) => {
             JOB.with(|j| *j.borrow_mut() = None);
-            let o = js_sys::Object::new();
-            set(&o, "id", id.into());
-            set(&o, "error", e.into());
-            post(&o);
+            post_error(id, e);
         }
     }
 }
@@ -850,7 +863,7 @@ fn totals(job: &Job) -> (usize, bool) {
 /// its first counts (once a sample is taken).
 fn due(job: &Job, now: f64) -> bool {
     let (taken, done) = totals(job);
-    taken >= job.post_at || done || (!job.posted && taken > 0 && job.first_from.is_some_and(|f| now - f >= FIRST_MS))
+    taken >= job.post_at || done || first_due(job, taken, now)
 }
 
 /// Whether the main worker has samples of its own left to take (its batch, or one queued).
@@ -866,9 +879,6 @@ fn map_step() -> bool {
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
         job.began.get_or_insert(t0);
-        if !job.posted {
-            job.first_from.get_or_insert(t0);
-        }
         // With helpers, which share the machine's cores, one sample a task as theirs: a pause
         // is read within a sample.
         let slice = if HELPERS.with(|h| h.borrow().iter().any(|x| x.ready)) {
@@ -922,7 +932,6 @@ fn post_map(j: &mut Option<Job>) {
         sum.taken + CHUNK
     };
     job.posted = true;
-    job.first_from = None;
     let o = js_sys::Object::new();
     set(&o, "id", job.id.into());
     set(&o, "taken", (sum.taken as f64).into());
@@ -971,14 +980,10 @@ fn share_step() -> bool {
         let mut j = j.borrow_mut();
         let Some(job) = j.as_mut() else { return false };
         let t0 = js_sys::Date::now();
-        if !job.posted {
-            job.first_from.get_or_insert(t0);
-        }
+        job.began.get_or_insert(t0);
         let due = |job: &Job, now: f64| {
             let taken = job.acc.taken();
-            taken >= job.post_at
-                || (job.acc.done() && taken != job.posted_taken)
-                || (!job.posted && taken > 0 && job.first_from.is_some_and(|f| now - f >= FIRST_MS))
+            taken >= job.post_at || (job.acc.done() && taken != job.posted_taken) || first_due(job, taken, now)
         };
         // One sample a task: a pause from the page is read within a sample.
         let mut now = t0;
@@ -996,7 +1001,6 @@ fn share_step() -> bool {
             };
             job.posted = true;
             job.posted_taken = taken;
-            job.first_from = None;
             let c = job.acc.share_counts();
             let o = js_sys::Object::new();
             set(&o, "kind", "counts".into());

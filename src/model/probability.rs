@@ -435,19 +435,9 @@ impl Accumulator {
         self.probe_soils = soils.into_inner();
     }
 
-    /// Per cell (pitch-major), the samples mobile there.
-    pub fn mobile_counts(&self) -> &[u32] {
-        &self.mobile
-    }
-
     /// Per cell, the main failure as a [`failure_code`].
     pub fn failure_codes(&self) -> Vec<u8> {
         failure_codes_of(&self.modes)
-    }
-
-    /// Per cell (pitch-major), the failing samples by [`MODES`].
-    pub fn mode_counts(&self) -> &[[u32; 4]] {
-        &self.modes
     }
 
     /// Its counts, to be summed with the other shares'.
@@ -611,7 +601,9 @@ pub struct ProbabilityFigures {
 }
 
 /// Where a sequence first and last reaches `level`, interpolated linearly with the neighbour
-/// below it.
+/// below it. `xs` and `v` are one axis and its row (the same length, [`figures`]): `first`,
+/// `last` and the neighbours read (first − 1 where first > 0, last + 1 where last + 1 < len)
+/// index both.
 fn crossing_range(xs: &[f64], v: &[f64], level: f64) -> Option<[f64; 2]> {
     let first = v.iter().position(|&p| p >= level)?;
     let last = v.iter().rposition(|&p| p >= level)?;
@@ -631,6 +623,7 @@ fn crossing_range(xs: &[f64], v: &[f64], level: f64) -> Option<[f64; 2]> {
 fn figures(pitch: &[f64], strength: &[f64], p: &[Vec<f64>]) -> ProbabilityFigures {
     let row_max: Vec<f64> = p.iter().map(|r| r.iter().copied().fold(0.0, f64::max)).collect();
     let mut needed = BTreeMap::new();
+    // `p` has a row per pitch (`from_counts`), so a pitch's index is a row's.
     for at in [-5.0, 0.0, 5.0] {
         let v = pitch
             .iter()
@@ -738,6 +731,8 @@ impl ProbabilityMap {
             self.strength_name.to_lowercase(),
             if self.strength_unit == "%" { "pct" } else { "kpa" }
         );
+        // `main_failure` and `p_mobile` have a row per pitch and a cell per strength
+        // (`from_counts`): i and j index both.
         for (i, p) in self.pitch_deg.iter().enumerate() {
             for (j, x) in self.strength.iter().enumerate() {
                 let f = self.main_failure[i][j].map(|f| f.as_str()).unwrap_or("");
