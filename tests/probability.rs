@@ -68,9 +68,9 @@ mod wasm {
 mod native {
     use super::*;
     use trencher_mobility::model::envelope::envelope;
-    use trencher_mobility::model::probability::Accumulator;
+    use trencher_mobility::model::probability::{batch_samples, Accumulator};
     use trencher_mobility::model::stability::Failure;
-    use trencher_mobility::scenario::Scenario;
+    use trencher_mobility::scenario::{Scenario, SoilKind};
 
     #[test]
     fn the_same_seed_gives_the_golden_numbers() {
@@ -256,12 +256,6 @@ mod native {
         .expect("valid")
     }
 
-    /// Whether the strength `x` at grid pitch `i` is within `d` of an edge of the envelope's
-    /// mobile intervals.
-    fn near_edge(mobile: &[[f64; 2]], x: f64, d: f64) -> bool {
-        mobile.iter().any(|&[a, b]| (x - a).abs() <= d || (x - b).abs() <= d)
-    }
-
     /// With zero spreads, every cell as the deterministic envelope and `check` have it.
     fn assert_deterministic(s: &Scenario, what: &str) {
         let o = ProbabilityOptions {
@@ -271,24 +265,19 @@ mod native {
         let m = probability_map(s, &o).expect("valid");
         let e = envelope(s).expect("valid");
         assert_eq!(m.pitch_deg, e.pitch_deg);
-        let mut names_checked = 0;
         for (i, p) in m.pitch_deg.iter().enumerate() {
             for (j, &x) in m.strength.iter().enumerate() {
                 let pm = m.p_mobile[i][j];
                 let mobile = e.mobile[i].iter().any(|&[a, b]| a <= x && x <= b);
                 assert!(pm == 0.0 || pm == 1.0, "{what}: P = {pm} at {p}°, {x}");
                 assert_eq!(pm == 1.0, mobile, "{what}: at {p}°, {x}");
-                // The failure named as `check` names it, away from the limits (within the
-                // bisection tolerance of a limit the two may fall either side).
+                // The failure named as `check` names it, at every cell: a cell is a grid
+                // point of the sample's envelope, evaluated with the same margins.
                 let c = trencher_mobility::check(s, *p, x).expect("valid");
                 let expect = (c.failure != Failure::None).then_some(c.failure);
-                if !near_edge(&e.mobile[i], x, 0.05) && c.vertical_margin_kn.abs() >= 1e-6 {
-                    assert_eq!(m.main_failure[i][j], expect, "{what}: failure at {p}°, {x}");
-                    names_checked += 1;
-                }
+                assert_eq!(m.main_failure[i][j], expect, "{what}: failure at {p}°, {x}");
             }
         }
-        assert!(names_checked > 5000, "{what}: {names_checked} cells named");
     }
 
     #[test]
@@ -377,6 +366,64 @@ mod native {
                     assert!((-40.0..=40.0).contains(&pt[0]) && (0.0..=110.0).contains(&pt[1]));
                 }
             }
+        }
+    }
+
+    #[test]
+    fn each_sample_is_counted_as_check_has_it_at_its_scaled_strength() {
+        // The usual spreads, the strength scatter among them: every cell of every sample is a
+        // grid point of that sample's own envelope, at the cell's strength times the sample's
+        // factor. So the counts are `check`'s at those strengths, but where the envelope's
+        // tracing misses a feature narrower than its resolution (tests/envelope_equality.rs),
+        // as the deterministic envelope does.
+        for base in [presets::cohesive(), presets::granular()] {
+            let mut s = base.clone();
+            s.spreads = trencher_mobility::scenario::spread::usual(&base);
+            let o = ProbabilityOptions {
+                samples: 32,
+                seed: 7,
+                ..ProbabilityOptions::default()
+            };
+            let m = probability_map(&s, &o).expect("valid");
+            let samples: Vec<_> = batch_samples(&s, o.design, o.seed, 0).into_iter().take(32).collect();
+            assert!(samples.iter().any(|x| x.strength_factor != 1.0));
+            // Sample-cells counted otherwise than `check` has them (at least: a cell's
+            // differences either way may cancel).
+            let (mut differ, mut cells) = (0u32, 0u32);
+            for (i, &pitch) in m.pitch_deg.iter().enumerate() {
+                for (j, &x) in m.strength.iter().enumerate() {
+                    let mobile = samples
+                        .iter()
+                        .filter(|smp| {
+                            let at = (x * smp.strength_factor).min(s.strength_max());
+                            let c = trencher_mobility::check(&smp.scenario, pitch, at).expect("valid");
+                            c.failure == Failure::None
+                        })
+                        .count();
+                    cells += 1;
+                    differ += ((m.p_mobile[i][j] * 32.0).round() - mobile as f64).abs() as u32;
+                }
+            }
+            // Measured (2026-12-21): 26 of 287,712 in clay, 73 of 261,792 in sand. Counted off
+            // the envelope's refined intervals instead, as before, 97 in clay (a cell's
+            // strength between grid points read off limits refined to the tolerance), 68 in
+            // sand; sand's grousers have no knots to probe, so more narrow pockets are missed.
+            let bound = if s.soil.kind == SoilKind::Cohesive {
+                1.5e-4
+            } else {
+                4e-4
+            };
+            let share = f64::from(differ) / (32.0 * f64::from(cells));
+            println!(
+                "{:?}: {differ} of {} sample-cells differ from check",
+                s.soil.kind,
+                32 * cells
+            );
+            assert!(
+                share < bound,
+                "{differ} of {} sample-cells differ from check",
+                32 * cells
+            );
         }
     }
 

@@ -113,7 +113,7 @@ pub struct Envelope {
 }
 
 /// The envelope at one pitch.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct PitchSlice {
     pub vertical: Intervals,
     pub horizontal: Intervals,
@@ -121,6 +121,10 @@ pub struct PitchSlice {
 }
 
 /// The strength grid and its soil states, built once and shared by all pitches.
+///
+/// [`StrengthGrid::new`] spaces it evenly from 0 to the scenario's strength maximum;
+/// [`StrengthGrid::scaled`] is that grid with every strength times a factor (the probability
+/// map's strength scatter), so that a sample's cells are its grid points.
 pub struct StrengthGrid {
     pub strengths: Vec<f64>,
     pub soils: Vec<SoilState>,
@@ -141,6 +145,50 @@ impl StrengthGrid {
             knot_soil: SoilState::new(s, 1.0),
         }
     }
+
+    /// The grid of [`StrengthGrid::new`] with every strength times `factor` (> 0), cut at the
+    /// strength maximum: the points below it, then the maximum itself (where a point reaches
+    /// or passes it). Point k is min(k·step·factor, max) for every k up to the last, so grid
+    /// point `k.min(len − 1)` is the unscaled grid's point k scaled. A factor of 1 gives
+    /// [`StrengthGrid::new`]'s grid.
+    pub fn scaled(s: &Scenario, step: f64, factor: f64) -> StrengthGrid {
+        let plain = StrengthGrid::new(s, step);
+        if factor == 1.0 || !(factor.is_finite() && factor > 0.0) {
+            return plain;
+        }
+        let max = s.strength_max();
+        let mut strengths: Vec<f64> = plain
+            .strengths
+            .iter()
+            .map(|&x| x * factor)
+            .take_while(|&x| x < max)
+            .collect();
+        strengths.push(max);
+        let soils = strengths.iter().map(|&x| SoilState::new(s, x)).collect();
+        StrengthGrid {
+            strengths,
+            soils,
+            knot_soil: plain.knot_soil,
+        }
+    }
+
+    /// The grid point that stands for point `k` of the unscaled grid (see
+    /// [`StrengthGrid::scaled`]): `k`, or the last point for the points cut at the maximum.
+    pub fn point_of(&self, k: usize) -> usize {
+        k.min(self.strengths.len().saturating_sub(1))
+    }
+}
+
+/// Whether a slice's limits are refined between grid points.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Limits {
+    /// Each change between grid points refined to [`EnvelopeOptions::tolerance`]: the
+    /// envelope's intervals.
+    Refined,
+    /// The grid points' flags alone ([`GridBoundaries::vertical_flags`] and
+    /// `horizontal_flags`), the slice's intervals left empty: what the probability map reads
+    /// its cells from, where every cell is a grid point.
+    OnGrid,
 }
 
 /// The soil state at a strength off the grid (a root refinement's probe).
@@ -275,17 +323,21 @@ pub fn slice_with(
         grid,
         tol,
         method,
+        Limits::Refined,
         hints,
         &mut traced::Scratch::default(),
     )
 }
 
-/// [`slice_with`] on a pitch case already built, with the traced method's cache in `scratch`.
+/// [`slice_with`] on a pitch case already built, with the traced method's cache in `scratch`;
+/// with [`Limits::OnGrid`] the grid's flags alone (the grid scan's too, kept as flags).
+#[allow(clippy::too_many_arguments)]
 fn slice_in(
     pc: &AtPitch,
     grid: &StrengthGrid,
     tol: f64,
     method: Method,
+    limits: Limits,
     hints: &GridBoundaries,
     scratch: &mut traced::Scratch,
 ) -> (PitchSlice, GridBoundaries) {
@@ -299,6 +351,23 @@ fn slice_in(
         return (empty, GridBoundaries::default());
     }
     let (v, h, vertical, horizontal) = match method {
+        Method::GridScan if limits == Limits::OnGrid => {
+            let (v, h): (Vec<f64>, Vec<f64>) = grid
+                .soils
+                .iter()
+                .map(|soil| {
+                    let m = pc.margins(soil);
+                    (m.vertical_kn, m.horizontal_kn)
+                })
+                .unzip();
+            let bounds = GridBoundaries {
+                vertical: changes(&v.iter().map(|&m| m >= 0.0).collect::<Vec<_>>()),
+                horizontal: changes(&h.iter().map(|&m| m >= 0.0).collect::<Vec<_>>()),
+                vertical_flags: traced::LazyFlags::dense(&v),
+                horizontal_flags: traced::LazyFlags::dense(&h),
+            };
+            return (PitchSlice::default(), bounds);
+        }
         Method::GridScan => {
             let (v, h): (Vec<bool>, Vec<bool>) = grid
                 .soils
@@ -333,6 +402,15 @@ fn slice_in(
                 pc.margins(&grid.soils[k]).horizontal_kn
             });
             let (vc, hc) = (v.changes(), h.changes());
+            if limits == Limits::OnGrid {
+                let bounds = GridBoundaries {
+                    vertical: vc,
+                    horizontal: hc,
+                    vertical_flags: v,
+                    horizontal_flags: h,
+                };
+                return (PitchSlice::default(), bounds);
+            }
             let vertical = refine_changes(
                 &grid.strengths,
                 v.flag(0),
@@ -451,6 +529,7 @@ pub fn slices_on<'a>(
     grid: &StrengthGrid,
     method: Method,
     traction: Traction,
+    limits: Limits,
 ) -> Slices<'a> {
     let steps = ((o.pitch_max_deg - o.pitch_min_deg) / o.pitch_step_deg)
         .round()
@@ -465,7 +544,7 @@ pub fn slices_on<'a>(
     let cases: Vec<AtPitch> = pitch.iter().map(|&p| AtPitch::new(s, p, traction)).collect();
     for pc in &cases {
         let hints = bounds.last().unwrap_or(&none);
-        let (sl, b) = slice_in(pc, grid, tol, method, hints, &mut scratch);
+        let (sl, b) = slice_in(pc, grid, tol, method, limits, hints, &mut scratch);
         slices.push(sl);
         bounds.push(b);
         pc.forget();
@@ -484,7 +563,7 @@ pub fn slices_on<'a>(
             }
             let before = if k > 0 { &bounds[k - 1] } else { &none };
             let hints = before.union(&bounds[k]).union(&bounds[k + 1]);
-            let (sl, b) = slice_in(&cases[k], grid, tol, method, &hints, &mut scratch);
+            let (sl, b) = slice_in(&cases[k], grid, tol, method, limits, &hints, &mut scratch);
             slices[k] = sl;
             bounds[k] = b;
             cases[k].forget();
@@ -535,7 +614,7 @@ pub fn envelope_by_traction(
         slices,
         bounds,
         cases,
-    } = slices_on(s, o, &grid, method, traction);
+    } = slices_on(s, o, &grid, method, traction, Limits::Refined);
     let tol = o.tolerance;
     let mut scratch = traced::Scratch::default();
     let len: Vec<f64> = slices.iter().map(|sl| mobile_length(&sl.mobile)).collect();
@@ -625,7 +704,7 @@ pub fn envelope_by_traction(
                     let m = pc.margins(soil);
                     m.vertical_kn >= 0.0 && m.horizontal_kn >= 0.0
                 });
-            hit || !slice_in(&pc, &grid, tol, method, &hints, &mut scratch)
+            hit || !slice_in(&pc, &grid, tol, method, Limits::Refined, &hints, &mut scratch)
                 .0
                 .mobile
                 .is_empty()

@@ -7,15 +7,19 @@
 //! a cell is the share of the samples that drive there; the main failure is the most frequent
 //! among those that do not.
 //!
-//! * A cell is mobile in a sample where its strength (times the sample's strength factor, the
-//!   [`STRENGTH`](crate::scenario::spread::STRENGTH) scatter) lies in the slice's mobile
-//!   intervals, exactly as the deterministic envelope's `mobile` reads, so with every spread zero
-//!   P is 0 or 1 and equals the envelope at every grid point (`tests/probability.rs`).
-//! * A failing cell sinks where the strength is outside the bearing intervals (eq. 5.38's
-//!   vertical check), tips where a track lifts at that pitch, and otherwise fails horizontally:
-//!   digging in or on ice, as `check` names it ([`Margins::horizontal_failure`]). That name is
-//!   evaluated at both ends of each run of such cells and, where they differ, at the middle,
-//!   halving until each part has one name at both ends.
+//! * A sample's cells are the grid points of its own envelope: the map's strengths times the
+//!   sample's strength factor (the [`STRENGTH`](crate::scenario::spread::STRENGTH) scatter), cut
+//!   at the strength maximum ([`StrengthGrid::scaled`]). The envelope's tracing gives both
+//!   checks' flags at every grid point ([`Limits::OnGrid`]: no limit is refined between points),
+//!   so a cell reads the margins `check` evaluates at that strength, but where the tracing misses
+//!   a feature narrower than its resolution, as the deterministic envelope does. With every
+//!   spread zero, P is 0 or 1 and equals the envelope at every grid point, and the failure is
+//!   `check`'s (`tests/probability.rs`).
+//! * A failing cell sinks where the vertical check fails (bearing, eq. 5.38's vertical check),
+//!   tips where a track lifts at that pitch, and otherwise fails horizontally: digging in or on
+//!   ice, as `check` names it ([`Margins::horizontal_failure`](crate::model::stability::Margins::horizontal_failure)). That name is evaluated at both
+//!   ends of each run of such cells and, where they differ, at the middle, halving until each
+//!   part has one name at both ends.
 //! * A sample whose inputs break a combination rule (e_min ≥ e_max, a grouser longer than its
 //!   element, …) is refused and counted in `rejected`; P is over the samples kept (the joint
 //!   distribution truncated to valid scenarios).
@@ -28,15 +32,13 @@
 pub mod contour;
 pub mod sampling;
 
-use crate::model::envelope::{slices_on, EnvelopeOptions, Method, StrengthGrid, LIMIT_PROBE};
-use crate::model::shear::SoilState;
+use crate::model::envelope::{slices_on, EnvelopeOptions, Limits, Method, StrengthGrid};
 use crate::model::stability::{Failure, Traction};
 use crate::scenario::spread::{Spread, Spreads, Target};
 use crate::scenario::{FieldError, Scenario, SoilKind, ValidationErrors};
 use contour::Contour;
 use sampling::{batch_points, quantile, Design, BATCH};
 use serde::Serialize;
-use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// The contour levels drawn and written: 10 %, 50 % and 90 %.
@@ -160,15 +162,6 @@ pub fn failure_of_code(c: u8) -> Option<Failure> {
     MODES.get(usize::from(c).checked_sub(1)?).copied()
 }
 
-/// Where a failure is named about a cell's strength x: at x, then just below and just above
-/// it (x ∓ [`LIMIT_PROBE`]), the first that fails.
-const PROBES: [f64; 3] = [0.0, -LIMIT_PROBE, LIMIT_PROBE];
-
-/// Whether `x` lies in one of the closed intervals.
-fn inside(iv: &[[f64; 2]], x: f64) -> bool {
-    iv.iter().any(|&[a, b]| a <= x && x <= b)
-}
-
 /// The counts so far, refined sample by sample.
 pub struct Accumulator {
     base: Scenario,
@@ -184,9 +177,8 @@ pub struct Accumulator {
     first_rejection: Option<(usize, String)>,
     next: usize,
     pending: Vec<usize>,
-    /// The soil states the failure names are read at, per strength cell and probe ([`PROBES`]),
-    /// made once per sample: a cell's strength is the same at every pitch.
-    probe_soils: Vec<Option<SoilState>>,
+    /// One pitch's vertical and horizontal flags per grid point, reused from pitch to pitch.
+    flags: (Vec<bool>, Vec<bool>),
     /// The batch being taken, by its index.
     batch: Option<(usize, Vec<Sample>)>,
     /// The batches this accumulator takes, in the order given ([`Accumulator::share`]: one of
@@ -227,7 +219,7 @@ impl Accumulator {
             first_rejection: None,
             next: 0,
             pending: Vec::new(),
-            probe_soils: Vec::new(),
+            flags: (Vec::new(), Vec::new()),
             batch: None,
             assigned: None,
         })
@@ -342,7 +334,6 @@ impl Accumulator {
         }
     }
 
-    /// Count one sample into the cells.
     /// Count one sample, the map's `index`-th, into the cells.
     fn add(&mut self, sample: &Sample, index: usize) {
         let s = &sample.scenario;
@@ -355,24 +346,19 @@ impl Accumulator {
         }
         self.accepted += 1;
         let o = &self.options.envelope;
-        let grid = StrengthGrid::new(s, o.strength_step);
-        let slices = slices_on(s, o, &grid, Method::Traced, Traction::Summed);
+        // The cells' strengths for this sample are the map's strengths times its strength
+        // factor, cut at the maximum: the scaled grid's points, so the envelope's own tracing
+        // gives each cell's flags directly (no limit refined between points).
+        let grid = StrengthGrid::scaled(s, o.strength_step, sample.strength_factor);
+        let slices = slices_on(s, o, &grid, Method::Traced, Traction::Summed, Limits::OnGrid);
         let n = self.strength.len();
-        let max = s.strength_max();
-        let factor = sample.strength_factor;
-        // The indices below cannot leave their vectors: the sample's strength grid and slices
-        // have the map's axes (`axes`: the same step, strength maximum and soil, which no
-        // spread changes), so j < n = grid.strengths.len() = grid.soils.len() and the rows
-        // i·n … i·n + n lie in the counts for every pitch i of the slices.
-        let x_at = |j: usize| (grid.strengths[j] * factor).min(max);
         let mut pending = std::mem::take(&mut self.pending);
-        let soils = RefCell::new(std::mem::take(&mut self.probe_soils));
-        {
-            let mut c = soils.borrow_mut();
-            c.clear();
-            c.resize(PROBES.len() * n, None);
-        }
-        for (i, (slice, case)) in slices.slices.iter().zip(&slices.cases).enumerate() {
+        let (mut vertical, mut horizontal) = std::mem::take(&mut self.flags);
+        // The indices below cannot leave their vectors: the rows i·n … i·n + n lie in the
+        // counts for every pitch i of the slices (the map's axes are the envelope's), the
+        // flags have one entry per grid point, and `point_of` keeps every cell j < n on the
+        // grid.
+        for (i, (bounds, case)) in slices.bounds.iter().zip(&slices.cases).enumerate() {
             let row = i * n;
             if case.tips_everywhere() {
                 for m in &mut self.modes[row..row + n] {
@@ -380,43 +366,28 @@ impl Accumulator {
                 }
                 continue;
             }
+            bounds.vertical_flags.flags_into(&mut vertical);
+            bounds.horizontal_flags.flags_into(&mut horizontal);
             pending.clear();
             for j in 0..n {
-                let x = x_at(j);
-                if inside(&slice.mobile, x) {
-                    self.mobile[row + j] += 1;
-                } else if !inside(&slice.vertical, x) {
+                let k = grid.point_of(j);
+                if !vertical[k] {
                     self.modes[row + j][mode_index(Failure::Sinking)] += 1;
+                } else if horizontal[k] {
+                    self.mobile[row + j] += 1;
                 } else {
                     pending.push(j);
                 }
             }
-            // The horizontal failures, run by run.
+            // The horizontal failures, run by run, named as `check` names them. A cell whose
+            // flag was taken from its neighbours may hold where the neighbours fail (a pocket
+            // narrower than the tracing's resolution): it is named as the deterministic
+            // envelope's grid has it, failing, and digging in.
             let mode = |j: usize| -> Failure {
-                let at = |k: usize, x: f64| {
-                    if factor == 1.0 && x == grid.strengths[j] {
-                        return case.margins(&grid.soils[j]).horizontal_failure;
-                    }
-                    let mut c = soils.borrow_mut();
-                    match c.get_mut(PROBES.len() * j + k) {
-                        Some(slot) => {
-                            case.margins(slot.get_or_insert_with(|| SoilState::new(s, x)))
-                                .horizontal_failure
-                        }
-                        None => case.margins(&SoilState::new(s, x)).horizontal_failure,
-                    }
-                };
-                let x = x_at(j);
-                // Within the tolerance of a traction edge the margin may hold: the name is
-                // then the one just either side.
-                PROBES
-                    .iter()
-                    .map(|d| x + d)
-                    .enumerate()
-                    .filter(|(_, x)| (0.0..=max).contains(x))
-                    .map(|(k, x)| at(k, x))
-                    .find(|f| *f != Failure::None)
-                    .unwrap_or(Failure::DiggingIn)
+                match case.margins(&grid.soils[grid.point_of(j)]).horizontal_failure {
+                    Failure::None => Failure::DiggingIn,
+                    f => f,
+                }
             };
             let mut k = 0;
             while k < pending.len() {
@@ -432,7 +403,7 @@ impl Accumulator {
             }
         }
         self.pending = pending;
-        self.probe_soils = soils.into_inner();
+        self.flags = (vertical, horizontal);
     }
 
     /// Per cell, the main failure as a [`failure_code`].

@@ -61,6 +61,14 @@ impl LazyFlags {
         self.len
     }
 
+    /// The flags of margins evaluated at every grid point (the grid scan's).
+    pub fn dense(margins: &[f64]) -> LazyFlags {
+        LazyFlags {
+            len: margins.len(),
+            points: margins.iter().copied().enumerate().collect(),
+        }
+    }
+
     /// Whether the grid has no points (the flags of a tipping pitch, or of the grid scan).
     pub fn is_empty(&self) -> bool {
         self.len == 0
@@ -95,6 +103,19 @@ impl LazyFlags {
     /// guarantee holds).
     pub fn flags(&self) -> Vec<bool> {
         (0..self.len()).map(|k| self.flag(k)).collect()
+    }
+
+    /// [`LazyFlags::flags`] into `out` (cleared first), walking the evaluated points once.
+    pub fn flags_into(&self, out: &mut Vec<bool>) {
+        out.clear();
+        let mut flag = false;
+        let mut next = self.points.iter().peekable();
+        for k in 0..self.len {
+            while let Some(&(_, m)) = next.next_if(|p| p.0 <= k) {
+                flag = m >= 0.0;
+            }
+            out.push(flag);
+        }
     }
 
     /// Grid indices `k` where the flags of k − 1 and k differ, ascending: the boundaries. Only
