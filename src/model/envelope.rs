@@ -26,8 +26,9 @@
 //! (tests/envelope_equality.rs states each rule).
 
 use crate::model::at_pitch::AtPitch;
+use crate::model::probability::failure_code;
 use crate::model::shear::SoilState;
-use crate::model::stability::{Failure, Traction};
+use crate::model::stability::{Failure, Margins, Traction};
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
 use intervals::{bisect, changes, intersect, refine, refine_changes, Intervals};
 use serde::Serialize;
@@ -279,7 +280,11 @@ fn holds_traced(pc: &AtPitch, grid: &StrengthGrid, here: &mut GridBoundaries, ne
         own.iter().any(|&j| traced::cell_of(j).abs_diff(c) <= 1)
     };
     for &k in &next.vertical {
-        if !near(&here.vertical, k) || !here.vertical_flags.confirm(k, |i| pc.vertical_margin(&grid.soils[i])) {
+        if !near(&here.vertical, k)
+            || !here
+                .vertical_flags
+                .confirm(k, |i| (pc.vertical_margin(&grid.soils[i]), 0))
+        {
             return false;
         }
     }
@@ -287,12 +292,20 @@ fn holds_traced(pc: &AtPitch, grid: &StrengthGrid, here: &mut GridBoundaries, ne
         if !near(&here.horizontal, k)
             || !here
                 .horizontal_flags
-                .confirm(k, |i| pc.margins(&grid.soils[i]).horizontal_kn)
+                .confirm(k, |i| horizontal_tagged(&pc.margins(&grid.soils[i])))
         {
             return false;
         }
     }
     true
+}
+
+/// The horizontal margin with its failure's [`failure_code`] (0 where it holds) as the tag the traced flags keep
+/// ([`traced::LazyFlags::tag`]): the probability map names a failing cell from it without
+/// evaluating the margins again.
+fn horizontal_tagged(m: &Margins) -> traced::Tagged {
+    let failure = (m.horizontal_failure != Failure::None).then_some(m.horizontal_failure);
+    (m.horizontal_kn, failure_code(failure))
 }
 
 /// Scan one pitch on the full grid (the reference).
@@ -352,17 +365,18 @@ fn slice_in(
     }
     let (v, h, vertical, horizontal) = match method {
         Method::GridScan if limits == Limits::OnGrid => {
-            let (v, h): (Vec<f64>, Vec<f64>) = grid
+            let (v, h): (Vec<traced::Tagged>, Vec<traced::Tagged>) = grid
                 .soils
                 .iter()
                 .map(|soil| {
                     let m = pc.margins(soil);
-                    (m.vertical_kn, m.horizontal_kn)
+                    ((m.vertical_kn, 0), horizontal_tagged(&m))
                 })
                 .unzip();
+            let holds = |ms: &[traced::Tagged]| ms.iter().map(|m| m.0 >= 0.0).collect::<Vec<_>>();
             let bounds = GridBoundaries {
-                vertical: changes(&v.iter().map(|&m| m >= 0.0).collect::<Vec<_>>()),
-                horizontal: changes(&h.iter().map(|&m| m >= 0.0).collect::<Vec<_>>()),
+                vertical: changes(&holds(&v)),
+                horizontal: changes(&holds(&h)),
                 vertical_flags: traced::LazyFlags::dense(&v),
                 horizontal_flags: traced::LazyFlags::dense(&h),
             };
@@ -386,7 +400,9 @@ fn slice_in(
         Method::Traced => {
             let n = grid.soils.len();
             // `lazy_flags` asks only for k < n, so the indexing cannot fail.
-            let v = traced::lazy_flags_in(scratch, n, &hints.vertical, &[], |k| pc.vertical_margin(&grid.soils[k]));
+            let v = traced::lazy_flags_in(scratch, n, &hints.vertical, &[], |k| {
+                (pc.vertical_margin(&grid.soils[k]), 0)
+            });
             // Where an element's grouser enters or leaves the soil the traction jumps: probe the
             // grid brackets of those strengths, so a pocket beside a jump is not missed.
             let step = grid.strengths.get(1).copied().unwrap_or(1.0).max(f64::MIN_POSITIVE);
@@ -399,7 +415,7 @@ fn slice_in(
                 .collect();
             probes.dedup();
             let h = traced::lazy_flags_in(scratch, n, &hints.horizontal, &probes, |k| {
-                pc.margins(&grid.soils[k]).horizontal_kn
+                horizontal_tagged(&pc.margins(&grid.soils[k]))
             });
             let (vc, hc) = (v.changes(), h.changes());
             if limits == Limits::OnGrid {

@@ -383,10 +383,17 @@ impl Accumulator {
             // flag was taken from its neighbours may hold where the neighbours fail (a pocket
             // narrower than the tracing's resolution): it is named as the deterministic
             // envelope's grid has it, failing, and digging in.
+            // The tracing kept the name wherever it evaluated the margins (the tag of
+            // `horizontal_tagged`); elsewhere the margins are evaluated here.
             let mode = |j: usize| -> Failure {
-                match case.margins(&grid.soils[grid.point_of(j)]).horizontal_failure {
-                    Failure::None => Failure::DiggingIn,
-                    f => f,
+                let k = grid.point_of(j);
+                let named = match bounds.horizontal_flags.tag(k) {
+                    Some(tag) => failure_of_code(tag),
+                    None => Some(case.margins(&grid.soils[k]).horizontal_failure),
+                };
+                match named {
+                    None | Some(Failure::None) => Failure::DiggingIn,
+                    Some(f) => f,
                 }
             };
             let mut k = 0;

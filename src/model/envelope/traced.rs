@@ -45,14 +45,19 @@ pub fn cell_of(k: usize) -> usize {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LazyFlags {
     len: usize,
-    points: Vec<(usize, f64)>,
+    /// (grid index, margin, tag): the tag is what the caller's margin function returned with
+    /// the margin, kept for it ([`LazyFlags::tag`]; 0 where it keeps nothing).
+    points: Vec<(usize, f64, u8)>,
 }
+
+/// A margin and the tag its caller keeps with it ([`LazyFlags::tag`]).
+pub type Tagged = (f64, u8);
 
 /// The dense cache of margins one slice evaluates, kept between slices so that no slice
 /// allocates it (every entry is `None` between calls).
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
-    values: Vec<Option<f64>>,
+    values: Vec<Option<Tagged>>,
 }
 
 impl LazyFlags {
@@ -62,10 +67,10 @@ impl LazyFlags {
     }
 
     /// The flags of margins evaluated at every grid point (the grid scan's).
-    pub fn dense(margins: &[f64]) -> LazyFlags {
+    pub fn dense(margins: &[Tagged]) -> LazyFlags {
         LazyFlags {
             len: margins.len(),
-            points: margins.iter().copied().enumerate().collect(),
+            points: margins.iter().enumerate().map(|(k, &(m, t))| (k, m, t)).collect(),
         }
     }
 
@@ -87,6 +92,11 @@ impl LazyFlags {
     /// The margin at grid point k where it was evaluated.
     pub fn value(&self, k: usize) -> Option<f64> {
         self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.1)
+    }
+
+    /// The tag kept with the margin at grid point k where it was evaluated.
+    pub fn tag(&self, k: usize) -> Option<u8> {
+        self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.2)
     }
 
     /// The flag at grid point k (margin ≥ 0; NaN fails): its own where evaluated, else that of
@@ -111,7 +121,7 @@ impl LazyFlags {
         let mut flag = false;
         let mut next = self.points.iter().peekable();
         for k in 0..self.len {
-            while let Some(&(_, m)) = next.next_if(|p| p.0 <= k) {
+            while let Some(&(_, m, _)) = next.next_if(|p| p.0 <= k) {
                 flag = m >= 0.0;
             }
             out.push(flag);
@@ -130,15 +140,15 @@ impl LazyFlags {
 
     /// Evaluates both points of the grid bracket (k − 1, k) where they were not, keeping the
     /// values; whether they have the flags given them. False for a bracket off the grid.
-    pub fn confirm(&mut self, k: usize, mut margin: impl FnMut(usize) -> f64) -> bool {
+    pub fn confirm(&mut self, k: usize, mut margin: impl FnMut(usize) -> Tagged) -> bool {
         if k == 0 || k >= self.len() {
             return false;
         }
         for i in [k - 1, k] {
             if let Err(at) = self.find(i) {
                 let given = self.flag(i);
-                let m = margin(i);
-                self.points.insert(at, (i, m));
+                let (m, tag) = margin(i);
+                self.points.insert(at, (i, m, tag));
                 if (m >= 0.0) != given {
                     return false;
                 }
@@ -151,26 +161,26 @@ impl LazyFlags {
 /// The margins evaluated so far in one call of [`lazy_flags_in`]: the scratch's dense cache
 /// and the evaluated points in the order evaluated (sorted where the walk needs it).
 struct Work<'a> {
-    values: &'a mut Vec<Option<f64>>,
+    values: &'a mut Vec<Option<Tagged>>,
     evaluated: Vec<usize>,
 }
 
 impl Work<'_> {
     fn value(&self, k: usize) -> Option<f64> {
-        self.values.get(k).copied().flatten()
+        self.values.get(k).copied().flatten().map(|v| v.0)
     }
 
     /// The margin at grid point `k` (NaN off the grid), evaluated once: the cached value, else
     /// `margin(k)`, kept. Inlined always: the app's wasm is built at opt-level "z", where this
     /// call was a twentieth of an envelope's instructions (callgrind, docs/performance.md).
     #[inline(always)]
-    fn eval(&mut self, k: usize, len: usize, margin: &mut impl FnMut(usize) -> f64) -> f64 {
+    fn eval(&mut self, k: usize, len: usize, margin: &mut impl FnMut(usize) -> Tagged) -> f64 {
         match self.values.get_mut(k) {
             _ if k >= len => f64::NAN,
-            Some(Some(m)) => *m,
+            Some(Some((m, _))) => *m,
             Some(v @ None) => {
-                let m = margin(k);
-                *v = Some(m);
+                let (m, tag) = margin(k);
+                *v = Some((m, tag));
                 self.evaluated.push(k);
                 m
             }
@@ -185,8 +195,8 @@ impl Work<'_> {
         let points = evaluated
             .iter()
             .map(|&k| {
-                let m = self.values.get_mut(k).and_then(Option::take).unwrap_or(f64::NAN);
-                (k, m)
+                let (m, tag) = self.values.get_mut(k).and_then(Option::take).unwrap_or((f64::NAN, 0));
+                (k, m, tag)
             })
             .collect();
         LazyFlags { len, points }
@@ -196,8 +206,8 @@ impl Work<'_> {
 /// The check's flags (margin ≥ 0) at every point of a grid of `len` points, evaluating
 /// `margin(k)` only where a boundary can lie (see the module doc). `hints` are the grid
 /// indices `k` of the neighbouring pitches' boundaries (between `k − 1` and `k`).
-pub fn lazy_flags(len: usize, hints: &[usize], margin: impl FnMut(usize) -> f64) -> LazyFlags {
-    lazy_flags_in(&mut Scratch::default(), len, hints, &[], margin)
+pub fn lazy_flags(len: usize, hints: &[usize], mut margin: impl FnMut(usize) -> f64) -> LazyFlags {
+    lazy_flags_in(&mut Scratch::default(), len, hints, &[], |k| (margin(k), 0))
 }
 
 /// [`lazy_flags`], and also both points of every grid bracket (k − 1, k) in `probes`: where the
@@ -208,18 +218,19 @@ pub fn lazy_flags_with_probes(
     len: usize,
     hints: &[usize],
     probes: &[usize],
-    margin: impl FnMut(usize) -> f64,
+    mut margin: impl FnMut(usize) -> f64,
 ) -> LazyFlags {
-    lazy_flags_in(&mut Scratch::default(), len, hints, probes, margin)
+    lazy_flags_in(&mut Scratch::default(), len, hints, probes, |k| (margin(k), 0))
 }
 
-/// [`lazy_flags_with_probes`] with its cache in `scratch`.
+/// [`lazy_flags_with_probes`] with its cache in `scratch`, and with a tag kept beside each
+/// margin: `margin(k)` returns both ([`LazyFlags::tag`]).
 pub fn lazy_flags_in(
     scratch: &mut Scratch,
     len: usize,
     hints: &[usize],
     probes: &[usize],
-    mut margin: impl FnMut(usize) -> f64,
+    mut margin: impl FnMut(usize) -> Tagged,
 ) -> LazyFlags {
     if scratch.values.len() < len {
         scratch.values.resize(len, None);
