@@ -405,7 +405,20 @@ impl Accumulator {
                 let (lo, hi) = (pending[k], pending[e]);
                 let mlo = mode(lo);
                 let mhi = if hi == lo { mlo } else { mode(hi) };
-                fill(&mut self.modes[row..row + n], lo, hi, mlo, mhi, &mode);
+                // The names the tracing kept inside the run split it first: only the parts
+                // between two names that differ are halved. (Cells past the last grid point
+                // share its name, so only the points below it split.)
+                let inside = bounds
+                    .horizontal_flags
+                    .tags_between(lo, hi.min(grid.strengths.len() - 1))
+                    .map(|(j, tag)| (j, failure_of_code(tag).unwrap_or(Failure::DiggingIn)));
+                let row_modes = &mut self.modes[row..row + n];
+                row_modes[lo][mode_index(mlo)] += 1;
+                let (mut a, mut ma) = (lo, mlo);
+                for (b, mb) in inside.chain((hi > lo).then_some((hi, mhi))) {
+                    fill_after(row_modes, a, b, ma, mb, &mode);
+                    (a, ma) = (b, mb);
+                }
                 k = e + 1;
             }
         }
@@ -531,19 +544,10 @@ pub struct Counts<'a> {
     pub first_rejection: Option<String>,
 }
 
-/// Name the cells `lo..=hi` of a run of horizontal failures whose ends read `mlo` and `mhi`.
-/// The run is pending cells of the row (`lo ≤ hi < row.len()`, [`Accumulator::add`]), so the
-/// indices here and in [`fill_after`] stay inside it.
-fn fill(row: &mut [[u32; 4]], lo: usize, hi: usize, mlo: Failure, mhi: Failure, mode: &impl Fn(usize) -> Failure) {
-    row[lo][mode_index(mlo)] += 1;
-    if hi > lo {
-        fill_after(row, lo, hi, mlo, mhi, mode);
-    }
-}
-
 /// Name the cells `lo + 1 ..= hi` (`lo` is named by the caller) between ends that read `mlo`
 /// and `mhi`: all as the ends where they agree, else halved at the middle, whose name serves
-/// both halves (one evaluation a halving).
+/// both halves (one evaluation a halving). The cells are a part of one row's run of horizontal
+/// failures (`lo < hi < row.len()`, [`Accumulator::add`]), so the indices stay inside it.
 fn fill_after(
     row: &mut [[u32; 4]],
     lo: usize,

@@ -94,6 +94,17 @@ impl LazyFlags {
         self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.1)
     }
 
+    /// The evaluated grid points strictly between a and b, ascending, with their tags.
+    pub fn tags_between(&self, a: usize, b: usize) -> impl Iterator<Item = (usize, u8)> + '_ {
+        let from = self.points.partition_point(|p| p.0 <= a);
+        self.points
+            .get(from..)
+            .unwrap_or_default()
+            .iter()
+            .take_while(move |p| p.0 < b)
+            .map(|p| (p.0, p.2))
+    }
+
     /// The tag kept with the margin at grid point k where it was evaluated.
     pub fn tag(&self, k: usize) -> Option<u8> {
         self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.2)
