@@ -3,7 +3,8 @@
 //!
 //! Per pitch the strength axis is sampled on a grid and every sign change of a margin is
 //! refined by bisection to [`EnvelopeOptions::tolerance`], so boundaries are within 0.1 kPa or
-//! 0.1 % of the model's own (a root refinement, not the grid). Two ways to get the grid's
+//! 0.1 % of the model's own (a root refinement, not the grid). The probability map, whose cells
+//! are grid points, asks for the grid points' flags alone ([`Limits::OnGrid`]). Two ways to get the grid's
 //! flags give the same envelope:
 //!
 //! * [`envelope_grid_scan`] evaluates both checks at every grid point of every pitch (the
@@ -26,7 +27,6 @@
 //! (tests/envelope_equality.rs states each rule).
 
 use crate::model::at_pitch::AtPitch;
-use crate::model::probability::failure_code;
 use crate::model::shear::SoilState;
 use crate::model::stability::{Failure, Margins, Traction};
 use crate::scenario::{Scenario, SoilKind, ValidationErrors};
@@ -137,39 +137,35 @@ pub struct StrengthGrid {
 impl StrengthGrid {
     pub fn new(s: &Scenario, step: f64) -> StrengthGrid {
         let max = s.strength_max();
-        let n = (max / step).ceil().clamp(2.0, 10_000.0) as usize;
-        let strengths: Vec<f64> = (0..=n).map(|k| max * k as f64 / n as f64).collect();
+        StrengthGrid::on(s, even_strengths(max, step))
+    }
+
+    /// The grid of [`StrengthGrid::new`] with every strength times `factor`, cut at the
+    /// strength maximum: the scaled points below it, then, where one reaches or passes it, the
+    /// maximum itself. So for every k of the unscaled grid, grid point [`StrengthGrid::point_of`]`(k)`
+    /// is min(x_k·factor, max). A factor of 1 gives [`StrengthGrid::new`]'s grid, a factor
+    /// below 0 reads as 0 (every point at strength 0), one that is not finite as 1.
+    pub fn scaled(s: &Scenario, step: f64, factor: f64) -> StrengthGrid {
+        let max = s.strength_max();
+        let plain = even_strengths(max, step);
+        let factor = if factor.is_finite() { factor.max(0.0) } else { 1.0 };
+        if factor == 1.0 {
+            return StrengthGrid::on(s, plain);
+        }
+        let mut strengths: Vec<f64> = plain.iter().map(|&x| x * factor).take_while(|&x| x < max).collect();
+        if strengths.len() < plain.len() {
+            strengths.push(max);
+        }
+        StrengthGrid::on(s, strengths)
+    }
+
+    /// The grid of these strengths (ascending) with their soil states.
+    fn on(s: &Scenario, strengths: Vec<f64>) -> StrengthGrid {
         let soils = strengths.iter().map(|&x| SoilState::new(s, x)).collect();
         StrengthGrid {
             strengths,
             soils,
             knot_soil: SoilState::new(s, 1.0),
-        }
-    }
-
-    /// The grid of [`StrengthGrid::new`] with every strength times `factor` (> 0), cut at the
-    /// strength maximum: the points below it, then the maximum itself (where a point reaches
-    /// or passes it). Point k is min(k·step·factor, max) for every k up to the last, so grid
-    /// point `k.min(len − 1)` is the unscaled grid's point k scaled. A factor of 1 gives
-    /// [`StrengthGrid::new`]'s grid.
-    pub fn scaled(s: &Scenario, step: f64, factor: f64) -> StrengthGrid {
-        let plain = StrengthGrid::new(s, step);
-        if factor == 1.0 || !(factor.is_finite() && factor > 0.0) {
-            return plain;
-        }
-        let max = s.strength_max();
-        let mut strengths: Vec<f64> = plain
-            .strengths
-            .iter()
-            .map(|&x| x * factor)
-            .take_while(|&x| x < max)
-            .collect();
-        strengths.push(max);
-        let soils = strengths.iter().map(|&x| SoilState::new(s, x)).collect();
-        StrengthGrid {
-            strengths,
-            soils,
-            knot_soil: plain.knot_soil,
         }
     }
 
@@ -190,6 +186,12 @@ pub enum Limits {
     /// `horizontal_flags`), the slice's intervals left empty: what the probability map reads
     /// its cells from, where every cell is a grid point.
     OnGrid,
+}
+
+/// The strength grid of [`StrengthGrid::new`]: 0 to `max` in even steps of at most `step`.
+fn even_strengths(max: f64, step: f64) -> Vec<f64> {
+    let n = (max / step).ceil().clamp(2.0, 10_000.0) as usize;
+    (0..=n).map(|k| max * k as f64 / n as f64).collect()
 }
 
 /// The soil state at a strength off the grid (a root refinement's probe).
@@ -243,8 +245,9 @@ impl Method {
 pub struct GridBoundaries {
     pub vertical: Vec<usize>,
     pub horizontal: Vec<usize>,
-    /// The traced slice's flags and the margins it evaluated, per grid point and check (empty
-    /// for the grid scan, and at a pitch where the trencher tips).
+    /// The traced slice's flags and the margins it evaluated, per grid point and check; with
+    /// [`Limits::OnGrid`] the grid scan's too, every point. Empty for the grid scan with its
+    /// limits refined, and at a pitch where the trencher tips.
     pub vertical_flags: traced::LazyFlags,
     pub horizontal_flags: traced::LazyFlags,
 }
@@ -300,12 +303,11 @@ fn holds_traced(pc: &AtPitch, grid: &StrengthGrid, here: &mut GridBoundaries, ne
     true
 }
 
-/// The horizontal margin with its failure's [`failure_code`] (0 where it holds) as the tag the traced flags keep
-/// ([`traced::LazyFlags::tag`]): the probability map names a failing cell from it without
-/// evaluating the margins again.
+/// The horizontal margin with its failure's [`Failure::code`] (0 where it holds) as the tag
+/// the traced flags keep ([`traced::LazyFlags::tag`]): the probability map names a failing cell
+/// from it without evaluating the margins again.
 fn horizontal_tagged(m: &Margins) -> traced::Tagged {
-    let failure = (m.horizontal_failure != Failure::None).then_some(m.horizontal_failure);
-    (m.horizontal_kn, failure_code(failure))
+    (m.horizontal_kn, m.horizontal_failure.code())
 }
 
 /// Scan one pitch on the full grid (the reference).
@@ -824,6 +826,61 @@ mod tests {
     use super::*;
     use crate::model::stability::counts as sc;
     use crate::presets;
+
+    #[test]
+    fn a_scaled_grid_has_each_point_scaled_and_cut_at_the_maximum() {
+        let s = presets::cohesive();
+        let plain = StrengthGrid::new(&s, 1.0);
+        let max = s.strength_max();
+        for factor in [0.0, 0.5, 0.93, 1.0, 1.07, 1.3, 2.0, -0.5, f64::NAN] {
+            let g = StrengthGrid::scaled(&s, 1.0, factor);
+            let f = if factor.is_finite() { factor.max(0.0) } else { 1.0 };
+            assert_eq!(g.strengths.len(), g.soils.len());
+            assert!(g.strengths.windows(2).all(|w| w[0] <= w[1]), "{factor}: ascending");
+            for (k, &x) in plain.strengths.iter().enumerate() {
+                let at = g.strengths[g.point_of(k)];
+                assert_eq!(at, (x * f).min(max), "{factor}: point {k}");
+                assert_eq!(g.soils[g.point_of(k)].strength, at);
+            }
+            // The maximum is a point only where a scaled point reaches it.
+            assert_eq!(g.strengths.last() == Some(&max), f >= 1.0, "{factor}");
+        }
+        let one = StrengthGrid::scaled(&s, 1.0, 1.0);
+        assert_eq!(one.strengths, plain.strengths);
+    }
+
+    #[test]
+    fn flags_on_the_grid_are_the_margins_at_its_points() {
+        // Limits::OnGrid: the grid scan keeps every point's margins as flags, with the
+        // horizontal failure's code as the tag; the traced flags agree with it at every point
+        // (the presets have no pocket narrower than the tracing's resolution) and keep the same
+        // tag wherever they evaluated; no limit is refined.
+        for s in [presets::cohesive(), presets::granular()] {
+            let o = EnvelopeOptions::default();
+            let grid = StrengthGrid::new(&s, o.strength_step);
+            let scan = slices_on(&s, &o, &grid, Method::GridScan, Traction::Summed, Limits::OnGrid);
+            let traced = slices_on(&s, &o, &grid, Method::Traced, Traction::Summed, Limits::OnGrid);
+            for (i, (a, b)) in scan.bounds.iter().zip(&traced.bounds).enumerate() {
+                assert_eq!(scan.slices[i], PitchSlice::default());
+                assert_eq!(traced.slices[i], PitchSlice::default());
+                let case = &scan.cases[i];
+                if case.tips_everywhere() {
+                    continue;
+                }
+                assert_eq!(a.vertical_flags.flags(), b.vertical_flags.flags(), "pitch {i}");
+                assert_eq!(a.horizontal_flags.flags(), b.horizontal_flags.flags(), "pitch {i}");
+                for (k, soil) in grid.soils.iter().enumerate() {
+                    let m = case.margins(soil);
+                    assert_eq!(a.horizontal_flags.flag(k), m.horizontal_kn >= 0.0);
+                    assert_eq!(a.vertical_flags.flag(k), m.vertical_kn >= 0.0);
+                    assert_eq!(a.horizontal_flags.tag(k), Some(m.horizontal_failure.code()));
+                    if let Some(t) = b.horizontal_flags.tag(k) {
+                        assert_eq!(t, m.horizontal_failure.code(), "pitch {i}, point {k}");
+                    }
+                }
+            }
+        }
+    }
 
     /// (pitch cases, full margins, vertical margins, traction knots, off-grid soil states) of
     /// one envelope by `method`.

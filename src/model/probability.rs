@@ -17,9 +17,12 @@
 //!   `check`'s (`tests/probability.rs`).
 //! * A failing cell sinks where the vertical check fails (bearing, eq. 5.38's vertical check),
 //!   tips where a track lifts at that pitch, and otherwise fails horizontally: digging in or on
-//!   ice, as `check` names it ([`Margins::horizontal_failure`](crate::model::stability::Margins::horizontal_failure)). That name is evaluated at both
-//!   ends of each run of such cells and, where they differ, at the middle, halving until each
-//!   part has one name at both ends.
+//!   ice, as `check` names it
+//!   ([`Margins::horizontal_failure`](crate::model::stability::Margins::horizontal_failure)).
+//!   The tracing keeps that name beside every margin it evaluates
+//!   ([`LazyFlags::tag`](crate::model::envelope::traced::LazyFlags::tag)); a run of such cells
+//!   is named at its ends, split at the names kept inside it, and each part whose ends differ is
+//!   halved, the middle's name evaluated, until every part has one name at both ends.
 //! * A sample whose inputs break a combination rule (e_min ≥ e_max, a grouser longer than its
 //!   element, …) is refused and counted in `rejected`; P is over the samples kept (the joint
 //!   distribution truncated to valid scenarios).
@@ -63,7 +66,8 @@ fn mode_index(f: Failure) -> usize {
         Failure::Sinking => 0,
         Failure::DiggingIn => 1,
         Failure::SlippingOnSurface => 2,
-        // `None` never reaches the count ([`Accumulator::horizontal_mode`]).
+        // `None` never reaches the count (the `mode` closure of `Accumulator::add` names a
+        // failing cell that holds digging in).
         Failure::Tipping | Failure::None => 3,
     }
 }
@@ -154,12 +158,22 @@ pub fn axes(s: &Scenario, o: &EnvelopeOptions) -> (Vec<f64>, Vec<f64>) {
 /// A cell's main failure as a byte (0 where no sample failed, else 1 + its index in [`MODES`]):
 /// what the app's worker sends.
 pub fn failure_code(f: Option<Failure>) -> u8 {
-    f.map_or(0, |f| 1 + mode_index(f) as u8)
+    f.map_or(0, Failure::code)
 }
 
 /// The failure of a [`failure_code`].
 pub fn failure_of_code(c: u8) -> Option<Failure> {
-    MODES.get(usize::from(c).checked_sub(1)?).copied()
+    Some(Failure::of_code(c)).filter(|f| *f != Failure::None)
+}
+
+/// The name of a cell the flags have failing horizontally: its margins' failure, or digging
+/// in where they hold there (a pocket narrower than the tracing's resolution, failing on the
+/// deterministic envelope's grid too; a margin that is not a number).
+fn failing(f: Failure) -> Failure {
+    match f {
+        Failure::None => Failure::DiggingIn,
+        f => f,
+    }
 }
 
 /// The counts so far, refined sample by sample.
@@ -388,13 +402,10 @@ impl Accumulator {
             let mode = |j: usize| -> Failure {
                 let k = grid.point_of(j);
                 let named = match bounds.horizontal_flags.tag(k) {
-                    Some(tag) => failure_of_code(tag),
-                    None => Some(case.margins(&grid.soils[k]).horizontal_failure),
+                    Some(tag) => Failure::of_code(tag),
+                    None => case.margins(&grid.soils[k]).horizontal_failure,
                 };
-                match named {
-                    None | Some(Failure::None) => Failure::DiggingIn,
-                    Some(f) => f,
-                }
+                failing(named)
             };
             let mut k = 0;
             while k < pending.len() {
@@ -411,7 +422,7 @@ impl Accumulator {
                 let inside = bounds
                     .horizontal_flags
                     .tags_between(lo, hi.min(grid.strengths.len() - 1))
-                    .map(|(j, tag)| (j, failure_of_code(tag).unwrap_or(Failure::DiggingIn)));
+                    .map(|(j, tag)| (j, failing(Failure::of_code(tag))));
                 let row_modes = &mut self.modes[row..row + n];
                 row_modes[lo][mode_index(mlo)] += 1;
                 let (mut a, mut ma) = (lo, mlo);
@@ -735,6 +746,20 @@ pub fn probability_map(base: &Scenario, options: &ProbabilityOptions) -> Result<
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn failure_codes_follow_the_modes_order() {
+        assert_eq!(failure_code(None), 0);
+        assert_eq!(Failure::None.code(), 0);
+        for (i, &f) in MODES.iter().enumerate() {
+            assert_eq!(usize::from(failure_code(Some(f))), 1 + i);
+            assert_eq!(mode_index(f), i);
+            assert_eq!(failure_of_code(failure_code(Some(f))), Some(f));
+            assert_eq!(Failure::of_code(f.code()), f);
+        }
+        assert_eq!(failure_of_code(0), None);
+        assert_eq!(failure_of_code(9), None);
+    }
 
     #[test]
     fn crossing_range_interpolates_both_ends() {

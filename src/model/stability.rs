@@ -29,6 +29,31 @@ pub enum Failure {
 }
 
 impl Failure {
+    /// The failure as one byte: 0 for [`Failure::None`], else 1 + its place among sinking,
+    /// digging in, slipping on the surface and tipping (the probability map's order,
+    /// `probability::MODES`). What the traced envelope keeps beside a margin it evaluated and
+    /// what the app's map worker sends.
+    pub fn code(self) -> u8 {
+        match self {
+            Failure::None => 0,
+            Failure::Sinking => 1,
+            Failure::DiggingIn => 2,
+            Failure::SlippingOnSurface => 3,
+            Failure::Tipping => 4,
+        }
+    }
+
+    /// The failure of a [`Failure::code`]; [`Failure::None`] for 0 and any byte not a code.
+    pub fn of_code(c: u8) -> Failure {
+        match c {
+            1 => Failure::Sinking,
+            2 => Failure::DiggingIn,
+            3 => Failure::SlippingOnSurface,
+            4 => Failure::Tipping,
+            _ => Failure::None,
+        }
+    }
+
     /// As printed in JSON.
     pub fn as_str(self) -> &'static str {
         match self {

@@ -38,7 +38,7 @@ pub fn cell_of(k: usize) -> usize {
 }
 
 /// The check's flags on a grid of `len` points, kept sparse: the evaluated grid points in
-/// ascending order with their margins. An unevaluated point lies between two evaluated points
+/// ascending order with their margins and tags. An unevaluated point lies between two evaluated points
 /// of the same state and takes it (see the module doc), so the flag at k is that of the last
 /// evaluated point at or below k, and every change between neighbouring grid points lies
 /// between two neighbouring evaluated points.
@@ -74,7 +74,8 @@ impl LazyFlags {
         }
     }
 
-    /// Whether the grid has no points (the flags of a tipping pitch, or of the grid scan).
+    /// Whether the grid has no points (the flags of a tipping pitch, or of the grid scan with
+    /// its limits refined).
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
@@ -396,6 +397,40 @@ mod tests {
         let f = |k: usize| if k == 44 { 1.0 } else { -1.0 };
         assert_ne!(lazy_flags(111, &[], f).flags(), full(111, f));
         assert_eq!(lazy_flags_with_probes(111, &[], &[45], f).flags(), full(111, f));
+    }
+
+    #[test]
+    fn tags_are_kept_beside_the_evaluated_margins() {
+        // A margin that holds up to 41.5 and fails beyond, tagged with a code of its own per
+        // evaluated point (k % 7 + 1).
+        let mut scratch = Scratch::default();
+        let lf = lazy_flags_in(&mut scratch, 100, &[], &[], |k| (41.5 - k as f64, (k % 7 + 1) as u8));
+        let mut dense = vec![true; 3];
+        lf.flags_into(&mut dense);
+        assert_eq!(dense, lf.flags());
+        assert_eq!(dense, full(100, |k| 41.5 - k as f64));
+        for k in 0..100 {
+            assert_eq!(lf.tag(k), lf.evaluated(k).then_some((k % 7 + 1) as u8), "at {k}");
+        }
+        let between: Vec<(usize, u8)> = lf.tags_between(30, 50).collect();
+        let expect: Vec<(usize, u8)> = (31..50)
+            .filter(|&k| lf.evaluated(k))
+            .map(|k| (k, (k % 7 + 1) as u8))
+            .collect();
+        assert_eq!(between, expect);
+        assert!(between.iter().any(|&(k, _)| k == 41) && between.iter().any(|&(k, _)| k == 42));
+        assert_eq!(lf.tags_between(50, 30).count(), 0);
+        assert_eq!(lf.tags_between(41, 42).count(), 0);
+        // The scratch is left empty for the next call.
+        assert!(scratch.values.iter().all(Option::is_none));
+        // Dense flags: every point evaluated, with its tag.
+        let d = LazyFlags::dense(&[(1.0, 3), (-1.0, 2), (0.0, 0)]);
+        assert_eq!(d.flags(), vec![true, false, true]);
+        assert_eq!(
+            (d.tag(0), d.tag(1), d.tag(2), d.tag(3)),
+            (Some(3), Some(2), Some(0), None)
+        );
+        assert_eq!(d.changes(), vec![1, 2]);
     }
 
     #[test]
