@@ -4,8 +4,8 @@
 //! Per pitch the strength axis is sampled on a grid and every sign change of a margin is
 //! refined by bisection to [`EnvelopeOptions::tolerance`], so boundaries are within 0.1 kPa or
 //! 0.1 % of the model's own (a root refinement, not the grid). The probability map, whose cells
-//! are grid points, asks for the grid points' flags alone ([`Limits::OnGrid`]). Two ways to get the grid's
-//! flags give the same envelope:
+//! are grid points, asks for the grid points' flags alone ([`Limits::OnGrid`]). Two ways to get
+//! the grid's flags give the same envelope:
 //!
 //! * [`envelope_grid_scan`] evaluates both checks at every grid point of every pitch (the
 //!   reference);

@@ -393,12 +393,9 @@ impl Accumulator {
                     pending.push(j);
                 }
             }
-            // The horizontal failures, run by run, named as `check` names them. A cell whose
-            // flag was taken from its neighbours may hold where the neighbours fail (a pocket
-            // narrower than the tracing's resolution): it is named as the deterministic
-            // envelope's grid has it, failing, and digging in.
-            // The tracing kept the name wherever it evaluated the margins (the tag of
-            // `horizontal_tagged`); elsewhere the margins are evaluated here.
+            // The horizontal failures, run by run, named as `check` names them ([`failing`]):
+            // from the name the tracing kept wherever it evaluated the margins (the tag of
+            // `horizontal_tagged`), elsewhere from the margins evaluated here.
             let mode = |j: usize| -> Failure {
                 let k = grid.point_of(j);
                 let named = match bounds.horizontal_flags.tag(k) {
@@ -421,8 +418,8 @@ impl Accumulator {
                 // share its name, so only the points below it split.)
                 let inside = bounds
                     .horizontal_flags
-                    .tags_between(lo, hi.min(grid.strengths.len() - 1))
-                    .map(|(j, tag)| (j, failing(Failure::of_code(tag))));
+                    .evaluated_between(lo, grid.point_of(hi))
+                    .map(|j| (j, mode(j)));
                 let row_modes = &mut self.modes[row..row + n];
                 row_modes[lo][mode_index(mlo)] += 1;
                 let (mut a, mut ma) = (lo, mlo);

@@ -95,15 +95,15 @@ impl LazyFlags {
         self.find(k).ok().and_then(|i| self.points.get(i)).map(|p| p.1)
     }
 
-    /// The evaluated grid points strictly between a and b, ascending, with their tags.
-    pub fn tags_between(&self, a: usize, b: usize) -> impl Iterator<Item = (usize, u8)> + '_ {
+    /// The evaluated grid points strictly between a and b, ascending.
+    pub fn evaluated_between(&self, a: usize, b: usize) -> impl Iterator<Item = usize> + '_ {
         let from = self.points.partition_point(|p| p.0 <= a);
         self.points
             .get(from..)
             .unwrap_or_default()
             .iter()
             .take_while(move |p| p.0 < b)
-            .map(|p| (p.0, p.2))
+            .map(|p| p.0)
     }
 
     /// The tag kept with the margin at grid point k where it was evaluated.
@@ -412,15 +412,12 @@ mod tests {
         for k in 0..100 {
             assert_eq!(lf.tag(k), lf.evaluated(k).then_some((k % 7 + 1) as u8), "at {k}");
         }
-        let between: Vec<(usize, u8)> = lf.tags_between(30, 50).collect();
-        let expect: Vec<(usize, u8)> = (31..50)
-            .filter(|&k| lf.evaluated(k))
-            .map(|k| (k, (k % 7 + 1) as u8))
-            .collect();
+        let between: Vec<usize> = lf.evaluated_between(30, 50).collect();
+        let expect: Vec<usize> = (31..50).filter(|&k| lf.evaluated(k)).collect();
         assert_eq!(between, expect);
-        assert!(between.iter().any(|&(k, _)| k == 41) && between.iter().any(|&(k, _)| k == 42));
-        assert_eq!(lf.tags_between(50, 30).count(), 0);
-        assert_eq!(lf.tags_between(41, 42).count(), 0);
+        assert!(between.contains(&41) && between.contains(&42));
+        assert_eq!(lf.evaluated_between(50, 30).count(), 0);
+        assert_eq!(lf.evaluated_between(41, 42).count(), 0);
         // The scratch is left empty for the next call.
         assert!(scratch.values.iter().all(Option::is_none));
         // Dense flags: every point evaluated, with its tag.
